@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.22)
+project(cdpm VERSION 0.1.0 LANGUAGES C CXX)
+
+# Every dependency comes from Debian's packages; nothing is downloaded at configure time.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(CDPM_BUILD_DESIGN "Build the offline design tools (needs Ipopt, NLopt)" ON)
+option(CDPM_BUILD_TESTS "Build the test suites" ON)
+option(CDPM_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+option(CDPM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CDPM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+add_library(cdpm_warnings INTERFACE)
+target_compile_options(cdpm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(CDPM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# Release builds keep optimisation but not -DNDEBUG surprises: invariants use CDPM_DEMAND, never assert.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.9 REQUIRED)
+
+add_subdirectory(runtime)
+if(CDPM_BUILD_DESIGN)
+  add_subdirectory(design)
+endif()
+if(CDPM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CDPM_BUILD_BENCH AND CDPM_BUILD_DESIGN)
+  add_subdirectory(bench)
+endif()

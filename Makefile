@@ -1,0 +1,59 @@
+# The two commands of the README are `make demo` and `make test`; both install what is missing.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CDPM := $(BUILD_DIR)/bin/cdpm-design
+DEMO_DIR ?= $(BUILD_DIR)/demo
+
+DEBIAN_PACKAGES := g++ make cmake pkg-config libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev \
+                   nlohmann-json3-dev libgtest-dev libbenchmark-dev
+FUZZ_PACKAGES := clang libclang-rt-14-dev
+
+.PHONY: all deps build test bench demo schedules fuzz sanitize clean fuzz-deps
+
+all: build
+
+# Installs the missing Debian packages (as root), or prints the exact command and stops.
+deps:
+	@./cmake/install-deps.sh $(DEBIAN_PACKAGES)
+
+fuzz-deps:
+	@./cmake/install-deps.sh $(FUZZ_PACKAGES)
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	@for b in $(BUILD_DIR)/bench/*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done
+
+# The main job on the embedded default (the paper's robot and trajectory).
+demo: build
+	./cmake/demo.sh $(CDPM) $(DEMO_DIR)
+
+# Regenerates the schedules stored in schedules/ from the current code.
+schedules: build
+	$(CDPM) synthesize --out schedules/paper-circle.json
+
+# ASan + UBSan build in its own folder, running the whole test suite.
+sanitize: deps
+	cmake -S . -B $(BUILD_DIR)-sanitize -DCMAKE_BUILD_TYPE=Debug -DCDPM_SANITIZE=ON -DCDPM_BUILD_BENCH=OFF
+	cmake --build $(BUILD_DIR)-sanitize -j $(JOBS)
+	cd $(BUILD_DIR)-sanitize && ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer on the schedule loader for a bounded time (not part of `make test`).
+FUZZ_SECONDS ?= 60
+fuzz: deps fuzz-deps
+	CC=clang CXX=clang++ cmake -S . -B $(BUILD_DIR)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDPM_FUZZ=ON \
+	  -DCDPM_BUILD_DESIGN=OFF -DCDPM_BUILD_TESTS=OFF -DCDPM_BUILD_BENCH=OFF
+	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target schedule_loader_fuzzer
+	mkdir -p $(BUILD_DIR)-fuzz/corpus
+	$(BUILD_DIR)-fuzz/bin/schedule_loader_fuzzer -max_total_time=$(FUZZ_SECONDS) \
+	  $(BUILD_DIR)-fuzz/corpus tests/runtime/data
+
+clean:
+	rm -rf $(BUILD_DIR) $(BUILD_DIR)-sanitize $(BUILD_DIR)-fuzz

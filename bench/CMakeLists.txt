@@ -1,0 +1,10 @@
+# Every bench/*_bench.cc is one Google Benchmark executable; `make bench` runs them all.
+find_package(benchmark REQUIRED)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(source ${sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE cdpm::design benchmark::benchmark cdpm_warnings)
+  target_compile_definitions(${name} PRIVATE CDPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endforeach()

@@ -1,0 +1,26 @@
+# cdpm_add_test(<file_test.cc> LIBS <targets...>): one GoogleTest executable per test file,
+# named after it, registered with ctest (each TEST becomes its own ctest entry).
+include(GoogleTest)
+function(cdpm_add_test source)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LIBS" ${ARGN})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main cdpm_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE CDPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             CDPM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+# Every tests/<part>/*_test.cc becomes a test linking the given libraries.
+function(cdpm_add_tests_in_folder folder)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${folder}/*_test.cc)
+  foreach(source ${sources})
+    cdpm_add_test(${source} LIBS ${ARG_LIBS})
+  endforeach()
+endfunction()

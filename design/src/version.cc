@@ -1,0 +1,4 @@
+#include "cdpm/design/version.h"
+namespace cdpm {
+const char* ToolVersion() { return CDPM_VERSION; }
+}  // namespace cdpm

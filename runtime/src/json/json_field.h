@@ -1,0 +1,69 @@
+#pragma once
+// Reading JSON with errors that name the path, the value and the rule:
+//   samples[7].K_T[2][1]: expected a finite number, got "abc"
+// Internal to the project (target cdpm::json_internal): never included by a public header.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cdpm::detail {
+
+// A short rendering of a JSON value for an error message (long values are cut).
+std::string DescribeJson(const nlohmann::json& value);
+
+// Parses text; a syntax error becomes InputError("<where>: invalid JSON: ...").
+nlohmann::json ParseJsonText(const std::string& text, const std::string& where);
+
+// Reads a whole file; InputError("<path>: cannot open ...") when it cannot.
+std::string ReadTextFile(const std::string& path);
+
+// Writes to "<path>.tmp.<pid>" and renames it into place, so a failure never leaves a
+// half-written file nor destroys the old one.
+void WriteFileAtomically(const std::string& path, const std::string& contents);
+
+// Formats a double with the shortest text that reads back to the same bits.
+std::string ShortestDouble(double value);
+
+class JsonField final {
+ public:
+  JsonField(const nlohmann::json& value, std::string path)
+      : value_(&value), path_(std::move(path)) {}
+
+  const nlohmann::json& json() const { return *value_; }
+  const std::string& path() const { return path_; }
+
+  // Objects.
+  const JsonField& RequireObject() const;
+  bool Has(const char* key) const;
+  JsonField operator[](const char* key) const;  // a required field
+  std::optional<JsonField> Optional(const char* key) const;
+
+  // Arrays.
+  std::size_t ArraySize() const;  // any length
+  std::size_t ArraySize(std::size_t min_size) const;
+  void RequireArraySize(std::size_t size) const;
+  JsonField operator[](std::size_t index) const;
+
+  // Scalars.
+  double Number() const;  // a finite number
+  double PositiveNumber() const;
+  double NonNegativeNumber() const;
+  int Integer(int min_value) const;
+  bool Bool() const;
+  std::string String() const;
+  std::string OneOf(const std::vector<std::string>& choices) const;
+  Eigen::VectorXd Vector(std::size_t size) const;  // `size` finite numbers
+
+  // Throws InputError("<path>: expected <what>, got <value>").
+  [[noreturn]] void FailExpected(const std::string& what) const;
+  // Throws InputError("<path>: <message>").
+  [[noreturn]] void Fail(const std::string& message) const;
+
+ private:
+  const nlohmann::json* value_;
+  std::string path_;
+};
+
+}  // namespace cdpm::detail
