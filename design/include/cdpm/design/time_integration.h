@@ -1,0 +1,123 @@
+#pragma once
+// Time integration of a second-order system  M(t) ẍ = f(t, x, ẋ)  (n dofs), used by the
+// simulation (simulation.h) and testable on any small system.
+//  - GeneralizedAlphaIntegrator: implicit, Chung & Hulbert, "A time integration algorithm for
+//    structural dynamics with improved numerical dissipation: the generalized-α method",
+//    J. Appl. Mech. 60 (1993) 371–375. Parameters from the spectral radius at infinity ρ∞;
+//    Newton iterations on the sparse tangent, whose pattern is analysed once.
+//  - Rk4Integrator: explicit classical Runge–Kutta on (x, ẋ), for cross-checking.
+// Both step without heap allocation after construction (workspaces sized from the system).
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <vector>
+
+namespace cdpm {
+
+// M(t) ẍ = f(t, x, ẋ). f holds every force (internal, external, damping).
+// Tangents K = −∂f/∂x and C = −∂f/∂ẋ and the mass M share one fixed sparsity pattern
+// (compressed, both triangles, symmetric values), given by pattern().
+class SecondOrderSystem {
+ public:
+  virtual ~SecondOrderSystem() = default;
+  virtual int num_dofs() const = 0;
+  // n × n; its structure never changes. Evaluate/Mass write values into matrices of this shape.
+  virtual const Eigen::SparseMatrix<double>& pattern() const = 0;
+  // f: n [N]. stiffness, damping: nullptr or a copy of pattern() whose values are overwritten
+  // with K and C (the system may write C only if has_damping()).
+  virtual void Evaluate(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                        Eigen::VectorXd* f, Eigen::SparseMatrix<double>* stiffness,
+                        Eigen::SparseMatrix<double>* damping) = 0;
+  // mass: a copy of pattern(), values overwritten with M(t) (symmetric positive definite).
+  virtual void Mass(double t, Eigen::SparseMatrix<double>* mass) = 0;
+  virtual bool has_damping() const = 0;
+  virtual bool mass_is_diagonal() const = 0;  // lets the explicit integrator skip a factorisation
+};
+
+// Chung–Hulbert parameters from ρ∞ ∈ [0, 1]:
+//   α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1), γ = 1/2 − α_m + α_f, β = (1 − α_m + α_f)²/4.
+// (ρ∞ = 1: the trapezoidal rule, no numerical damping.)
+struct GeneralizedAlphaParameters {
+  double alpha_m = 0, alpha_f = 0, gamma = 0, beta = 0;
+  static GeneralizedAlphaParameters FromRhoInf(double rho_inf);
+};
+
+// Closed-form accuracy of generalised-α on the undamped linear oscillator ẍ + ω² x = 0 with
+// step h (Ω = ωh), from the eigenvalues of its 3 × 3 amplification matrix (Chung & Hulbert §3):
+// the principal pair λ = exp(Ω(−ξ̄ ± i·sqrt(1 − ξ̄²))·ω̄/ω).
+struct OscillatorAccuracy {
+  double spectral_radius = 0;  // max |eigenvalue| of the amplification matrix
+  double period_ratio = 0;     // T̄ / T − 1 (relative period elongation)
+  double damping_ratio = 0;    // ξ̄, the algorithmic damping ratio
+};
+OscillatorAccuracy GeneralizedAlphaAccuracy(double rho_inf, double omega_h);
+
+struct IntegratorStats {
+  int iterations = 0;     // Newton iterations of the last step (0 for RK4)
+  bool converged = true;  // false: Newton did not reach the tolerance (the state is left as is)
+  double correction = 0;  // last max |Δx| [m]
+};
+
+class GeneralizedAlphaIntegrator final {
+ public:
+  // system: not owned, outlives the integrator. tolerance: on max |Newton correction| of x.
+  GeneralizedAlphaIntegrator(SecondOrderSystem* system, double rho_inf, int max_iterations,
+                             double tolerance);
+
+  // Sets the state at time t and the consistent acceleration a = M⁻¹ f.
+  void Initialize(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v);
+  // Re-evaluates the stored force at the current state (call after the system's forcing jumped
+  // at the current time, e.g. a held length command changed discontinuously).
+  void RefreshForce();
+  // Advances by h [s]. Allocation-free.
+  IntegratorStats Step(double h);
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& x() const { return x_; }
+  const Eigen::VectorXd& v() const { return v_; }
+  const Eigen::VectorXd& a() const { return a_; }
+  const GeneralizedAlphaParameters& parameters() const { return p_; }
+
+ private:
+  SecondOrderSystem* system_;
+  GeneralizedAlphaParameters p_;
+  int max_iterations_;
+  double tolerance_;
+  double t_ = 0;
+  Eigen::VectorXd x_, v_, a_, f_;                     // state and force at t_
+  Eigen::VectorXd x1_, v1_, a1_, f1_, residual_, dx_, inertia_;  // the step's iterate
+  Eigen::SparseMatrix<double> mass_, stiffness_, damping_, jacobian_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+};
+
+class Rk4Integrator final {
+ public:
+  explicit Rk4Integrator(SecondOrderSystem* system);
+  void Initialize(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v);
+  IntegratorStats Step(double h);  // allocation-free
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& x() const { return x_; }
+  const Eigen::VectorXd& v() const { return v_; }
+
+  // A Gershgorin upper bound of the highest circular frequency sqrt(λ_max(M⁻¹K)) at the current
+  // state [rad/s] (lumped mass; for a non-diagonal mass, row sums of |M⁻¹K| via the diagonal
+  // of M, still an estimate). RK4 is stable for ω h < 2.78.
+  double MaxFrequencyBound();
+
+ private:
+  void Acceleration(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                    Eigen::VectorXd* a);
+  void MassDiagonal();  // mass_'s diagonal into mass_diagonal_
+  SecondOrderSystem* system_;
+  double t_ = 0;
+  Eigen::VectorXd x_, v_;
+  Eigen::VectorXd k1x_, k1v_, k2x_, k2v_, k3x_, k3v_, k4x_, k4v_, xs_, vs_, f_;
+  Eigen::SparseMatrix<double> mass_, stiffness_;
+  Eigen::VectorXd mass_diagonal_;
+  std::vector<Eigen::Index> diagonal_index_;  // position of each diagonal entry in valuePtr()
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> mass_solver_;
+  bool mass_analysed_ = false;
+};
+
+}  // namespace cdpm
