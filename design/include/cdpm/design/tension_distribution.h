@@ -1,0 +1,24 @@
+#pragma once
+// The tension distribution of the seed's inverse kinematics (shared/docs/model.md §3):
+//   minimise Σ T_i²  subject to  W·T = w,  T_min <= T_i <= T_max,
+// solved exactly (active-set enumeration by increasing number of active bounds; the first KKT
+// point found is the unique optimum of this strictly convex QP).
+#include <Eigen/Core>
+#include <string>
+
+namespace cdpm {
+
+enum class TensionStatus { kOptimal, kInfeasible };
+
+struct TensionDistribution {
+  TensionStatus status = TensionStatus::kInfeasible;
+  Eigen::VectorXd tensions;   // N [N] (the minimum-norm unbounded solution when infeasible)
+  Eigen::VectorXi active;     // N: −1 at T_min, +1 at T_max, 0 free
+  std::string message;        // names the violated limit and cable when infeasible
+};
+
+// W: 3 × N unit directions (EE towards anchor) [-]; wrench w: 3 [N].
+TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w,
+                                       double tension_min, double tension_max);
+
+}  // namespace cdpm
