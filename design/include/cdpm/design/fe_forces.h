@@ -20,7 +20,8 @@ void ComputeForcesSparse(const FeModel& model, const Eigen::VectorXd& x, const E
 // Lumped nodal mass of every coordinate, ndof [kg]: ρ·l/2 per element end, plus m on the EE.
 Eigen::VectorXd MassMatrixDiagonal(const FeModel& model, const Eigen::VectorXd& L);
 // M, ndof × ndof [kg]: lumped (diagonal) or consistent ((ρ·l/6)·[[2I, I], [I, 2I]] per element,
-// m added on the EE) as the robot's mass_model says. Its row sums equal the lumped masses.
+// m added on the EE) as the robot's mass_model says. Its row sums equal the lumped masses except
+// on the nodes next to an anchor (which lose the coupling ρ·l/6 to the fixed anchor).
 Eigen::MatrixXd MassMatrix(const FeModel& model, const Eigen::VectorXd& L);
 // Nodal gravity forces, ndof [N]: −(lumped nodal mass)·g on every z coordinate (the consistent
 // load vector of a uniform weight equals the lumped one).
