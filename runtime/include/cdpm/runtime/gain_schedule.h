@@ -1,0 +1,113 @@
+#pragma once
+// The gain-schedule file, version 1 (docs/schedule-format.md; shared/docs/model.md §7): the robot
+// it was designed for, the actuator, the scheduling variable s and, at samples s_k, the nominal
+// configuration, the gains and the closed-loop figures achieved. The design side builds a
+// ScheduleData and writes it through GainScheduleToJson; controllers load it with LoadGainSchedule.
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cdpm/runtime/robot_description.h"
+
+namespace cdpm {
+
+// model.md §5. kRate: u = ΔL̇ [m/s]; kLength: u = ΔL [m] (the seed's).
+enum class ActuatorKind { kRate, kLength };
+enum class Interpolation { kLinear, kPchip };  // PCHIP: Fritsch–Carlson, shape preserving
+
+const char* ActuatorKindName(ActuatorKind kind);           // "rate" | "length"
+const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchip"
+
+struct ScheduleSample {
+  double s = 0.0;                  // the scheduling variable (time [s] for variable "time")
+  Eigen::Vector3d ee_position = Eigen::Vector3d::Zero();  // nominal EE position [m], world frame
+  Eigen::VectorXd lengths;         // L: N nominal unstressed cable lengths [m], > 0
+  Eigen::VectorXd tensions_ref;    // T_ref: N nominal EE-end tensions [N], >= 0
+  Eigen::MatrixXd K_T;             // N × N; row i: cable i's command per newton of ΔT_j
+                                   // ([m/s]/N for rate, m/N for length)
+  Eigen::VectorXd K_L;             // N, the diagonal leak [1/s], >= 0 (rate); zeros (or empty) for length
+  double min_ee_damping = 0.0;     // min ζ over the EE modes, recomputed independently [-]
+  double spectral_abscissa = 0.0;  // max Re λ over all closed-loop eigenvalues [1/s]
+};
+
+struct ScheduleProvenance {
+  std::string goal;          // e.g. "max-damping"
+  std::string solver;        // e.g. "ipopt"
+  std::string tool_version;  // e.g. "cdpm-design 0.1.0"
+  std::string date;          // ISO 8601, UTC
+  double structural_alpha = 0.0;  // Rayleigh α assumed by the design [1/s], >= 0
+  double structural_beta = 0.0;   // Rayleigh β assumed by the design [s], >= 0
+  int elements_per_cable = 0;     // FE elements per cable used by the design (0: not stated)
+  std::map<std::string, std::string> extras;  // free-form key/value pairs, kept verbatim
+};
+
+struct ScheduleData {
+  RobotDescription robot;  // embedded in full; its fingerprint is derived on write, checked on load
+  ActuatorKind actuator = ActuatorKind::kRate;
+  double winch_lag = 0.0;  // τ [s], >= 0; must be 0 for kLength
+  std::string variable = "time";  // the only scheduling variable of version 1
+  double s_min = 0.0;      // range of s; non-periodic: s_min = samples.front().s, s_max = back().s
+  double s_max = 0.0;      // periodic: period = s_max − s_min (see docs/schedule-format.md)
+  bool periodic = false;
+  Interpolation interpolation = Interpolation::kPchip;
+  ScheduleProvenance provenance;
+  std::vector<ScheduleSample> samples;  // >= 2, s strictly increasing
+};
+
+// The tables the interpolator reads, built once by GainSchedule::FromData.
+// One column per knot; a column packs, in this order: K_T (N × N, column-major), K_L (N),
+// lengths (N), tensions_ref (N), ee_position (3) — PackedSize(N) = N² + 3N + 3 rows.
+// Periodic schedules whose last sample is not a repeat of the first get one extra knot at s_max
+// carrying the first sample's values, so every schedule interpolates over [knots.front(), knots.back()].
+struct ScheduleTables {
+  std::vector<double> knots;  // strictly increasing
+  Eigen::MatrixXd values;     // packed size × knots.size()
+  Eigen::MatrixXd slopes;     // d values / ds at the knots (PCHIP); empty for kLinear
+};
+
+inline int PackedSize(int num_cables) { return num_cables * num_cables + 3 * num_cables + 3; }
+
+// An immutable, validated schedule.
+class GainSchedule final {
+ public:
+  // Validates everything (dimensions consistent with N = robot.num_cables(), finite numbers,
+  // s strictly increasing, >= 2 samples, the range, periodic closure, actuator rules) and builds
+  // the interpolation tables. Throws InputError with a message naming the path in the file's
+  // terms, e.g. "schedule.samples[3].K_T: expected 4 × 4, got 3 × 4".
+  static GainSchedule FromData(ScheduleData data);
+
+  const ScheduleData& data() const { return data_; }
+  const std::string& fingerprint() const { return fingerprint_; }  // RobotFingerprint(robot)
+  int num_cables() const { return data_.robot.num_cables(); }
+  int num_samples() const { return static_cast<int>(data_.samples.size()); }
+  ActuatorKind actuator() const { return data_.actuator; }
+  Interpolation interpolation() const { return data_.interpolation; }
+  bool periodic() const { return data_.periodic; }
+  double s_min() const { return data_.s_min; }
+  double s_max() const { return data_.s_max; }
+  const ScheduleTables& tables() const { return tables_; }
+
+ private:
+  GainSchedule() = default;
+  ScheduleData data_;
+  std::string fingerprint_;
+  ScheduleTables tables_;
+};
+
+// Parses and validates a schedule file's text. Every message is one line starting with the JSON
+// path under `where`: "schedule.samples[7].K_T[2][1]: expected a finite number, got \"abc\"".
+// The embedded robot is parsed with where = "<where>.robot". Unknown fields are ignored; a
+// version other than 1 is rejected.
+GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& where = "schedule");
+// Reads a file; messages are "<path>: <message of ParseGainSchedule>".
+GainSchedule LoadGainSchedule(const std::string& path);
+
+// The file format (docs/schedule-format.md). Numbers are written with the shortest text that reads
+// back to the same bits, so ParseGainSchedule(GainScheduleToJson(g)) has data equal to g's, bit
+// for bit, and writing it again gives the same text.
+std::string GainScheduleToJson(const GainSchedule& schedule);
+// Writes GainScheduleToJson atomically (a temporary file renamed into place).
+void SaveGainSchedule(const GainSchedule& schedule, const std::string& path);
+
+}  // namespace cdpm
