@@ -409,6 +409,29 @@ OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator) {
   return out;
 }
 
+// Objects one key per line; arrays of numbers (or of arrays of numbers) on one line; arrays of
+// objects one compact element per line: readable, and diff-friendly for 1000 samples.
+std::string PrettyJson(const OrderedJson& value, int indent) {
+  const std::string pad(indent + 2, ' '), close(indent, ' ');
+  if (value.is_object() && !value.empty()) {
+    std::string text = "{\n";
+    std::size_t i = 0;
+    for (const auto& item : value.items()) {
+      text += pad + OrderedJson(item.key()).dump() + ": " + PrettyJson(item.value(), indent + 2);
+      text += ++i < value.size() ? ",\n" : "\n";
+    }
+    return text + close + "}";
+  }
+  const bool has_objects =
+      value.is_array() && std::any_of(value.begin(), value.end(), [](const OrderedJson& e) { return e.is_object(); });
+  if (!has_objects) return value.dump();
+  std::string text = "[\n";
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    text += pad + value[i].dump() + (i + 1 < value.size() ? ",\n" : "\n");
+  }
+  return text + close + "]";
+}
+
 }  // namespace
 
 std::string GainScheduleToJson(const GainSchedule& schedule) {
@@ -437,19 +460,8 @@ std::string GainScheduleToJson(const GainSchedule& schedule) {
         {"date", p.date},
         {"extras", extras}}},
       {"samples", OrderedJson::array()}};
-  // Indented header, one compact line per sample: readable and diff-friendly for 1000 samples.
-  std::string text = document.dump(2);
-  const std::string placeholder = "\"samples\": []";
-  const std::size_t at = text.rfind(placeholder);
-  CDPM_DEMAND(at != std::string::npos);
-  std::string samples = "\"samples\": [\n";
-  for (std::size_t k = 0; k < d.samples.size(); ++k) {
-    samples += "    " + SampleJson(d.samples[k], d.actuator).dump();
-    samples += k + 1 < d.samples.size() ? ",\n" : "\n";
-  }
-  samples += "  ]";
-  text.replace(at, placeholder.size(), samples);
-  return text + "\n";
+  for (const auto& x : d.samples) document["samples"].push_back(SampleJson(x, d.actuator));
+  return PrettyJson(document, 0) + "\n";
 }
 
 void SaveGainSchedule(const GainSchedule& schedule, const std::string& path) {

@@ -179,17 +179,18 @@ std::string RobotToJson(const RobotDescription& r) {
     overrides.push_back(same ? json(nullptr) : CableJson(c));
     any_override = any_override || !same;
   }
-  json out = {{"format", "cdpm-robot"},
-              {"version", 1},
-              {"name", r.name},
-              {"anchors", anchors},
-              {"ee_mass", r.ee_mass},
-              {"cable", CableJson(r.cables.front())},
-              {"elements_per_cable", r.elements_per_cable},
-              {"mass_model", MassModelName(r.mass_model)},
-              {"rayleigh", {{"alpha", r.rayleigh_alpha}, {"beta", r.rayleigh_beta}}},
-              {"tension_limits", {{"min", r.tension_min}, {"max", r.tension_max}}},
-              {"gravity", r.gravity}};
+  // Ordered keys: the file reads in the documented order (format and version first).
+  nlohmann::ordered_json out = {{"format", "cdpm-robot"},
+                                {"version", 1},
+                                {"name", r.name},
+                                {"anchors", anchors},
+                                {"ee_mass", r.ee_mass},
+                                {"cable", CableJson(r.cables.front())},
+                                {"elements_per_cable", r.elements_per_cable},
+                                {"mass_model", MassModelName(r.mass_model)},
+                                {"rayleigh", {{"alpha", r.rayleigh_alpha}, {"beta", r.rayleigh_beta}}},
+                                {"tension_limits", {{"min", r.tension_min}, {"max", r.tension_max}}},
+                                {"gravity", r.gravity}};
   if (any_override) out["cable_overrides"] = overrides;
   return out.dump(2) + "\n";
 }

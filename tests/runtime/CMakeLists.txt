@@ -1,1 +1,1 @@
-cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::runtime)
+cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::runtime nlohmann_json::nlohmann_json)

@@ -1,0 +1,109 @@
+#include "cdpm/runtime/schedule_interpolator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cdpm/runtime/demand.h"
+
+namespace cdpm {
+
+ScheduleWorkspace::ScheduleWorkspace(const GainSchedule& schedule)
+    : packed(PackedSize(schedule.num_cables())) {}
+
+ScheduleEvaluation::ScheduleEvaluation(const GainSchedule& schedule) {
+  const int n = schedule.num_cables();
+  K_T.resize(n, n);
+  K_L.resize(n);
+  lengths.resize(n);
+  tensions_ref.resize(n);
+}
+
+const char* ScheduleRangeName(ScheduleRange range) {
+  switch (range) {
+    case ScheduleRange::kInside: return "inside";
+    case ScheduleRange::kClampedBelow: return "below";
+    case ScheduleRange::kClampedAbove: return "above";
+    case ScheduleRange::kNotFinite: return "not-finite";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// s mapped into [s_min, s_max] and where it fell.
+double MapIntoRange(const GainSchedule& schedule, double s, ScheduleRange* range) {
+  const double s_min = schedule.s_min(), s_max = schedule.s_max();
+  *range = ScheduleRange::kInside;
+  if (!std::isfinite(s)) {
+    *range = ScheduleRange::kNotFinite;
+    return s_min;
+  }
+  if (schedule.periodic()) {
+    if (s >= s_min && s < s_max) return s;
+    double u = std::fmod(s - s_min, s_max - s_min);  // exact
+    if (u < 0) u += s_max - s_min;
+    // Rounding of s_min + u may step past s_max by an ulp; the seam value is the same there.
+    return std::min(s_min + u, s_max);
+  }
+  if (s < s_min) {
+    *range = ScheduleRange::kClampedBelow;
+    return s_min;
+  }
+  if (s > s_max) {
+    *range = ScheduleRange::kClampedAbove;
+    return s_max;
+  }
+  return s;
+}
+
+// k with knots[k] <= s <= knots[k + 1]; tries the hint and its successor before bisecting.
+int FindInterval(const std::vector<double>& knots, double s, int hint) {
+  const int last = static_cast<int>(knots.size()) - 2;
+  const auto inside = [&](int k) { return k >= 0 && k <= last && knots[k] <= s && (s < knots[k + 1] || k == last); };
+  if (inside(hint)) return hint;
+  if (inside(hint + 1)) return hint + 1;
+  const int k = static_cast<int>(std::upper_bound(knots.begin(), knots.end(), s) - knots.begin()) - 1;
+  return std::clamp(k, 0, last);
+}
+
+}  // namespace
+
+void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspace,
+              ScheduleEvaluation* out) noexcept {
+  const int n = schedule.num_cables();
+  CDPM_DEMAND(workspace->packed.size() == PackedSize(n) && out->K_T.rows() == n &&
+              out->K_T.cols() == n && out->K_L.size() == n && out->lengths.size() == n &&
+              out->tensions_ref.size() == n);
+  const ScheduleTables& tables = schedule.tables();
+  out->s_used = MapIntoRange(schedule, s, &out->range);
+  out->clamped = out->range != ScheduleRange::kInside;
+  const int k = FindInterval(tables.knots, out->s_used, workspace->interval_hint);
+  workspace->interval_hint = k;
+  out->interval = k;
+
+  const double h = tables.knots[k + 1] - tables.knots[k];
+  const double t = std::clamp((out->s_used - tables.knots[k]) / h, 0.0, 1.0);
+  Eigen::VectorXd& v = workspace->packed;
+  if (schedule.interpolation() == Interpolation::kLinear) {
+    v.noalias() = (1.0 - t) * tables.values.col(k) + t * tables.values.col(k + 1);
+  } else {
+    // Cubic Hermite basis on [0, 1]; at t = 0 (a knot) it is exactly (1, 0, 0, 0).
+    const double t2 = t * t, t3 = t2 * t;
+    const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t;
+    const double h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+    v.noalias() = h00 * tables.values.col(k) + (h10 * h) * tables.slopes.col(k) +
+                  h01 * tables.values.col(k + 1) + (h11 * h) * tables.slopes.col(k + 1);
+  }
+  int at = 0;
+  Eigen::Map<Eigen::VectorXd>(out->K_T.data(), n * n) = v.segment(at, n * n);
+  at += n * n;
+  out->K_L = v.segment(at, n);
+  at += n;
+  out->lengths = v.segment(at, n);
+  at += n;
+  out->tensions_ref = v.segment(at, n);
+  at += n;
+  out->ee_position = v.segment<3>(at);
+}
+
+}  // namespace cdpm

@@ -1,0 +1,93 @@
+#pragma once
+// Schedules built in code for the runtime tests (and the stored examples, see gain_schedule_test).
+#include <Eigen/Dense>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/robot_description.h"
+
+namespace cdpm::testing {
+
+// A schedule on the paper robot (N = 4) whose packed entry r (ScheduleTables order: K_T
+// column-major, K_L, lengths, tensions_ref, ee_position) at sample s is value(r, s).
+inline ScheduleData MakeSchedule(const std::vector<double>& s,
+                                 const std::function<double(int, double)>& value,
+                                 Interpolation interpolation, bool periodic, double s_max,
+                                 ActuatorKind actuator = ActuatorKind::kRate) {
+  ScheduleData data;
+  data.robot = PaperRobot();
+  data.actuator = actuator;
+  data.s_min = s.front();
+  data.s_max = s_max;
+  data.periodic = periodic;
+  data.interpolation = interpolation;
+  data.provenance.goal = "test";
+  const int n = data.robot.num_cables();
+  for (const double sk : s) {
+    Eigen::VectorXd packed(PackedSize(n));
+    for (int r = 0; r < packed.size(); ++r) packed[r] = value(r, sk);
+    ScheduleSample x;
+    x.s = sk;
+    x.K_T = Eigen::Map<const Eigen::MatrixXd>(packed.data(), n, n);
+    x.K_L = packed.segment(n * n, n);
+    x.lengths = packed.segment(n * n + n, n);
+    x.tensions_ref = packed.segment(n * n + 2 * n, n);
+    x.ee_position = packed.segment<3>(n * n + 3 * n);
+    if (actuator == ActuatorKind::kLength) x.K_L.setZero();
+    data.samples.push_back(x);
+  }
+  return data;
+}
+
+// The example of examples/schedules/: the paper robot on the paper circle (model.md §1:
+// R = 1 m, T = 10 s, centred 10 m below the anchors), `count` samples over one period.
+// Illustrative values only, not a design: straight-chord lengths |A_i − p|, the minimum-norm
+// massless tension distribution Σ T_i u_i = m g e_z, decentralised gains g(s)·I with a small
+// coupling, constant leak. The closed-loop figures are not computed (written as 0).
+inline ScheduleData CircleExample(int count, ActuatorKind actuator, Interpolation interpolation) {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kRadius = 1.0, kPeriod = 10.0;
+  ScheduleData data;
+  data.robot = PaperRobot();
+  data.actuator = actuator;
+  data.winch_lag = actuator == ActuatorKind::kRate ? 0.05 : 0.0;
+  data.s_min = 0.0;
+  data.s_max = kPeriod;
+  data.periodic = true;
+  data.interpolation = interpolation;
+  data.provenance.goal = "example";
+  data.provenance.solver = "none";
+  data.provenance.tool_version = "cdpm 0.1.0";
+  data.provenance.date = "2026-12-12T00:00:00Z";
+  data.provenance.elements_per_cable = 5;
+  data.provenance.extras["note"] =
+      "illustrative values for docs/schedule-format.md, not a design: chord lengths, massless "
+      "tensions, hand-set gains; figures not computed";
+  const int n = data.robot.num_cables();
+  const double omega = 2 * kPi / kPeriod;
+  const double weight = data.robot.ee_mass * data.robot.gravity;
+  for (int k = 0; k < count; ++k) {
+    ScheduleSample x;
+    x.s = kPeriod * k / count;
+    x.ee_position = Eigen::Vector3d(kRadius * std::cos(omega * x.s), kRadius * std::sin(omega * x.s), 0);
+    Eigen::MatrixXd u(3, n);
+    x.lengths.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = data.robot.anchors[i] - x.ee_position;
+      x.lengths[i] = d.norm();
+      u.col(i) = d / d.norm();
+    }
+    x.tensions_ref = u.transpose() * (u * u.transpose()).ldlt().solve(Eigen::Vector3d(0, 0, weight));
+    const double unit = actuator == ActuatorKind::kRate ? 2e-4 : 2e-5;  // (m/s)/N or m/N
+    x.K_T = unit * (1 + 0.1 * std::sin(omega * x.s)) * Eigen::MatrixXd::Identity(n, n);
+    x.K_T(0, 1) = x.K_T(1, 0) = 0.05 * unit * std::cos(omega * x.s);
+    x.K_L = Eigen::VectorXd::Constant(n, actuator == ActuatorKind::kRate ? 0.5 : 0.0);
+    data.samples.push_back(x);
+  }
+  return data;
+}
+
+}  // namespace cdpm::testing
