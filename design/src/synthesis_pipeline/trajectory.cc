@@ -1,0 +1,359 @@
+#include "cdpm/design/trajectory.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cdpm/runtime/demand.h"
+#include "cdpm/runtime/input_error.h"
+#include "json/json_field.h"
+
+namespace cdpm {
+namespace detail {
+
+class TrajectoryCurve {
+ public:
+  TrajectoryCurve(std::string name, double duration, bool periodic)
+      : name_(std::move(name)), duration_(duration), periodic_(periodic) {}
+  virtual ~TrajectoryCurve() = default;
+  // t within [0, duration] (the caller wraps or clamps).
+  virtual TrajectoryPoint EvaluateInside(double t) const = 0;
+  // The type-specific fields of the file ("type", "radius", ...).
+  virtual nlohmann::json Fields() const = 0;
+
+  const std::string& name() const { return name_; }
+  double duration() const { return duration_; }
+  bool periodic() const { return periodic_; }
+
+ private:
+  std::string name_;
+  double duration_;
+  bool periodic_;
+};
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void Fail(const std::string& where, const std::string& message) {
+  throw InputError(where + ": " + message);
+}
+
+std::string Num(double x) { return ShortestDouble(x); }
+
+void RequireFinite(const Eigen::Vector3d& v, const std::string& where) {
+  if (!v.allFinite()) Fail(where, "expected 3 finite numbers");
+}
+
+void RequirePositive(double x, const std::string& where) {
+  if (!(std::isfinite(x) && x > 0.0)) Fail(where, "expected a positive number, got " + Num(x));
+}
+
+json VectorJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+class CircleCurve final : public TrajectoryCurve {
+ public:
+  CircleCurve(std::string name, const Eigen::Vector3d& center, double radius, double period,
+              double phase)
+      : TrajectoryCurve(std::move(name), period, true),
+        center_(center), radius_(radius), phase_(phase), omega_(2.0 * M_PI / period) {}
+
+  TrajectoryPoint EvaluateInside(double t) const override {
+    const double theta = omega_ * t + phase_;
+    const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0.0);
+    const Eigen::Vector3d tangent(-std::sin(theta), std::cos(theta), 0.0);
+    TrajectoryPoint point;
+    point.position = center_ + radius_ * radial;
+    point.velocity = radius_ * omega_ * tangent;
+    point.acceleration = -radius_ * omega_ * omega_ * radial;
+    return point;
+  }
+
+  json Fields() const override {
+    return {{"type", "circle"}, {"center", VectorJson(center_)}, {"radius", radius_},
+            {"period", duration()}, {"phase", phase_}};
+  }
+
+ private:
+  Eigen::Vector3d center_;
+  double radius_, phase_, omega_;
+};
+
+class LineCurve final : public TrajectoryCurve {
+ public:
+  LineCurve(std::string name, const Eigen::Vector3d& start, const Eigen::Vector3d& end,
+            double duration)
+      : TrajectoryCurve(std::move(name), duration, false), start_(start), end_(end) {}
+
+  TrajectoryPoint EvaluateInside(double t) const override {
+    // Quintic rest-to-rest law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵.
+    const double d = duration();
+    const double tau = t / d;
+    const double tau2 = tau * tau;
+    const double s = tau2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+    const double ds = tau2 * (30.0 + tau * (-60.0 + 30.0 * tau)) / d;
+    const double dds = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (d * d);
+    const Eigen::Vector3d delta = end_ - start_;
+    TrajectoryPoint point;
+    point.position = start_ + s * delta;
+    point.velocity = ds * delta;
+    point.acceleration = dds * delta;
+    return point;
+  }
+
+  json Fields() const override {
+    return {{"type", "line"}, {"start", VectorJson(start_)}, {"end", VectorJson(end_)},
+            {"duration", duration()}};
+  }
+
+ private:
+  Eigen::Vector3d start_, end_;
+};
+
+// Cubic spline per coordinate through (t_k, p_k), from the knot second derivatives M_k (the
+// classical moment form, e.g. de Boor, "A Practical Guide to Splines", ch. IV).
+class SplineCurve final : public TrajectoryCurve {
+ public:
+  SplineCurve(std::string name, std::vector<double> times, std::vector<Eigen::Vector3d> points,
+              SplineEnd end)
+      : TrajectoryCurve(std::move(name), times.back(), end == SplineEnd::kPeriodic),
+        times_(std::move(times)), points_(std::move(points)), end_(end) {
+    const int segments = static_cast<int>(times_.size()) - 1;
+    const Eigen::MatrixXd moments = SolveMoments();  // (segments + 1) × 3
+    coefficients_.resize(segments);
+    for (int i = 0; i < segments; ++i) {
+      const double h = times_[i + 1] - times_[i];
+      const Eigen::Vector3d m0 = moments.row(i).transpose(), m1 = moments.row(i + 1).transpose();
+      Eigen::Matrix<double, 3, 4>& c = coefficients_[i];
+      c.col(0) = points_[i];
+      c.col(1) = (points_[i + 1] - points_[i]) / h - h * (2.0 * m0 + m1) / 6.0;
+      c.col(2) = 0.5 * m0;
+      c.col(3) = (m1 - m0) / (6.0 * h);
+    }
+  }
+
+  TrajectoryPoint EvaluateInside(double t) const override {
+    const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+    const int last = static_cast<int>(coefficients_.size()) - 1;
+    const int i = std::clamp(static_cast<int>(it - times_.begin()) - 1, 0, last);
+    const double u = t - times_[i];
+    const Eigen::Matrix<double, 3, 4>& c = coefficients_[i];
+    TrajectoryPoint point;
+    point.position = c.col(0) + u * (c.col(1) + u * (c.col(2) + u * c.col(3)));
+    point.velocity = c.col(1) + u * (2.0 * c.col(2) + 3.0 * u * c.col(3));
+    point.acceleration = 2.0 * c.col(2) + 6.0 * u * c.col(3);
+    return point;
+  }
+
+  json Fields() const override {
+    json waypoints = json::array();
+    for (std::size_t k = 0; k < times_.size(); ++k) {
+      waypoints.push_back({{"t", times_[k]}, {"p", VectorJson(points_[k])}});
+    }
+    return {{"type", "waypoints"}, {"end_condition", SplineEndName(end_)},
+            {"waypoints", std::move(waypoints)}};
+  }
+
+ private:
+  // Continuity of ṗ at the knots: h_{k−1} M_{k−1} + 2 (h_{k−1} + h_k) M_k + h_k M_{k+1}
+  //   = 6 [(p_{k+1} − p_k)/h_k − (p_k − p_{k−1})/h_{k−1}], closed by the end condition.
+  Eigen::MatrixXd SolveMoments() const {
+    const int m = static_cast<int>(times_.size()) - 1;  // segments
+    const bool periodic = end_ == SplineEnd::kPeriodic;
+    const int unknowns = periodic ? m : m + 1;  // periodic: M_m = M_0
+    auto h = [&](int k) { return times_[k + 1] - times_[k]; };
+    auto slope = [&](int k) -> Eigen::RowVector3d { return (points_[k + 1] - points_[k]).transpose() / h(k); };
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(unknowns, unknowns);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
+    for (int k = 1; k < m; ++k) {
+      a(k, k - 1) += h(k - 1);
+      a(k, k) += 2.0 * (h(k - 1) + h(k));
+      a(k, periodic ? (k + 1) % m : k + 1) += h(k);
+      rhs.row(k) = 6.0 * (slope(k) - slope(k - 1));
+    }
+    if (periodic) {  // the knot t_0 ≡ t_m, between segments m−1 and 0
+      a(0, m - 1) += h(m - 1);
+      a(0, 0) += 2.0 * (h(m - 1) + h(0));
+      a(0, 1 % m) += h(0);
+      rhs.row(0) = 6.0 * (slope(0) - slope(m - 1));
+    } else if (end_ == SplineEnd::kNatural) {
+      a(0, 0) += 1.0;
+      a(m, m) += 1.0;
+    } else {  // clamped, zero end velocities: ṗ(t_0) = slope_0 − h_0 (2 M_0 + M_1)/6 = 0, ...
+      a(0, 0) += 2.0 * h(0);
+      a(0, 1) += h(0);
+      rhs.row(0) = 6.0 * slope(0);
+      a(m, m - 1) += h(m - 1);
+      a(m, m) += 2.0 * h(m - 1);
+      rhs.row(m) = -6.0 * slope(m - 1);
+    }
+    // Dense: waypoint lists are short, and the system is diagonally dominant (increasing times).
+    // Entries are summed: with m = 2 periodic segments, both neighbours of a knot are one unknown.
+    Eigen::MatrixXd moments(m + 1, 3);
+    moments.topRows(unknowns) = a.partialPivLu().solve(rhs);
+    if (periodic) moments.row(m) = moments.row(0);
+    return moments;
+  }
+
+  std::vector<double> times_;
+  std::vector<Eigen::Vector3d> points_;
+  SplineEnd end_;
+  std::vector<Eigen::Matrix<double, 3, 4>> coefficients_;  // columns: u⁰ … u³, u = t − t_k
+};
+
+void RejectUnknownFields(const JsonField& field, const std::set<std::string>& allowed) {
+  for (const auto& item : field.json().items()) {
+    if (allowed.count(item.key()) == 0) field.Fail("unknown field '" + item.key() + "'");
+  }
+}
+
+Eigen::Vector3d Vector3(const JsonField& field) { return field.Vector(3); }
+
+}  // namespace
+}  // namespace detail
+
+Trajectory::Trajectory(std::shared_ptr<const detail::TrajectoryCurve> curve)
+    : curve_(std::move(curve)) {}
+
+Trajectory Trajectory::Circle(const Eigen::Vector3d& center, double radius, double period,
+                              double phase, std::string name, const std::string& where) {
+  detail::RequireFinite(center, where + ".center");
+  detail::RequirePositive(radius, where + ".radius");
+  detail::RequirePositive(period, where + ".period");
+  if (!std::isfinite(phase)) detail::Fail(where + ".phase", "expected a finite number");
+  return Trajectory(
+      std::make_shared<detail::CircleCurve>(std::move(name), center, radius, period, phase));
+}
+
+Trajectory Trajectory::Line(const Eigen::Vector3d& start, const Eigen::Vector3d& end,
+                            double duration, std::string name, const std::string& where) {
+  detail::RequireFinite(start, where + ".start");
+  detail::RequireFinite(end, where + ".end");
+  detail::RequirePositive(duration, where + ".duration");
+  return Trajectory(std::make_shared<detail::LineCurve>(std::move(name), start, end, duration));
+}
+
+Trajectory Trajectory::Waypoints(std::vector<double> times, std::vector<Eigen::Vector3d> points,
+                                 SplineEnd end, std::string name, const std::string& where) {
+  const std::string path = where + ".waypoints";
+  const std::size_t min_points = end == SplineEnd::kPeriodic ? 3 : 2;
+  if (times.size() != points.size()) {
+    detail::Fail(path, std::to_string(times.size()) + " times for " +
+                           std::to_string(points.size()) + " points");
+  }
+  if (points.size() < min_points) {
+    detail::Fail(path, "expected at least " + std::to_string(min_points) + " waypoints for a " +
+                           SplineEndName(end) + " spline, got " + std::to_string(points.size()));
+  }
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::string entry = path + "[" + std::to_string(k) + "]";
+    if (!std::isfinite(times[k])) detail::Fail(entry + ".t", "expected a finite number");
+    detail::RequireFinite(points[k], entry + ".p");
+    if (k == 0 && times[k] != 0.0) {
+      detail::Fail(entry + ".t", "the first waypoint must be at t = 0, got " + detail::Num(times[k]));
+    }
+    if (k > 0 && !(times[k] > times[k - 1])) {
+      detail::Fail(entry + ".t", "times must increase strictly, got " + detail::Num(times[k]) +
+                                     " after " + detail::Num(times[k - 1]));
+    }
+  }
+  if (end == SplineEnd::kPeriodic && points.back() != points.front()) {
+    detail::Fail(path + "[" + std::to_string(points.size() - 1) + "].p",
+                 "a periodic spline must end at its first waypoint");
+  }
+  return Trajectory(std::make_shared<detail::SplineCurve>(std::move(name), std::move(times),
+                                                          std::move(points), end));
+}
+
+double Trajectory::duration() const { return curve_->duration(); }
+bool Trajectory::periodic() const { return curve_->periodic(); }
+const std::string& Trajectory::name() const { return curve_->name(); }
+
+TrajectoryPoint Trajectory::Evaluate(double t) const {
+  const double d = curve_->duration();
+  if (curve_->periodic()) {
+    double wrapped = t - std::floor(t / d) * d;
+    if (!(wrapped < d)) wrapped = 0.0;  // rounding of floor for t just below a multiple of d
+    return curve_->EvaluateInside(wrapped);
+  }
+  if (t < 0.0 || t > d) {  // at rest outside the interval
+    TrajectoryPoint rest;
+    rest.position = curve_->EvaluateInside(t < 0.0 ? 0.0 : d).position;
+    return rest;
+  }
+  return curve_->EvaluateInside(t);
+}
+
+std::string Trajectory::ToJson() const {
+  nlohmann::json document = {{"format", "cdpm-trajectory"}, {"version", 1}, {"name", name()}};
+  document.update(curve_->Fields());
+  return document.dump(2) + "\n";
+}
+
+Trajectory PaperCircle() {
+  return Trajectory::Circle(Eigen::Vector3d::Zero(), 1.0, 10.0, 0.0, "paper-circle");
+}
+
+Trajectory ParseTrajectoryJson(const std::string& json_text, const std::string& where) {
+  using detail::JsonField;
+  const nlohmann::json document = detail::ParseJsonText(json_text, where);
+  const JsonField root(document, where);
+  root.RequireObject();
+  if (root["format"].String() != "cdpm-trajectory") root["format"].FailExpected("\"cdpm-trajectory\"");
+  if (root["version"].Integer(1) != 1) root["version"].FailExpected("1 (the only version)");
+  const std::string type = root["type"].OneOf({"circle", "line", "waypoints"});
+  std::string name = type;
+  if (auto n = root.Optional("name")) name = n->String();
+  const std::set<std::string> common = {"format", "version", "name", "type"};
+  auto allow = [&](std::set<std::string> fields) {
+    fields.insert(common.begin(), common.end());
+    detail::RejectUnknownFields(root, fields);
+  };
+  if (type == "circle") {
+    allow({"center", "radius", "period", "phase"});
+    const auto phase = root.Optional("phase");
+    return Trajectory::Circle(detail::Vector3(root["center"]), root["radius"].PositiveNumber(),
+                              root["period"].PositiveNumber(), phase ? phase->Number() : 0.0,
+                              name, where);
+  }
+  if (type == "line") {
+    allow({"start", "end", "duration"});
+    return Trajectory::Line(detail::Vector3(root["start"]), detail::Vector3(root["end"]),
+                            root["duration"].PositiveNumber(), name, where);
+  }
+  allow({"waypoints", "end_condition"});
+  SplineEnd end = SplineEnd::kClamped;
+  if (auto e = root.Optional("end_condition")) {
+    const std::string s = e->OneOf({"clamped", "natural", "periodic"});
+    end = s == "natural" ? SplineEnd::kNatural : s == "periodic" ? SplineEnd::kPeriodic : SplineEnd::kClamped;
+  }
+  const JsonField list = root["waypoints"];
+  const std::size_t count = list.ArraySize();
+  std::vector<double> times(count);
+  std::vector<Eigen::Vector3d> points(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const JsonField entry = list[k];
+    entry.RequireObject();
+    detail::RejectUnknownFields(entry, {"t", "p"});
+    times[k] = entry["t"].Number();
+    points[k] = detail::Vector3(entry["p"]);
+  }
+  return Trajectory::Waypoints(std::move(times), std::move(points), end, name, where);
+}
+
+Trajectory LoadTrajectoryFile(const std::string& path) {
+  return ParseTrajectoryJson(detail::ReadTextFile(path), path);
+}
+
+const char* SplineEndName(SplineEnd end) {
+  switch (end) {
+    case SplineEnd::kClamped: return "clamped";
+    case SplineEnd::kNatural: return "natural";
+    case SplineEnd::kPeriodic: return "periodic";
+  }
+  return "?";
+}
+
+}  // namespace cdpm
