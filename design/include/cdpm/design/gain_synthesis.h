@@ -1,0 +1,83 @@
+#pragma once
+// Synthesis of static output-feedback gains for one linearised configuration
+// (shared/docs/model.md §5–6). See docs/synthesis.md for the formulation, the handling of the
+// non-smooth min-over-modes objectives, and the defaults.
+#include <string>
+
+#include "cdpm/design/actuator_model.h"
+#include "cdpm/design/closed_loop.h"
+#include "cdpm/design/gains.h"
+#include "cdpm/design/linear_model.h"
+
+namespace cdpm {
+
+enum class SynthesisGoal {
+  kMaxDamping,  // max min ζ over EE modes s.t. stability, σ >= decay_min, bounds; then min ‖K‖
+  kMaxDecay,    // max min σ over EE modes s.t. stability, ζ >= damping_target, bounds
+  kMinEffort,   // min ‖K‖ s.t. stability, ζ >= damping_target, bounds
+};
+enum class SolverBackend {
+  kIpopt,  // interior point on the smooth epigraph form (limited-memory Hessian)
+  kNlopt,  // NLopt SLSQP on the same epigraph form (optionally started by COBYLA)
+};
+
+// Gains are optimised in normalised units: k̂_T = K_T · d_ref with d_ref = mean_i |D_ii| [N/m]
+// (so k̂_T is the loop rate [1/s] for rate, dimensionless for length) and K_L [1/s] as is.
+// ‖K‖ in the goals is ‖[k̂_T, K_L]‖_F over the free entries.
+struct SynthesisOptions {
+  SynthesisGoal goal = SynthesisGoal::kMaxDamping;
+  GainStructure structure = GainStructure::kFull;  // of K_T; K_L is diagonal
+  SolverBackend solver = SolverBackend::kIpopt;
+  double participation_min = 0.2;   // π_min: a mode with π >= π_min is an EE mode
+  double decay_min = 0.5;           // σ_min [1/s] on EE modes (kMaxDamping)
+  double damping_target = 0.7;      // ζ_target on EE modes (kMaxDecay, kMinEffort)
+  double stability_margin = 1e-6;   // optimiser's constraint Re λ <= −margin [1/s], every mode
+  double gain_bound = 100.0;        // |k̂_T,ij| <= bound (normalised units, see above)
+  double leak_min = 0.05;           // K_L,i in [leak_min, leak_max] [1/s] (rate); equal: fixed
+  double leak_max = 20.0;
+  // kMaxDamping second phase: minimise ‖K‖ keeping min ζ >= ζ* − tie_tolerance (0: skip it).
+  double tie_tolerance = 1e-4;
+  int max_iterations = 300;         // per optimiser run
+  double tolerance = 1e-8;          // optimiser's convergence tolerance
+  // The optimiser iterates on the modal model truncated to the modes below this frequency [Hz]
+  // (with a static correction of the dropped ones), then checks on, and if needed continues
+  // with, the full model. 0: always the full model.
+  double modal_cutoff_hz = 40.0;
+  bool nlopt_cobyla_start = false;  // kNlopt: run COBYLA (derivative-free) before SLSQP
+
+  // Throws InputError "synthesis.<field> = <value>: <rule>" for the first broken rule.
+  void Validate() const;
+};
+
+enum class SynthesisStatus {
+  kConverged,      // the optimiser converged and the independent check meets the constraints
+  kMaxIterations,  // iteration limit reached; gains are the best feasible point found (if any)
+  kInfeasible,     // no point meets the constraints (bounds, ζ_target, stability) — see message
+  kFailed,         // the optimiser failed (numerical error); see message and native_code
+};
+const char* ToString(SynthesisStatus status);
+
+struct SynthesisResult {
+  SynthesisStatus status = SynthesisStatus::kFailed;
+  std::string message;     // one line: what happened, with the relevant figures
+  int native_code = 0;     // Ipopt ApplicationReturnStatus or nlopt_result of the last run
+  int iterations = 0;      // optimiser iterations (Ipopt) or evaluations (NLopt), all phases
+  int evaluations = 0;     // closed-loop eigen-decompositions used by the optimiser
+  Gains gains;             // physical units (gains.h)
+  ClosedLoopFigures figures;  // from AnalyzeClosedLoop on the FULL model, not the optimiser's
+};
+
+// Synthesises gains for one configuration. warm_start (optional): physical gains to start from
+// (e.g. the neighbouring sample's); without it the start is the best decentralised gain of
+// ScanDecentralizedGain. Throws InputError for invalid options or a warm start of wrong size;
+// every optimiser outcome is a result status.
+SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& actuator,
+                                const SynthesisOptions& options, const Gains* warm_start = nullptr);
+
+// Baseline: 1-D scan of one decentralised gain, K_T = g·I (g scanned over the sign that damps,
+// |g·d_ref| <= gain_bound, log-spaced, then golden-section refined), K_L = leak·1 fixed [1/s]
+// (ignored for length). Picks the g that is best for options.goal on the full model.
+SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorModel& actuator,
+                                      const SynthesisOptions& options, double leak);
+
+}  // namespace cdpm
