@@ -119,6 +119,11 @@ struct SimulationSummary {
   double winch_offset_peak_m = 0.0;
   double winch_rate_peak_m_s = 0.0;
   // Run.
+  std::string controller, integrator, start, ik;  // names (ControllerKindName, ...)
+  std::string actuator;                           // "rate" | "length" | "" (no controller)
+  std::string status = "completed", message;     // SimulationStatusName and the failure
+  double rho_inf = 0.0, control_rate_hz = 0.0;
+  int elements_per_cable = 0;
   double duration_s = 0.0, time_step_s = 0.0, winch_lag_s = 0.0;
   int steps = 0;
   long newton_iterations = 0;  // total (implicit integrator)
@@ -129,6 +134,7 @@ struct SimulationSummary {
 };
 
 enum class SimulationStatus { kCompleted, kNewtonFailure, kNonFinite };
+const char* SimulationStatusName(SimulationStatus status);  // "completed", "newton-failure", ...
 
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::kCompleted;

@@ -1,0 +1,70 @@
+#pragma once
+// The FE model of shared/docs/model.md §2 as a SecondOrderSystem for the integrators:
+//   M(L(t)) ẍ = F(x, L(t)) − C_d ẋ,   C_d = α M + β K(x)   (Rayleigh, with the current tangent).
+// The element law is the model's (EvaluateCableElement); this class only assembles it into the
+// fixed sparse pattern of ComputeForcesSparse through a precomputed scatter map, so the step loop
+// is allocation-free (ComputeForcesSparse rebuilds its matrix from triplets on every call).
+// M(L) and the gravity forces are affine in L: M = M_0 + Σ_i L_i M_i, taken from the model's own
+// MassMatrix / GravityForces once at construction.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <vector>
+
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/time_integration.h"
+
+namespace cdpm::detail {
+
+// The unstressed lengths the machine has at time t (nominal + winch offsets).
+class LengthProgram {
+ public:
+  virtual ~LengthProgram() = default;
+  virtual void Lengths(double t, Eigen::VectorXd* L) = 0;  // N [m]
+};
+
+class FeDynamics final : public SecondOrderSystem {
+ public:
+  // model and lengths: not owned, outlive this object.
+  FeDynamics(const FeModel& model, LengthProgram* lengths);
+
+  int num_dofs() const override { return model_.num_dofs(); }
+  const Eigen::SparseMatrix<double>& pattern() const override { return pattern_; }
+  void Evaluate(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd* f,
+                Eigen::SparseMatrix<double>* stiffness,
+                Eigen::SparseMatrix<double>* damping) override;
+  void Mass(double t, Eigen::SparseMatrix<double>* mass) override;
+  bool has_damping() const override { return alpha_ > 0 || beta_ > 0; }
+  bool mass_is_diagonal() const override;
+
+  // F(x, L) and K for given lengths (no damping), into the fixed pattern. Allocation-free.
+  void Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L, Eigen::VectorXd* force,
+                Eigen::SparseMatrix<double>* stiffness);
+  // M(L) values into a matrix of pattern(). Allocation-free.
+  void AssembleMass(const Eigen::VectorXd& L, Eigen::SparseMatrix<double>* mass) const;
+
+  // Tension of every element at the last Evaluate/Assemble: N × n [N], column k−1 = element k
+  // (element n is attached to the EE); 0 = slack.
+  const Eigen::MatrixXd& element_tensions() const { return element_tension_; }
+  const Eigen::VectorXd& last_lengths() const { return L_; }
+
+ private:
+  const FeModel& model_;
+  LengthProgram* lengths_;
+  double alpha_, beta_;
+  Eigen::SparseMatrix<double> pattern_;
+  // Per element (cable-major, element k = 1..n): value positions of the blocks bb, aa, ab, ba
+  // (9 each, column-major within the block; −1 where the anchor side has no dof).
+  std::vector<std::array<int, 36>> scatter_;
+  Eigen::VectorXd mass_base_;         // nnz: M_0 values
+  Eigen::MatrixXd mass_per_length_;   // nnz × N: M_i values
+  Eigen::VectorXd gravity_base_;      // ndof
+  Eigen::MatrixXd gravity_per_length_;  // ndof × N
+  // Scratch.
+  Eigen::VectorXd L_;
+  Eigen::SparseMatrix<double> stiffness_, mass_;
+  Eigen::VectorXd product_;
+  Eigen::MatrixXd element_tension_;
+};
+
+}  // namespace cdpm::detail
