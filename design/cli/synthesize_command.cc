@@ -1,0 +1,258 @@
+// cdpm-design synthesize: from a robot and a trajectory to a gain schedule (docs/synthesize-command.md).
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "arg_parser.h"
+#include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+// Progress on stderr: a bar redrawn in place on a terminal, plain lines (phase start, every 25%)
+// otherwise, so logs stay short.
+class ProgressPrinter final {
+ public:
+  ProgressPrinter() : tty_(::isatty(STDERR_FILENO) == 1) {}
+
+  void operator()(const DesignProgress& p) {
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = p.total > 0 ? kWidth * p.done / p.total : kWidth;
+      std::fprintf(stderr, "\r%-11s [%s%s] %d/%d", p.phase, std::string(filled, '#').c_str(),
+                   std::string(kWidth - filled, '.').c_str(), p.done, p.total);
+      if (p.done == p.total) std::fputc('\n', stderr);
+      std::fflush(stderr);
+      return;
+    }
+    const int quarter = p.total > 0 ? 4 * p.done / p.total : 4;
+    if (p.done == 0 || quarter != last_quarter_) {
+      std::fprintf(stderr, "synthesize: %s %d/%d\n", p.phase, p.done, p.total);
+    }
+    last_quarter_ = quarter;
+  }
+
+ private:
+  bool tty_;
+  int last_quarter_ = -1;
+};
+
+std::string FormatDefault(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", x);
+  return buffer;
+}
+
+SynthesisGoal ParseGoal(const std::string& s) {
+  if (s == "max-decay") return SynthesisGoal::kMaxDecay;
+  if (s == "min-effort") return SynthesisGoal::kMinEffort;
+  return SynthesisGoal::kMaxDamping;
+}
+
+// The provenance date: SOURCE_DATE_EPOCH (reproducible regeneration) when set, else now.
+std::string ProvenanceDate() {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (epoch == nullptr || *epoch == '\0') return {};
+  char* end = nullptr;
+  const long long seconds = std::strtoll(epoch, &end, 10);
+  if (*end != '\0' || seconds < 0) {
+    throw InputError(std::string("SOURCE_DATE_EPOCH = ") + epoch + ": expected seconds since 1970");
+  }
+  const std::time_t t = static_cast<std::time_t>(seconds);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buffer;
+}
+
+double Finite(double x) { return std::isfinite(x) ? x : std::nan(""); }
+
+void PrintTable(const ScheduleDesign& design, std::FILE* out) {
+  std::fprintf(out, "%4s %9s %10s %12s %14s %10s  %s\n", "k", "s [s]", "min EE z", "min EE s[1/s]",
+               "abscissa[1/s]", "|K| [1/s]", "notes");
+  double z_min = INFINITY, z_max = -INFINITY, s_min = INFINITY, s_max = -INFINITY;
+  double abscissa = -INFINITY;
+  for (std::size_t k = 0; k < design.samples.size(); ++k) {
+    const SampleDesign& s = design.samples[k];
+    const ClosedLoopFigures& f = s.figures;
+    std::string notes = ToString(s.status);
+    if (s.smoothed) notes += ", smoothed";
+    std::fprintf(out, "%4zu %9.4f %10.4f %12.4f %14.4e %10.4g  %s\n", k, s.s, f.min_ee_damping,
+                 f.min_ee_decay, f.spectral_abscissa, s.gain_norm, notes.c_str());
+    z_min = std::min(z_min, f.min_ee_damping);
+    z_max = std::max(z_max, f.min_ee_damping);
+    s_min = std::min(s_min, f.min_ee_decay);
+    s_max = std::max(s_max, f.min_ee_decay);
+    abscissa = std::max(abscissa, f.spectral_abscissa);
+  }
+  double mid_z = INFINITY, mid_s = INFINITY, mid_abscissa = -INFINITY;
+  for (const MidpointCheck& m : design.midpoints) {
+    mid_z = std::min(mid_z, m.figures.min_ee_damping);
+    mid_s = std::min(mid_s, m.figures.min_ee_decay);
+    mid_abscissa = std::max(mid_abscissa, m.figures.spectral_abscissa);
+  }
+  std::fprintf(out,
+               "samples: min EE damping %.4f .. %.4f, min EE decay %.4f .. %.4f 1/s, "
+               "max spectral abscissa %.3e 1/s\n",
+               z_min, z_max, s_min, s_max, abscissa);
+  std::fprintf(out,
+               "between samples (interpolated gains): min EE damping %.4f, min EE decay %.4f 1/s, "
+               "max spectral abscissa %.3e 1/s\n",
+               mid_z, mid_s, mid_abscissa);
+  const auto& t = design.wall_time_s;
+  std::fprintf(out,
+               "wall time %.2f s on %d thread(s) (nominal %.2f, synthesis %.2f, smoothing %.2f, "
+               "validation %.2f)\n",
+               t.total, design.threads, t.nominal, t.synthesis, t.smoothing, t.validation);
+}
+
+std::string SummaryJson(const ScheduleDesign& design, const std::string& out_path) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const SampleDesign& s : design.samples) {
+    samples.push_back({{"s", s.s},
+                       {"min_ee_damping", Finite(s.figures.min_ee_damping)},
+                       {"min_ee_decay", Finite(s.figures.min_ee_decay)},
+                       {"spectral_abscissa", Finite(s.figures.spectral_abscissa)},
+                       {"gain_norm", s.gain_norm}});
+  }
+  nlohmann::json between = nlohmann::json::array();
+  for (const MidpointCheck& m : design.midpoints) {
+    between.push_back({{"s", m.s},
+                       {"min_ee_damping", Finite(m.figures.min_ee_damping)},
+                       {"min_ee_decay", Finite(m.figures.min_ee_decay)},
+                       {"spectral_abscissa", Finite(m.figures.spectral_abscissa)}});
+  }
+  const ScheduleProvenance& prov = design.schedule.provenance;
+  nlohmann::json summary = {{"samples", std::move(samples)},
+                            {"between_samples", std::move(between)},
+                            {"wall_time_s", design.wall_time_s.total},
+                            {"solver", prov.solver},
+                            {"goal", prov.goal},
+                            {"threads", design.threads},
+                            {"structural_beta", design.structural_beta},
+                            {"structural_damping_assumed", design.structural_damping_assumed},
+                            {"ok", design.ok()},
+                            {"failures", design.failures},
+                            {"notes", design.notes},
+                            {"out", design.ok() ? nlohmann::json(out_path) : nlohmann::json()}};
+  return summary.dump(2) + "\n";
+}
+
+int RunSynthesize(const std::vector<std::string>& args) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const DesignOptions defaults;
+  ArgParser parser(
+      "synthesize",
+      "Designs a vibration-damping gain schedule along a trajectory: inverse kinematics and\n"
+      "linearisation at K samples, static output-feedback gains per sample (warm-started chain,\n"
+      "smoothing pass), every figure recomputed independently, at the samples and between them.\n"
+      "Writes the schedule file (docs/schedule-format.md) atomically. Defaults: the paper case.");
+  parser.AddOption("robot", "FILE", "robot file (docs/robot-format.md); default: the paper case");
+  parser.AddOption("trajectory", "FILE",
+                   "trajectory file (docs/trajectory-format.md); default: the seed's circle");
+  parser.AddOption("samples", "K", "samples along the trajectory (periodic: end not repeated)",
+                   std::to_string(defaults.samples));
+  parser.AddOption("ik", "METHOD", "inverse kinematics: sag | massless (the seed's)", "sag");
+  parser.AddOption("actuator", "KIND", "actuator: rate (winch rate) | length (the seed's)", "rate");
+  parser.AddOption("winch-lag", "TAU", "first-order winch lag tau [s] (rate only)", "0");
+  parser.AddOption("goal", "GOAL", "max-damping | max-decay | min-effort", "max-damping");
+  parser.AddOption("structure", "S", "structure of K_T: full | diagonal", "full");
+  parser.AddOption("beta", "B",
+                   "Rayleigh beta [s] of the structural damping; default: the robot's, or 1e-5 "
+                   "when the robot has none and the actuator is rate");
+  parser.AddOption("solver", "NAME", "ipopt | nlopt", "ipopt");
+  parser.AddOption("decay-min", "SIGMA", "max-damping: decay rate floor on EE modes [1/s]",
+                   FormatDefault(defaults.synthesis.decay_min));
+  parser.AddOption("damping-target", "ZETA", "max-decay, min-effort: damping floor on EE modes",
+                   FormatDefault(defaults.synthesis.damping_target));
+  parser.AddOption("participation-min", "PI", "EE participation of an EE mode",
+                   FormatDefault(defaults.synthesis.participation_min));
+  parser.AddOption("gain-bound", "G", "bound on the normalised tension gains |K_T d_ref|",
+                   FormatDefault(defaults.synthesis.gain_bound));
+  parser.AddOption("interpolation", "KIND", "runtime interpolation: pchip | linear", "pchip");
+  parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
+                             "(1-D scan) with a fixed leak");
+  parser.AddOption("baseline-leak", "KL", "baseline's fixed leak K_L [1/s]",
+                   FormatDefault(defaults.baseline_leak));
+  parser.AddOption("threads", "T", "worker threads (the result does not depend on it)",
+                   std::to_string(cores));
+  parser.AddOption("out", "FILE", "the schedule file to write (required)");
+  parser.AddFlag("json", "print a JSON summary on stdout (the table goes to stderr)");
+  if (!parser.Parse(args)) return 0;
+  if (!parser.Has("out")) throw InputError("--out: required (the schedule file to write)");
+
+  const RobotDescription robot =
+      parser.Has("robot") ? LoadRobotFile(parser.String("robot")) : PaperRobot();
+  const Trajectory trajectory =
+      parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
+  DesignOptions options;
+  options.samples = parser.Integer("samples", 2);
+  options.ik = parser.Choice("ik", {"sag", "massless"}) == "sag" ? IkMethod::kSag : IkMethod::kMassless;
+  options.actuator.kind = parser.Choice("actuator", {"rate", "length"}) == "rate"
+                              ? ActuatorKind::kRate
+                              : ActuatorKind::kLength;
+  options.actuator.winch_lag = parser.Number("winch-lag");
+  SynthesisOptions& synthesis = options.synthesis;
+  synthesis.goal = ParseGoal(parser.Choice("goal", {"max-damping", "max-decay", "min-effort"}));
+  synthesis.structure = parser.Choice("structure", {"full", "diagonal"}) == "full"
+                            ? GainStructure::kFull
+                            : GainStructure::kDiagonal;
+  synthesis.solver = parser.Choice("solver", {"ipopt", "nlopt"}) == "ipopt" ? SolverBackend::kIpopt
+                                                                            : SolverBackend::kNlopt;
+  synthesis.decay_min = parser.Number("decay-min");
+  synthesis.damping_target = parser.Number("damping-target");
+  synthesis.participation_min = parser.Number("participation-min");
+  synthesis.gain_bound = parser.Number("gain-bound");
+  if (parser.Has("beta")) options.structural_beta = parser.Number("beta");
+  options.interpolation = parser.Choice("interpolation", {"pchip", "linear"}) == "pchip"
+                              ? Interpolation::kPchip
+                              : Interpolation::kLinear;
+  options.baseline = parser.Flag("baseline");
+  options.baseline_leak = parser.Number("baseline-leak");
+  options.threads = parser.Integer("threads", 1);
+  options.date = ProvenanceDate();
+  const bool json = parser.Flag("json");
+  const std::string out_path = parser.String("out");
+
+  std::fprintf(stderr, "synthesize: %s, trajectory %s (%s, %g s), %d samples, %s, %s actuator, "
+               "goal %s, %s K_T, solver %s, %d thread(s)\n",
+               robot.name.empty() ? "robot" : robot.name.c_str(), trajectory.name().c_str(),
+               trajectory.periodic() ? "periodic" : "open", trajectory.duration(), options.samples,
+               IkMethodName(options.ik), ActuatorKindName(options.actuator.kind),
+               options.baseline ? "baseline" : SynthesisGoalName(synthesis.goal),
+               GainStructureName(synthesis.structure),
+               options.baseline ? "scan" : SolverBackendName(synthesis.solver), options.threads);
+  ProgressPrinter printer;
+  const ScheduleDesign design =
+      DesignSchedule(robot, trajectory, options, [&](const DesignProgress& p) { printer(p); });
+  for (const std::string& note : design.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
+
+  PrintTable(design, json ? stderr : stdout);
+  if (json) std::fputs(SummaryJson(design, out_path).c_str(), stdout);
+  if (!design.ok()) {
+    for (const std::string& f : design.failures) std::fprintf(stderr, "failed: %s\n", f.c_str());
+    std::fprintf(stderr,
+                 "cdpm-design synthesize: error: %zu sample(s) or interval(s) fail; %s not written\n",
+                 design.failures.size(), out_path.c_str());
+    return 1;
+  }
+  SaveGainSchedule(GainSchedule::FromData(design.schedule), out_path);
+  std::fprintf(stderr, "synthesize: wrote %s\n", out_path.c_str());
+  return 0;
+}
+
+const Registration kSynthesize{
+    {"synthesize", "design a gain schedule along a trajectory (the paper case by default)",
+     &RunSynthesize}};
+
+}  // namespace
+}  // namespace cdpm::cli

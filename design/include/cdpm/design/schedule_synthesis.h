@@ -1,0 +1,143 @@
+#pragma once
+// From a robot and a trajectory to a gain schedule (shared/docs/model.md §3–7, issue 4 §2–4;
+// docs/synthesize-command.md):
+//   1. K samples of the trajectory; at each, the quasi-static nominal configuration from the
+//      inverse kinematics with the EE's d'Alembert force −m·p̈, and the linearisation;
+//   2. gains per sample (gain_synthesis.h), warm-started from the neighbour along a chain plan
+//      fixed by K alone, so the schedule is one continuous branch of solutions;
+//   3. a smoothing pass re-solving the samples whose gains stand out from their neighbours;
+//   4. the figures recomputed from scratch (AnalyzeClosedLoop) at every sample, and between
+//      samples with the gains the runtime interpolates there.
+// Work is spread over threads, and the result is the same, bit for bit, for any thread count.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cdpm/design/actuator_model.h"
+#include "cdpm/design/closed_loop.h"
+#include "cdpm/design/gain_synthesis.h"
+#include "cdpm/design/gains.h"
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/trajectory.h"
+#include "cdpm/runtime/gain_schedule.h"
+
+namespace cdpm {
+
+// The structural damping assumed when the robot states none and the actuator is `rate`
+// (model.md §6: without it, tension feedback through the distributed length actuation moves the
+// undamped axial FE modes slightly into the right half plane) [s].
+constexpr double kAssumedStructuralBeta = 1e-5;
+
+struct DesignOptions {
+  int samples = 40;                       // K >= 2; a periodic trajectory is sampled at k·T/K
+                                          // (the end is not repeated), others at k·T/(K−1)
+  IkMethod ik = IkMethod::kSag;           // nominal configuration: sag-compensated or massless
+  ActuatorModel actuator;                 // rate (default), τ = 0; or length (the seed's)
+  SynthesisOptions synthesis;             // goal, structure, solver, targets, bounds
+  // Rayleigh β of C_d = α M + β K [s]. Unset: the robot's α and β, except that when both are
+  // zero and the actuator is rate, β = kAssumedStructuralBeta (stated in notes and provenance).
+  std::optional<double> structural_beta;
+  Interpolation interpolation = Interpolation::kPchip;  // how the runtime interpolates (written)
+  int threads = 2;                        // worker threads >= 1 (results do not depend on it)
+  // Smoothing: a sample whose normalised gains differ from the mean of its neighbours by more
+  // than this fraction of their norm is re-solved from that mean [-].
+  double smoothing_threshold = 0.02;
+  // A re-solved sample is accepted if its goal value is no worse than this fraction of the
+  // original one (and it is smoother) [-].
+  double smoothing_max_loss = 0.01;
+  int smoothing_passes = 2;               // >= 0
+  // Neighbouring samples whose normalised gains differ by more than this fraction are reported
+  // as a jump (a note; the interpolated gains between them are checked in any case) [-].
+  double jump_threshold = 0.25;
+  // Baseline instead of the synthesis: ScanDecentralizedGain at every sample, K_L = leak·1.
+  bool baseline = false;
+  double baseline_leak = 1.0;             // [1/s] (rate only)
+  std::string date;                       // provenance date, ISO 8601 UTC; empty: now
+
+  // Throws InputError "design.<field> = <value>: <rule>" for the first broken rule (and the
+  // actuator's and the synthesis options' own Validate()).
+  void Validate() const;
+};
+
+// Progress of a design run, reported after each task (from the calling thread or a worker,
+// never concurrently).
+struct DesignProgress {
+  const char* phase;  // "nominal", "synthesis", "smoothing", "validation"
+  int done = 0;
+  int total = 0;
+};
+using DesignProgressCallback = std::function<void(const DesignProgress&)>;
+
+// One sample of the schedule, with its independently recomputed figures.
+struct SampleDesign {
+  double s = 0.0;                 // time along the trajectory [s]
+  TrajectoryPoint desired;        // p, ṗ, p̈ of the trajectory at s
+  Eigen::Vector3d ee_position;    // EE position of the nominal equilibrium [m] (= p for kSag)
+  Eigen::VectorXd lengths;        // nominal unstressed lengths L: N [m]
+  Eigen::VectorXd tensions_ref;   // nominal EE-end tensions: N [N]
+  Gains gains;                    // physical units (gains.h)
+  double gain_norm = 0.0;         // ‖[K_T·d_ref, K_L]‖_F, d_ref = mean |D_ii| [1/s for rate]
+  ClosedLoopFigures figures;      // AnalyzeClosedLoop of the final gains, from scratch
+  SynthesisStatus status = SynthesisStatus::kFailed;
+  std::string message;            // the synthesis' message
+  int iterations = 0;             // optimiser iterations, all runs at this sample
+  bool smoothed = false;          // replaced by the smoothing pass
+  double change_to_next = 0.0;    // ‖K̂_{k+1} − K̂_k‖ / max(‖K̂_k‖, ‖K̂_{k+1}‖) (next wraps if periodic)
+};
+
+// The check between samples k and k+1 (wrapping when periodic): the gains the runtime
+// interpolates at the mid time, on the linearisation at the trajectory's point there.
+struct MidpointCheck {
+  double s = 0.0;
+  ClosedLoopFigures figures;
+};
+
+struct ScheduleDesign {
+  ScheduleData schedule;                   // ready for GainSchedule::FromData, all fields set
+  std::vector<SampleDesign> samples;
+  std::vector<MidpointCheck> midpoints;
+  double structural_alpha = 0.0;           // C_d used [1/s]
+  double structural_beta = 0.0;            // [s]
+  bool structural_damping_assumed = false;  // β = kAssumedStructuralBeta was assumed
+  // Every sample (or midpoint) that breaks the goal's constraints or is not strictly stable, one
+  // line each naming the sample and s. A schedule with failures must not be used.
+  std::vector<std::string> failures;
+  std::vector<std::string> notes;          // assumptions and flagged gain jumps, one line each
+  struct Timing {
+    double nominal = 0, synthesis = 0, smoothing = 0, validation = 0, total = 0;  // wall [s]
+  } wall_time_s;
+  int threads = 1;                         // threads used
+
+  bool ok() const { return failures.empty(); }
+};
+
+// The sample times of the plan above: K values in [0, T) (periodic) or [0, T].
+std::vector<double> SampleTimes(const Trajectory& trajectory, int samples);
+
+// Runs the whole design. Throws InputError for invalid options and for a trajectory that is not
+// reachable: "trajectory at t = 2.5 s (sample 10): <the inverse kinematics' message>", or an
+// EE- or anchor-end tension outside the robot's limits, naming the cable. Solver outcomes that
+// break the goal's constraints are listed in failures (the result is still returned).
+ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& trajectory,
+                              const DesignOptions& options,
+                              const DesignProgressCallback& progress = {});
+
+// The linearisation at one point of a trajectory: IK with the d'Alembert force, Linearize, and
+// C_d = α M + β K with the given coefficients. Throws InputError as DesignSchedule does, its
+// message starting with `label` (e.g. "trajectory at t = 2.5 s (sample 10)").
+struct NominalPoint {
+  Equilibrium equilibrium;
+  LinearModel linear;
+};
+NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& point, IkMethod ik, double structural_alpha, double structural_beta,
+                                 const std::string& label);
+
+// ‖[K_T·d_ref, K_L]‖_F with d_ref = mean_i |D_ii| of `model` (gain_synthesis.h's normalisation).
+double NormalizedGainNorm(const LinearModel& model, const Gains& gains);
+
+const char* SynthesisGoalName(SynthesisGoal goal);        // "max-damping" | "max-decay" | "min-effort"
+const char* SolverBackendName(SolverBackend solver);      // "ipopt" | "nlopt"
+const char* GainStructureName(GainStructure structure);   // "full" | "diagonal"
+
+}  // namespace cdpm
