@@ -83,16 +83,20 @@ void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspa
 
   const double h = tables.knots[k + 1] - tables.knots[k];
   const double t = std::clamp((out->s_used - tables.knots[k]) / h, 0.0, 1.0);
+  const auto y0 = tables.values.col(k), y1 = tables.values.col(k + 1);
   Eigen::VectorXd& v = workspace->packed;
-  if (schedule.interpolation() == Interpolation::kLinear) {
-    v.noalias() = (1.0 - t) * tables.values.col(k) + t * tables.values.col(k + 1);
+  // Written from y0 with differences: exact at t = 0 (every knot but the last, handled apart)
+  // and on flat stretches, and free of cancellation between large values.
+  if (out->s_used == tables.knots[k + 1]) {
+    v = y1;
+  } else if (schedule.interpolation() == Interpolation::kLinear) {
+    v.noalias() = y0 + t * (y1 - y0);
   } else {
-    // Cubic Hermite basis on [0, 1]; at t = 0 (a knot) it is exactly (1, 0, 0, 0).
+    // Cubic Hermite basis on [0, 1] (h00 = 1 − h01).
     const double t2 = t * t, t3 = t2 * t;
-    const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t;
-    const double h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
-    v.noalias() = h00 * tables.values.col(k) + (h10 * h) * tables.slopes.col(k) +
-                  h01 * tables.values.col(k + 1) + (h11 * h) * tables.slopes.col(k + 1);
+    const double h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+    v.noalias() = y0 + h01 * (y1 - y0) + (h10 * h) * tables.slopes.col(k) +
+                  (h11 * h) * tables.slopes.col(k + 1);
   }
   int at = 0;
   Eigen::Map<Eigen::VectorXd>(out->K_T.data(), n * n) = v.segment(at, n * n);
