@@ -24,8 +24,9 @@ std::string DescribeJson(const nlohmann::json& value) {
 nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, ...".
+  } catch (const nlohmann::json::exception& e) {
+    // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, ...", or
+    // "[json.exception.out_of_range.406] number overflow parsing '1e999'".
     throw InputError(where + ": invalid JSON: " + e.what());
   }
 }
