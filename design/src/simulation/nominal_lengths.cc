@@ -33,7 +33,7 @@ class IkLengths final : public LengthProgram {
   void Lengths(double t, Eigen::VectorXd* L) override {
     // values_ column j + 1 holds time j·Δ (column 0: −Δ).
     const double s = std::clamp(t, 0.0, duration_) / step_;
-    const int last = static_cast<int>(values_.cols()) - 3;  // index of the interval ending at J
+    const int last = static_cast<int>(values_.cols()) - 4;  // the interval [(J−1)Δ, JΔ]
     const int j = std::clamp(static_cast<int>(std::floor(s)), 0, last);
     const double u = s - j, u2 = u * u, u3 = u2 * u;
     const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,

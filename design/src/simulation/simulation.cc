@@ -1,7 +1,9 @@
 #include "cdpm/design/simulation.h"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -547,6 +549,18 @@ std::string SimulationSeriesToCsv(const SimulationSeries& s) {
     out << '\n';
   }
   return out.str();
+}
+
+}  // namespace cdpm
+
+namespace cdpm {
+
+void WriteSimulationFiles(const SimulationResult& result, const std::string& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) throw InputError(directory + ": cannot create the directory: " + error.message());
+  detail::WriteFileAtomically(directory + "/timeseries.csv", SimulationSeriesToCsv(result.series));
+  detail::WriteFileAtomically(directory + "/summary.json", SimulationSummaryToJson(result.summary));
 }
 
 }  // namespace cdpm

@@ -152,9 +152,19 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
                           const SimulationOptions& options = {},
                           const SimulationInitialState* initial_state = nullptr);
 
+// The seed's controller (issue 5 §1, `paper`): the `length` synthesis of the schedule pipeline
+// (schedule_synthesis.h: DesignSchedule with ActuatorKind::kLength, the given IK and sample count,
+// everything else at its defaults) along the trajectory, as a schedule for SimulationController.
+// Throws InputError as DesignSchedule does, and when the design reports failures (listing them).
+GainSchedule DesignPaperController(const RobotDescription& robot, const Trajectory& trajectory,
+                                   IkMethod ik = IkMethod::kSag, int samples = 40);
+
 // summary.json: the keys of docs/simulate-command.md (ee_error_max_mm [3], ..., wall_time_s).
 std::string SimulationSummaryToJson(const SimulationSummary& summary);
 // The time series as CSV: a header line, then one row per sample (columns in the docs).
 std::string SimulationSeriesToCsv(const SimulationSeries& series);
+// Creates `directory` and writes <directory>/timeseries.csv and <directory>/summary.json, each
+// atomically (a temporary file renamed into place). Throws InputError when it cannot.
+void WriteSimulationFiles(const SimulationResult& result, const std::string& directory);
 
 }  // namespace cdpm

@@ -1,0 +1,127 @@
+// cdpm-design simulate: the nonlinear FE model in time with a controller (docs/simulate-command.md).
+#include <cstdio>
+#include <optional>
+
+#include "arg_parser.h"
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/simulation.h"
+#include "cdpm/design/trajectory.h"
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+void PrintSummary(const SimulationSummary& s, std::FILE* out) {
+  std::fprintf(out, "simulate: %s controller, %s, %d elements/cable, %.4g s in %.3f s wall (%.1fx real time)\n",
+               s.controller.c_str(), s.integrator.c_str(), s.elements_per_cable, s.duration_s,
+               s.wall_time_s, s.real_time_factor);
+  auto row = [&](const char* name, const Eigen::Vector3d& v, const char* unit) {
+    std::fprintf(out, "  %-26s %10.4g %10.4g %10.4g  %s\n", name, v[0], v[1], v[2], unit);
+  };
+  std::fprintf(out, "  %-26s %10s %10s %10s\n", "", "x", "y", "z");
+  row("EE error max", s.ee_error_max_mm, "mm");
+  row("EE error mean", s.ee_error_mean_mm, "mm");
+  row("EE error RMS", s.ee_error_rms_mm, "mm");
+  row("EE velocity error max", s.ee_velocity_error_max_mm_s, "mm/s");
+  std::fprintf(out, "  %-26s %10s %10s %10s\n", "", "axial", "lateral", "normal");
+  row("cable-1 midpoint max |.|", s.cable1_midpoint_max_mm, "mm");
+  row("cable-1 midpoint range", s.cable1_midpoint_range_mm, "mm");
+  std::fprintf(out, "  min tension %.4g N, slack events %d, peak winch offset %.4g mm, rate %.4g mm/s\n",
+               s.min_tension_n, s.slack_events, 1e3 * s.winch_offset_peak_m, 1e3 * s.winch_rate_peak_m_s);
+  if (s.status != "completed") std::fprintf(out, "  status: %s: %s\n", s.status.c_str(), s.message.c_str());
+}
+
+int RunSimulate(const std::vector<std::string>& args) {
+  ArgParser parser(
+      "simulate",
+      "Simulates the nonlinear FE model of the robot along a trajectory with a vibration\n"
+      "controller (none, the seed's `paper` length feedback, or a gain schedule) and writes\n"
+      "DIR/timeseries.csv and DIR/summary.json (docs/simulate-command.md).");
+  parser.AddOption("robot", "FILE", "robot file; default: the schedule's robot, else the paper case");
+  parser.AddOption("trajectory", "FILE", "trajectory file; default: the paper circle");
+  parser.AddOption("controller", "KIND", "none | paper | schedule", "none");
+  parser.AddOption("schedule", "FILE",
+                   "gain schedule (schedule controller; for paper: a length schedule, default: "
+                   "designed now by the length synthesis)");
+  parser.AddOption("ik", "METHOD", "nominal lengths for none and paper: sag | massless", "sag");
+  parser.AddOption("duration", "S", "simulated time [s]; default: the trajectory's duration");
+  parser.AddOption("start", "STATE", "rest (static equilibrium at the start) | moving", "rest");
+  parser.AddOption("integrator", "NAME", "generalized-alpha | rk4", "generalized-alpha");
+  parser.AddOption("rho-inf", "R", "generalised-alpha spectral radius at infinity, [0, 1]", "0.9");
+  parser.AddOption("control-rate", "HZ", "controller rate, zero-order hold [Hz]", "1000");
+  parser.AddOption("steps-per-period", "K", "implicit steps per control period", "1");
+  parser.AddOption("winch-lag", "S", "winch lag tau [s]; default: the schedule's");
+  parser.AddOption("elements", "N", "elements per cable (overrides the robot's)");
+  parser.AddOption("paper-samples", "K", "samples of the paper controller's length synthesis", "40");
+  parser.AddOption("output-interval", "S", "time-series spacing [s]; default: every control period");
+  parser.AddOption("out", "DIR", "output directory (created)");
+  parser.AddFlag("json", "print the summary JSON on stdout");
+  if (!parser.Parse(args)) return 0;
+
+  const std::string out_dir = parser.String("out");
+  const std::string kind = parser.Choice("controller", {"none", "paper", "schedule"});
+  SimulationOptions options;
+  options.ik = parser.Choice("ik", {"sag", "massless"}) == "sag" ? IkMethod::kSag : IkMethod::kMassless;
+  options.start = parser.Choice("start", {"rest", "moving"}) == "rest" ? StartState::kRest : StartState::kMoving;
+  options.integrator = parser.Choice("integrator", {"generalized-alpha", "rk4"}) == "rk4"
+                           ? IntegratorKind::kRk4
+                           : IntegratorKind::kGeneralizedAlpha;
+  options.rho_inf = parser.Number("rho-inf");
+  options.control_rate = parser.Number("control-rate");
+  options.steps_per_control_period = parser.Integer("steps-per-period", 1);
+  if (parser.Has("duration")) options.duration = parser.Number("duration");
+  if (parser.Has("winch-lag")) options.winch_lag = parser.Number("winch-lag");
+  if (parser.Has("output-interval")) options.output_interval = parser.Number("output-interval");
+  options.Validate();
+
+  std::optional<GainSchedule> schedule;
+  if (parser.Has("schedule")) schedule = LoadGainSchedule(parser.String("schedule"));
+  if (kind == "schedule" && !schedule) throw InputError("simulate: --controller schedule needs --schedule FILE");
+  if (kind == "none") schedule.reset();
+
+  RobotDescription robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot"))
+                           : schedule          ? schedule->data().robot
+                                               : PaperRobot();
+  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1);
+  if (schedule && RobotFingerprint(robot) != schedule->fingerprint()) {
+    std::fprintf(stderr, "simulate: note: the simulated robot differs from the schedule's (fingerprint %s, schedule %s)\n",
+                 RobotFingerprint(robot).c_str(), schedule->fingerprint().c_str());
+  }
+  const Trajectory trajectory =
+      parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
+  if (kind == "paper" && !schedule) {
+    std::fprintf(stderr, "simulate: designing the paper controller (length synthesis, %s IK)...\n",
+                 IkMethodName(options.ik));
+    schedule = DesignPaperController(robot, trajectory, options.ik, parser.Integer("paper-samples", 2));
+  }
+
+  const FeModel model(robot);
+  SimulationController controller;
+  controller.kind = kind == "none" ? ControllerKind::kNone
+                    : kind == "paper" ? ControllerKind::kPaper
+                                      : ControllerKind::kSchedule;
+  controller.schedule = schedule ? &*schedule : nullptr;
+  const SimulationResult result = Simulate(model, trajectory, controller, options);
+
+  WriteSimulationFiles(result, out_dir);
+  const std::string summary_json = SimulationSummaryToJson(result.summary);
+  if (parser.Flag("json")) {
+    std::fputs(summary_json.c_str(), stdout);
+    PrintSummary(result.summary, stderr);
+  } else {
+    PrintSummary(result.summary, stdout);
+    std::printf("  wrote %s/timeseries.csv and %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
+  }
+  if (result.status != SimulationStatus::kCompleted) {
+    std::fprintf(stderr, "simulate: %s\n", result.message.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+const Registration kSimulate{{"simulate", "simulate the nonlinear model along a trajectory", &RunSimulate}};
+
+}  // namespace
+}  // namespace cdpm::cli
