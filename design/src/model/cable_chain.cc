@@ -145,7 +145,11 @@ CableChain SolveCableChain(const Eigen::Vector3d& anchor, const Eigen::Vector3d&
     ChainEvaluation trial;
     for (int cut = 0;; ++cut) {
       trial = shooter.Evaluate(tau + alpha * step, true);
-      if (trial.regular && objective(trial, tau + alpha * step) <= f0 + 1e-4 * alpha * slope) break;
+      // Armijo on Φ, or a smaller gradient: near the solution Φ's decrease is below its round-off.
+      if (trial.regular && (objective(trial, tau + alpha * step) <= f0 + 1e-4 * alpha * slope ||
+                            (trial.end - end).norm() < 0.5 * gap.norm())) {
+        break;
+      }
       if (cut == 60) break;
       alpha *= 0.5;
     }
