@@ -9,6 +9,7 @@ target_include_directories(cdpm_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cdpm_runtime PUBLIC cxx_std_17)
+target_compile_definitions(cdpm_runtime PRIVATE CDPM_RUNTIME_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cdpm_runtime PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json cdpm_warnings)
 # src/json/json_field.h is the project's internal JSON reader (also used by design/, privately).
 target_include_directories(cdpm_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -1,0 +1,76 @@
+/* The runtime library's C API: load a gain schedule (docs/schedule-format.md), evaluate it, run
+ * the vibration controller of shared/docs/model.md §5. For C controllers and other languages.
+ *
+ * Conventions: N = number of cables. Matrices are row-major: K_T[i * N + j] is row i (cable i's
+ * command), column j (per newton of ΔT_j). Functions that create something return NULL on
+ * failure and write a one-line message (NUL-terminated, truncated to error_size) to `error`
+ * when it is not NULL. Evaluate and step are allocation-free and never fail on finite input;
+ * a handle must not be used by two threads at once (each holds its own workspace). */
+#ifndef CDPM_RUNTIME_CDPM_RUNTIME_H_
+#define CDPM_RUNTIME_CDPM_RUNTIME_H_
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct cdpm_schedule cdpm_schedule;
+typedef struct cdpm_controller cdpm_controller;
+
+enum cdpm_actuator { CDPM_ACTUATOR_RATE = 0, CDPM_ACTUATOR_LENGTH = 1 };
+
+/* Where s fell (ScheduleRange): evaluated at s, at s_min (below, not finite) or at s_max (above). */
+enum cdpm_range {
+  CDPM_RANGE_INSIDE = 0,
+  CDPM_RANGE_CLAMPED_BELOW = 1,
+  CDPM_RANGE_CLAMPED_ABOVE = 2,
+  CDPM_RANGE_NOT_FINITE = 3
+};
+
+typedef struct cdpm_step_status {
+  int range;          /* enum cdpm_range */
+  int clamped;        /* 1 when range != CDPM_RANGE_INSIDE */
+  int inputs_finite;  /* 0: s, a tension or an offset was NaN/inf and the command is 0 */
+  int num_saturated;  /* command entries cut to [command_min, command_max] */
+} cdpm_step_status;
+
+const char* cdpm_runtime_version(void); /* the project version, e.g. "0.1.0" */
+
+/* Loads and validates a schedule file; messages "<path>: schedule.samples[7].K_T[2][1]: ...". */
+cdpm_schedule* cdpm_schedule_load(const char* path, char* error, size_t error_size);
+/* Parses `length` bytes of JSON text (no terminator needed); messages "schedule....: ...". */
+cdpm_schedule* cdpm_schedule_parse(const char* text, size_t length, char* error, size_t error_size);
+void cdpm_schedule_destroy(cdpm_schedule* schedule); /* NULL: nothing */
+
+int cdpm_schedule_num_cables(const cdpm_schedule* schedule);
+int cdpm_schedule_num_samples(const cdpm_schedule* schedule);
+int cdpm_schedule_actuator(const cdpm_schedule* schedule); /* enum cdpm_actuator */
+int cdpm_schedule_periodic(const cdpm_schedule* schedule); /* 1 or 0 */
+double cdpm_schedule_s_min(const cdpm_schedule* schedule);
+double cdpm_schedule_s_max(const cdpm_schedule* schedule);
+double cdpm_schedule_winch_lag(const cdpm_schedule* schedule); /* τ [s] */
+const char* cdpm_schedule_fingerprint(const cdpm_schedule* schedule); /* "fnv1a64:..." */
+
+/* The schedule at s. Outputs (any may be NULL): K_T N × N row-major, K_L N [1/s], lengths N [m],
+ * tensions_ref N [N]. Returns an enum cdpm_range, or -1 when schedule is NULL. */
+int cdpm_schedule_evaluate(cdpm_schedule* schedule, double s, double* K_T, double* K_L,
+                           double* lengths, double* tensions_ref);
+
+/* A controller on its own copy of the schedule; the schedule may be destroyed afterwards.
+ * Saturation: each command entry is cut to [command_min, command_max] (-INFINITY, INFINITY: none). */
+cdpm_controller* cdpm_controller_create(const cdpm_schedule* schedule, double command_min,
+                                        double command_max, char* error, size_t error_size);
+void cdpm_controller_destroy(cdpm_controller* controller); /* NULL: nothing */
+
+/* One step of the law (model.md §5): measured_tensions N EE-end tensions [N]; length_offsets N
+ * winch offsets ΔL [m] (may be NULL for the length actuator); command N, written (ΔL̇ [m/s] for
+ * rate, ΔL [m] for length). status may be NULL. Returns 0, or -1 when a required pointer is NULL. */
+int cdpm_controller_step(cdpm_controller* controller, double s, const double* measured_tensions,
+                         const double* length_offsets, double* command, cdpm_step_status* status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CDPM_RUNTIME_CDPM_RUNTIME_H_ */

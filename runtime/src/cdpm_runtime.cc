@@ -1,0 +1,151 @@
+// The C API over GainSchedule, Evaluate and VibrationController. No exception crosses it.
+#include "cdpm/runtime/cdpm_runtime.h"
+
+#include <algorithm>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/schedule_interpolator.h"
+#include "cdpm/runtime/vibration_controller.h"
+
+struct cdpm_schedule {
+  explicit cdpm_schedule(cdpm::GainSchedule s)
+      : schedule(std::move(s)), workspace(schedule), evaluation(schedule) {}
+  cdpm::GainSchedule schedule;
+  cdpm::ScheduleWorkspace workspace;
+  cdpm::ScheduleEvaluation evaluation;
+};
+
+struct cdpm_controller {
+  cdpm::VibrationController controller;
+};
+
+namespace {
+
+static_assert(static_cast<int>(cdpm::ScheduleRange::kInside) == CDPM_RANGE_INSIDE &&
+              static_cast<int>(cdpm::ScheduleRange::kClampedBelow) == CDPM_RANGE_CLAMPED_BELOW &&
+              static_cast<int>(cdpm::ScheduleRange::kClampedAbove) == CDPM_RANGE_CLAMPED_ABOVE &&
+              static_cast<int>(cdpm::ScheduleRange::kNotFinite) == CDPM_RANGE_NOT_FINITE);
+
+void WriteError(const char* message, char* error, std::size_t error_size) {
+  if (error == nullptr || error_size == 0) return;
+  const std::size_t length = std::min(std::strlen(message), error_size - 1);
+  std::memcpy(error, message, length);
+  error[length] = '\0';
+}
+
+// Runs `make`, turning any exception into NULL and a message.
+template <typename T, typename Make>
+T* Create(Make make, char* error, std::size_t error_size) {
+  try {
+    T* created = make();
+    WriteError("", error, error_size);
+    return created;
+  } catch (const std::exception& e) {
+    WriteError(e.what(), error, error_size);
+  } catch (...) {
+    WriteError("unknown error", error, error_size);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* cdpm_runtime_version(void) { return CDPM_RUNTIME_VERSION; }
+
+cdpm_schedule* cdpm_schedule_load(const char* path, char* error, size_t error_size) {
+  if (path == nullptr) {
+    WriteError("cdpm_schedule_load: path is NULL", error, error_size);
+    return nullptr;
+  }
+  return Create<cdpm_schedule>([&] { return new cdpm_schedule(cdpm::LoadGainSchedule(path)); },
+                               error, error_size);
+}
+
+cdpm_schedule* cdpm_schedule_parse(const char* text, size_t length, char* error, size_t error_size) {
+  if (text == nullptr) {
+    WriteError("cdpm_schedule_parse: text is NULL", error, error_size);
+    return nullptr;
+  }
+  return Create<cdpm_schedule>(
+      [&] { return new cdpm_schedule(cdpm::ParseGainSchedule(std::string(text, length))); }, error,
+      error_size);
+}
+
+void cdpm_schedule_destroy(cdpm_schedule* schedule) { delete schedule; }
+
+int cdpm_schedule_num_cables(const cdpm_schedule* s) { return s ? s->schedule.num_cables() : 0; }
+int cdpm_schedule_num_samples(const cdpm_schedule* s) { return s ? s->schedule.num_samples() : 0; }
+int cdpm_schedule_actuator(const cdpm_schedule* s) {
+  return s && s->schedule.actuator() == cdpm::ActuatorKind::kLength ? CDPM_ACTUATOR_LENGTH
+                                                                     : CDPM_ACTUATOR_RATE;
+}
+int cdpm_schedule_periodic(const cdpm_schedule* s) { return s && s->schedule.periodic() ? 1 : 0; }
+double cdpm_schedule_s_min(const cdpm_schedule* s) { return s ? s->schedule.s_min() : 0.0; }
+double cdpm_schedule_s_max(const cdpm_schedule* s) { return s ? s->schedule.s_max() : 0.0; }
+double cdpm_schedule_winch_lag(const cdpm_schedule* s) { return s ? s->schedule.data().winch_lag : 0.0; }
+const char* cdpm_schedule_fingerprint(const cdpm_schedule* s) {
+  return s ? s->schedule.fingerprint().c_str() : "";
+}
+
+int cdpm_schedule_evaluate(cdpm_schedule* s, double at, double* K_T, double* K_L, double* lengths,
+                           double* tensions_ref) {
+  if (s == nullptr) return -1;
+  cdpm::Evaluate(s->schedule, at, &s->workspace, &s->evaluation);
+  const cdpm::ScheduleEvaluation& e = s->evaluation;
+  const int n = s->schedule.num_cables();
+  if (K_T != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) K_T[i * n + j] = e.K_T(i, j);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (K_L != nullptr) K_L[i] = e.K_L[i];
+    if (lengths != nullptr) lengths[i] = e.lengths[i];
+    if (tensions_ref != nullptr) tensions_ref[i] = e.tensions_ref[i];
+  }
+  return static_cast<int>(e.range);
+}
+
+cdpm_controller* cdpm_controller_create(const cdpm_schedule* schedule, double command_min,
+                                        double command_max, char* error, size_t error_size) {
+  if (schedule == nullptr) {
+    WriteError("cdpm_controller_create: schedule is NULL", error, error_size);
+    return nullptr;
+  }
+  return Create<cdpm_controller>(
+      [&] {
+        cdpm::ControllerOptions options;
+        options.command_min = command_min;
+        options.command_max = command_max;
+        return new cdpm_controller{cdpm::VibrationController(schedule->schedule, options)};
+      },
+      error, error_size);
+}
+
+void cdpm_controller_destroy(cdpm_controller* controller) { delete controller; }
+
+int cdpm_controller_step(cdpm_controller* c, double s, const double* measured_tensions,
+                         const double* length_offsets, double* command, cdpm_step_status* status) {
+  if (c == nullptr || measured_tensions == nullptr || command == nullptr) return -1;
+  const int n = c->controller.num_cables();
+  const bool rate = c->controller.schedule().actuator() == cdpm::ActuatorKind::kRate;
+  if (rate && length_offsets == nullptr) return -1;
+  const Eigen::Map<const Eigen::VectorXd> tensions(measured_tensions, n);
+  const Eigen::Map<const Eigen::VectorXd> offsets(length_offsets, length_offsets ? n : 0);
+  Eigen::Map<Eigen::VectorXd> out(command, n);
+  const cdpm::ControllerStatus result = c->controller.Step(s, tensions, offsets, out);
+  if (status != nullptr) {
+    status->range = static_cast<int>(result.range);
+    status->clamped = result.clamped ? 1 : 0;
+    status->inputs_finite = result.inputs_finite ? 1 : 0;
+    status->num_saturated = result.num_saturated;
+  }
+  return 0;
+}
+
+}  // extern "C"

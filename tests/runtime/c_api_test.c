@@ -1,0 +1,104 @@
+/* The C API used from C (compiled as C11): load, evaluate, step, errors, destroy.
+ * Usage: c_api_test <examples/schedules/example-rate.json> <tests/runtime/data/kt-string.json> */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cdpm/runtime/cdpm_runtime.h"
+
+static int failures = 0;
+#define CHECK(cond)                                                   \
+  do {                                                                \
+    if (!(cond)) {                                                    \
+      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                     \
+    }                                                                 \
+  } while (0)
+
+int main(int argc, char** argv) {
+  char error[512];
+  if (argc != 3) {
+    fprintf(stderr, "usage: c_api_test EXAMPLE BAD\n");
+    return 2;
+  }
+  cdpm_schedule* schedule = cdpm_schedule_load(argv[1], error, sizeof error);
+  if (schedule == NULL) {
+    fprintf(stderr, "load failed: %s\n", error);
+    return 1;
+  }
+  CHECK(error[0] == '\0');
+  CHECK(cdpm_schedule_num_cables(schedule) == 4);
+  CHECK(cdpm_schedule_num_samples(schedule) == 64);
+  CHECK(cdpm_schedule_actuator(schedule) == CDPM_ACTUATOR_RATE);
+  CHECK(cdpm_schedule_periodic(schedule) == 1);
+  CHECK(cdpm_schedule_s_min(schedule) == 0.0 && cdpm_schedule_s_max(schedule) == 10.0);
+  CHECK(strncmp(cdpm_schedule_fingerprint(schedule), "fnv1a64:", 8) == 0);
+  CHECK(strlen(cdpm_runtime_version()) > 0);
+
+  double K_T[16], K_L[4], lengths[4], tensions_ref[4];
+  CHECK(cdpm_schedule_evaluate(schedule, 0.0, K_T, K_L, lengths, tensions_ref) == CDPM_RANGE_INSIDE);
+  /* The example (tests/runtime/schedule_fixtures.h): K_T(0) = 2e-4·I plus K_T(0,1) = 1e-5 and
+   * K_T(1,0) = 6e-6; row-major: K_T[0 * 4 + 1] is row 0, column 1. */
+  CHECK(fabs(K_T[0] - 2e-4) < 1e-18 && fabs(K_T[1] - 1e-5) < 1e-18 && K_T[2] == 0.0);
+  CHECK(fabs(K_T[1 * 4 + 0] - 6e-6) < 1e-18);
+  CHECK(K_L[0] == 0.5 && lengths[0] > 26.0 && lengths[0] < 27.0 && tensions_ref[0] > 0.0);
+  /* Periodic: s + 10 is s; NULL outputs are allowed. */
+  CHECK(cdpm_schedule_evaluate(schedule, 10.0, NULL, NULL, NULL, NULL) == CDPM_RANGE_INSIDE);
+  CHECK(cdpm_schedule_evaluate(schedule, NAN, NULL, NULL, NULL, NULL) == CDPM_RANGE_NOT_FINITE);
+  CHECK(cdpm_schedule_evaluate(NULL, 0.0, NULL, NULL, NULL, NULL) == -1);
+
+  cdpm_controller* controller = cdpm_controller_create(schedule, -INFINITY, INFINITY, error, sizeof error);
+  CHECK(controller != NULL);
+  cdpm_schedule_destroy(schedule); /* the controller keeps its own copy */
+  schedule = NULL;
+
+  /* u = −K_T ΔT − K_L ΔL with ΔT = 10 N on cable 1 only and ΔL = 0: u = −10 · column 0 of K_T. */
+  double tensions[4], offsets[4] = {0, 0, 0, 0}, command[4];
+  cdpm_step_status status;
+  memcpy(tensions, tensions_ref, sizeof tensions);
+  tensions[0] += 10.0;
+  CHECK(cdpm_controller_step(controller, 0.0, tensions, offsets, command, &status) == 0);
+  for (int i = 0; i < 4; ++i) CHECK(fabs(command[i] - (-10.0 * K_T[i * 4 + 0])) < 1e-16);
+  CHECK(status.range == CDPM_RANGE_INSIDE && status.clamped == 0 && status.inputs_finite == 1 &&
+        status.num_saturated == 0);
+  /* The leak: ΔT = 0, ΔL = 0.1 m on cable 3 → u_3 = −K_L ΔL = −0.05 m/s. */
+  memcpy(tensions, tensions_ref, sizeof tensions);
+  offsets[2] = 0.1;
+  CHECK(cdpm_controller_step(controller, 0.0, tensions, offsets, command, NULL) == 0);
+  CHECK(fabs(command[2] + 0.05) < 1e-15 && command[0] == 0.0 && command[1] == 0.0);
+  CHECK(cdpm_controller_step(controller, 0.0, tensions, NULL, command, NULL) == -1); /* rate needs ΔL */
+  tensions[1] = NAN;
+  CHECK(cdpm_controller_step(controller, 0.0, tensions, offsets, command, &status) == 0);
+  CHECK(status.inputs_finite == 0 && command[2] == 0.0);
+  cdpm_controller_destroy(controller);
+
+  /* Saturation through the C API. */
+  schedule = cdpm_schedule_load(argv[1], NULL, 0);
+  CHECK(schedule != NULL);
+  controller = cdpm_controller_create(schedule, -0.01, 0.01, error, sizeof error);
+  offsets[2] = 1.0;
+  tensions[1] = tensions_ref[1];
+  CHECK(cdpm_controller_step(controller, 0.0, tensions, offsets, command, &status) == 0);
+  CHECK(status.num_saturated == 1 && command[2] == -0.01);
+  cdpm_controller_destroy(controller);
+  CHECK(cdpm_controller_create(schedule, 1.0, 0.0, error, sizeof error) == NULL);
+  CHECK(strcmp(error, "controller.command_max = 0: must be greater than command_min = 1") == 0);
+  cdpm_schedule_destroy(schedule);
+
+  /* Errors: the loader's one-line message, truncated safely to a small buffer. */
+  CHECK(cdpm_schedule_load(argv[2], error, sizeof error) == NULL);
+  const char* expected = ": schedule.samples[7].K_T[2][1]: expected a finite number, got \"abc\"";
+  CHECK(strlen(error) > strlen(expected) &&
+        strcmp(error + strlen(error) - strlen(expected), expected) == 0);
+  char small[10];
+  CHECK(cdpm_schedule_parse("{", 1, small, sizeof small) == NULL);
+  CHECK(strcmp(small, "schedule:") == 0);
+  CHECK(cdpm_schedule_parse(NULL, 0, error, sizeof error) == NULL);
+  CHECK(cdpm_schedule_load("/nonexistent.json", error, sizeof error) == NULL);
+  CHECK(strcmp(error, "/nonexistent.json: cannot open the file for reading") == 0);
+  cdpm_schedule_destroy(NULL);
+  cdpm_controller_destroy(NULL);
+
+  if (failures == 0) printf("c_api_test: all checks passed\n");
+  return failures == 0 ? 0 : 1;
+}
