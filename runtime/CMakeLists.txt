@@ -10,6 +10,41 @@ target_include_directories(cdpm_runtime PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cdpm_runtime PUBLIC cxx_std_17)
 target_compile_definitions(cdpm_runtime PRIVATE CDPM_RUNTIME_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cdpm_runtime PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json cdpm_warnings)
+# nlohmann_json is header-only and used only in src/, so an installed cdpm::runtime needs nothing
+# of it; the warnings target exists only in this build. Hence both are build-interface only.
+target_link_libraries(cdpm_runtime PUBLIC Eigen3::Eigen
+                                   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                           $<BUILD_INTERFACE:cdpm_warnings>)
 # src/json/json_field.h is the project's internal JSON reader (also used by design/, privately).
 target_include_directories(cdpm_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+# Install: find_package(cdpm) in another project gives cdpm::runtime (and finds Eigen3).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CDPM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cdpm)
+install(TARGETS cdpm_runtime EXPORT cdpmTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/cdpm/runtime
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cdpm)
+install(EXPORT cdpmTargets NAMESPACE cdpm:: DESTINATION ${CDPM_CMAKE_DIR})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/cdpmConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/cdpmConfig.cmake
+                              INSTALL_DESTINATION ${CDPM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdpmConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdpmConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/cdpmConfigVersion.cmake
+        DESTINATION ${CDPM_CMAKE_DIR})
+
+# libFuzzer target for the loader (make fuzz): clang only.
+if(CDPM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CDPM_FUZZ=ON needs clang (CXX=clang++)")
+  endif()
+  add_executable(schedule_loader_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/schedule_loader_fuzzer.cc)
+  target_compile_options(schedule_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(schedule_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(schedule_loader_fuzzer PRIVATE cdpm::runtime cdpm_warnings)
+endif()

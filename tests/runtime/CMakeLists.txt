@@ -10,3 +10,19 @@ target_link_libraries(c_api_test PRIVATE cdpm::runtime m)
 add_test(NAME c_api_test COMMAND c_api_test ${PROJECT_SOURCE_DIR}/examples/schedules/example-rate.json
                                             ${CMAKE_CURRENT_SOURCE_DIR}/data/kt-string.json)
 set_tests_properties(c_api_test PROPERTIES TIMEOUT 60)
+
+# find_package(cdpm) from another project against an install of this build.
+set(consumer_flags "")
+if(CDPM_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME runtime_install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DFLAGS=${consumer_flags}
+                 -DSCHEDULE=${PROJECT_SOURCE_DIR}/examples/schedules/example-rate.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(runtime_install_consumer PROPERTIES TIMEOUT 300)

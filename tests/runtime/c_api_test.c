@@ -37,10 +37,10 @@ int main(int argc, char** argv) {
 
   double K_T[16], K_L[4], lengths[4], tensions_ref[4];
   CHECK(cdpm_schedule_evaluate(schedule, 0.0, K_T, K_L, lengths, tensions_ref) == CDPM_RANGE_INSIDE);
-  /* The example (tests/runtime/schedule_fixtures.h): K_T(0) = 2e-4·I plus K_T(0,1) = 1e-5 and
-   * K_T(1,0) = 6e-6; row-major: K_T[0 * 4 + 1] is row 0, column 1. */
-  CHECK(fabs(K_T[0] - 2e-4) < 1e-18 && fabs(K_T[1] - 1e-5) < 1e-18 && K_T[2] == 0.0);
-  CHECK(fabs(K_T[1 * 4 + 0] - 6e-6) < 1e-18);
+  /* The example (tests/runtime/schedule_fixtures.h): K_T(0) = −2e-4·I plus K_T(0,1) = −1e-5 and
+   * K_T(1,0) = −6e-6; row-major: K_T[0 * 4 + 1] is row 0, column 1. */
+  CHECK(fabs(K_T[0] + 2e-4) < 1e-18 && fabs(K_T[1] + 1e-5) < 1e-18 && K_T[2] == 0.0);
+  CHECK(fabs(K_T[1 * 4 + 0] + 6e-6) < 1e-18);
   CHECK(K_L[0] == 0.5 && lengths[0] > 26.0 && lengths[0] < 27.0 && tensions_ref[0] > 0.0);
   /* Periodic: s + 10 is s; NULL outputs are allowed. */
   CHECK(cdpm_schedule_evaluate(schedule, 10.0, NULL, NULL, NULL, NULL) == CDPM_RANGE_INSIDE);

@@ -45,8 +45,8 @@ inline ScheduleData MakeSchedule(const std::vector<double>& s,
 // The example of examples/schedules/: the paper robot on the paper circle (model.md §1:
 // R = 1 m, T = 10 s, centred 10 m below the anchors), `count` samples over one period.
 // Illustrative values only, not a design: straight-chord lengths |A_i − p|, the minimum-norm
-// massless tension distribution Σ T_i u_i = m g e_z, decentralised gains g(s)·I with a small
-// asymmetric coupling, constant leak. The closed-loop figures are not computed (written as 0).
+// massless tension distribution Σ T_i u_i = m g e_z, decentralised gains K_T = −g(s)·I with a
+// small asymmetric coupling, constant leak. The closed-loop figures are not computed (written as 0).
 inline ScheduleData CircleExample(int count, ActuatorKind actuator, Interpolation interpolation) {
   constexpr double kPi = 3.14159265358979323846;
   constexpr double kRadius = 1.0, kPeriod = 10.0;
@@ -81,10 +81,11 @@ inline ScheduleData CircleExample(int count, ActuatorKind actuator, Interpolatio
       u.col(i) = d / d.norm();
     }
     x.tensions_ref = u.transpose() * (u * u.transpose()).ldlt().solve(Eigen::Vector3d(0, 0, weight));
-    const double unit = actuator == ActuatorKind::kRate ? 2e-4 : 2e-5;  // (m/s)/N or m/N
-    x.K_T = unit * (1 + 0.1 * std::sin(omega * x.s)) * Eigen::MatrixXd::Identity(n, n);
-    x.K_T(0, 1) = 0.05 * unit * std::cos(omega * x.s);  // asymmetric: rows and columns differ
-    x.K_T(1, 0) = 0.03 * unit;
+    // Integral force feedback pays cable out when its tension rises: K_T = −g·I, g > 0.
+    const double g = actuator == ActuatorKind::kRate ? 2e-4 : 2e-5;  // (m/s)/N or m/N
+    x.K_T = -g * (1 + 0.1 * std::sin(omega * x.s)) * Eigen::MatrixXd::Identity(n, n);
+    x.K_T(0, 1) = -0.05 * g * std::cos(omega * x.s);  // asymmetric: rows and columns differ
+    x.K_T(1, 0) = -0.03 * g;
     x.K_L = Eigen::VectorXd::Constant(n, actuator == ActuatorKind::kRate ? 0.5 : 0.0);
     data.samples.push_back(x);
   }

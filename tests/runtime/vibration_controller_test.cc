@@ -64,13 +64,13 @@ TEST(VibrationController, SaturatesAndCountsTheCutEntries) {
   options.command_max = 0.002;
   VibrationController controller(Example(ActuatorKind::kRate), options);
   const ScheduleSample& x = controller.schedule().data().samples[0];
-  // K_T ≈ 2e-4 (m/s)/N: ΔT = (−100, 100, 1, 0) asks (≈ +0.02, −0.02, −2e-4, ~0).
+  // K_T ≈ −2e-4·I (m/s)/N: ΔT = (−100, 100, 1, 0) asks (≈ −0.02, +0.02, +2e-4, ~0).
   const Eigen::Vector4d tensions = x.tensions_ref + Eigen::Vector4d(-100, 100, 1, 0);
   Eigen::Vector4d command;
   const ControllerStatus status = controller.Step(0.0, tensions, Eigen::Vector4d::Zero(), command);
   EXPECT_EQ(status.num_saturated, 2);
-  EXPECT_EQ(command[0], 0.002);
-  EXPECT_EQ(command[1], -0.001);
+  EXPECT_EQ(command[0], -0.001);
+  EXPECT_EQ(command[1], 0.002);
   EXPECT_DOUBLE_EQ(command[2], -x.K_T(2, 2) * 1.0);
 }
 
