@@ -53,7 +53,7 @@ fuzz: deps fuzz-deps
 	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target schedule_loader_fuzzer
 	mkdir -p $(BUILD_DIR)-fuzz/corpus
 	$(BUILD_DIR)-fuzz/bin/schedule_loader_fuzzer -max_total_time=$(FUZZ_SECONDS) \
-	  $(BUILD_DIR)-fuzz/corpus tests/runtime/data
+	  $(BUILD_DIR)-fuzz/corpus tests/runtime/data examples/schedules
 
 clean:
 	rm -rf $(BUILD_DIR) $(BUILD_DIR)-sanitize $(BUILD_DIR)-fuzz

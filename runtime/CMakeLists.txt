@@ -1,5 +1,9 @@
 # cdpm::runtime — what controllers link. Stands alone: no design/, no Ipopt, no NLopt.
 # <nlohmann/json.hpp> is used only inside src/ (never in a public header).
+if(CDPM_FUZZ)
+  # The fuzz build (make fuzz, its own build dir): coverage and sanitizers in the library too.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+endif()
 file(GLOB CDPM_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc
                                               ${CMAKE_CURRENT_SOURCE_DIR}/src/json/*.cc)
 add_library(cdpm_runtime STATIC ${CDPM_RUNTIME_SOURCES})
@@ -44,7 +48,6 @@ if(CDPM_FUZZ)
     message(FATAL_ERROR "CDPM_FUZZ=ON needs clang (CXX=clang++)")
   endif()
   add_executable(schedule_loader_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/schedule_loader_fuzzer.cc)
-  target_compile_options(schedule_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(schedule_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(schedule_loader_fuzzer PRIVATE cdpm::runtime cdpm_warnings)
 endif()

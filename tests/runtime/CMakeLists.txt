@@ -26,3 +26,12 @@ add_test(NAME runtime_install_consumer
                  -DSCHEDULE=${PROJECT_SOURCE_DIR}/examples/schedules/example-rate.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(runtime_install_consumer PROPERTIES TIMEOUT 300)
+
+if(TARGET cdpm-design)
+  add_test(NAME runtime_eval_command
+           COMMAND ${CMAKE_COMMAND} -DCDPM=$<TARGET_FILE:cdpm-design>
+                   -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/schedules/example-rate.json
+                   -DBAD=${CMAKE_CURRENT_SOURCE_DIR}/data/kt-string.json
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_command_check.cmake)
+  set_tests_properties(runtime_eval_command PROPERTIES TIMEOUT 60)
+endif()

@@ -1,0 +1,87 @@
+// cdpm-design eval: the schedule interpolated at one s (what the runtime controller would use).
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "arg_parser.h"
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/schedule_interpolator.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Vector(const Eigen::VectorXd& v) {
+  ordered_json out = ordered_json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  return out;
+}
+
+std::string Row(const Eigen::VectorXd& v) {
+  std::string text;
+  char number[32];
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    std::snprintf(number, sizeof number, " %13.6g", v[i]);
+    text += number;
+  }
+  return text;
+}
+
+int RunEval(const std::vector<std::string>& args) {
+  ArgParser parser("eval",
+                   "Prints the schedule interpolated at s: K_T (N x N, row i = cable i's command),\n"
+                   "K_L, lengths L(s) [m], reference tensions T_ref(s) [N], the nominal EE position,\n"
+                   "and whether s was clamped to the range (non-periodic schedules).");
+  parser.AddOption("schedule", "FILE", "gain-schedule file (docs/schedule-format.md)");
+  parser.AddOption("s", "S", "value of the scheduling variable (time [s])");
+  parser.AddFlag("json", "print JSON (keys s, s_used, range, clamped, K_T, K_L, lengths, tensions_ref, ee_position)");
+  if (!parser.Parse(args)) return 0;
+  const std::string path = parser.String("schedule");
+  const double s = parser.Number("s");
+  const GainSchedule schedule = LoadGainSchedule(path);
+  ScheduleWorkspace workspace(schedule);
+  ScheduleEvaluation e(schedule);
+  Evaluate(schedule, s, &workspace, &e);
+
+  if (parser.Flag("json")) {
+    ordered_json k_t = ordered_json::array();
+    for (Eigen::Index i = 0; i < e.K_T.rows(); ++i) k_t.push_back(Vector(e.K_T.row(i).transpose()));
+    const ordered_json out = {{"s", s},
+                              {"s_used", e.s_used},
+                              {"range", ScheduleRangeName(e.range)},
+                              {"clamped", e.clamped},
+                              {"K_T", k_t},
+                              {"K_L", Vector(e.K_L)},
+                              {"lengths", Vector(e.lengths)},
+                              {"tensions_ref", Vector(e.tensions_ref)},
+                              {"ee_position", Vector(e.ee_position)}};
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: N = %d, %s actuator, %s, %s, s in [%g, %g], %d samples\n", path.c_str(),
+              schedule.num_cables(), ActuatorKindName(schedule.actuator()),
+              InterpolationName(schedule.interpolation()),
+              schedule.periodic() ? "periodic" : "not periodic", schedule.s_min(), schedule.s_max(),
+              schedule.num_samples());
+  if (e.clamped) {
+    std::printf("s = %.17g is outside the range (%s): CLAMPED to s = %.17g\n", s,
+                ScheduleRangeName(e.range), e.s_used);
+  } else {
+    std::printf("s = %.17g (evaluated at %.17g)\n", s, e.s_used);
+  }
+  const bool rate = schedule.actuator() == ActuatorKind::kRate;
+  std::printf("K_T [%s/N], row i = cable i:\n", rate ? "(m/s)" : "m");
+  for (Eigen::Index i = 0; i < e.K_T.rows(); ++i) std::printf(" %s\n", Row(e.K_T.row(i).transpose()).c_str());
+  std::printf("K_L [1/s]:          %s\n", Row(e.K_L).c_str());
+  std::printf("lengths [m]:        %s\n", Row(e.lengths).c_str());
+  std::printf("tensions_ref [N]:   %s\n", Row(e.tensions_ref).c_str());
+  std::printf("ee_position [m]:    %s\n", Row(e.ee_position).c_str());
+  return 0;
+}
+
+const Registration kEval{{"eval", "interpolate a gain schedule at s (K_T, K_L, L, T_ref)", &RunEval}};
+
+}  // namespace
+}  // namespace cdpm::cli
