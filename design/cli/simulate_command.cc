@@ -49,7 +49,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   parser.AddOption("duration", "S", "simulated time [s]; default: the trajectory's duration");
   parser.AddOption("start", "STATE", "rest (static equilibrium at the start) | moving", "rest");
   parser.AddOption("integrator", "NAME", "generalized-alpha | rk4", "generalized-alpha");
-  parser.AddOption("rho-inf", "R", "generalised-alpha spectral radius at infinity, [0, 1]", "0.9");
+  parser.AddOption("rho-inf", "R", "generalised-alpha spectral radius at infinity, [0, 1]", "0.5");
   parser.AddOption("control-rate", "HZ", "controller rate, zero-order hold [Hz]", "1000");
   parser.AddOption("steps-per-period", "K", "implicit steps per control period", "1");
   parser.AddOption("winch-lag", "S", "winch lag tau [s]; default: the schedule's");

@@ -40,6 +40,7 @@ const char* SimulationStatusName(SimulationStatus status) {
     case SimulationStatus::kCompleted: return "completed";
     case SimulationStatus::kNewtonFailure: return "newton-failure";
     case SimulationStatus::kNonFinite: return "non-finite";
+    case SimulationStatus::kDiverged: return "diverged";
   }
   return "?";
 }
@@ -327,8 +328,11 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   auto refresh_tensions = [&](double t) {
     if (rk4 || !ga) dynamics.Evaluate(t, state_x(), state_v(), &force, nullptr, nullptr);
   };
+  const double diverged_tension = kDivergedTensionFactor * model.robot().tension_max;
+  // Returns false when a tension shows a numerical blow-up.
   auto track_tensions = [&](bool first) {
     const Eigen::MatrixXd& te = dynamics.element_tensions();
+    if (!(te.maxCoeff() <= diverged_tension)) return false;
     for (int i = 0; i < num_cables; ++i) {
       summary.tension_min_n[i] = std::min(summary.tension_min_n[i], te.row(i).minCoeff());
       summary.tension_max_n[i] = std::max(summary.tension_max_n[i], te.row(i).maxCoeff());
@@ -341,6 +345,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
         slack(i, k) = now;
       }
     }
+    return true;
   };
   auto offsets_at = [&](double t, Eigen::VectorXd* out, Eigen::VectorXd* rates) {
     for (int i = 0; i < num_cables; ++i) {
@@ -432,7 +437,12 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
         refresh_tensions(t_end);
       }
       ++summary.steps;
-      track_tensions(false);
+      if (!track_tensions(false)) {
+        result.status = SimulationStatus::kDiverged;
+        result.message = "diverged at t = " + Num(t_end) + " s: an element tension exceeds " +
+                         Num(diverged_tension) + " N (try a smaller step or rho_inf)";
+        break;
+      }
     }
     if (result.status != SimulationStatus::kCompleted) break;
     const double t1 = (period + 1) * control_period;

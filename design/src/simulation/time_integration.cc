@@ -85,6 +85,7 @@ void GeneralizedAlphaIntegrator::Initialize(double t, const Eigen::VectorXd& x,
   t_ = t;
   x_ = x;
   v_ = v;
+  factorized_ = false;
   system_->Evaluate(t_, x_, v_, &f_, nullptr, nullptr);
   system_->Mass(t_, &mass_);
   RequireSamePattern(mass_, jacobian_);
@@ -113,27 +114,40 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   x1_ = x_ + h * v_ + (0.5 * h * h) * a_;
   IntegratorStats stats;
   stats.converged = false;
+  // Modified Newton: the factorised Jacobian is kept from earlier iterations and steps while it
+  // contracts well (the tangent changes little over a step); it is refreshed at the current
+  // iterate when the correction shrinks by less than kRefreshRatio, or when h changed.
+  constexpr double kRefreshRatio = 0.1;
+  if (factorized_ && c_m != factorized_c_m_) factorized_ = false;
+  double previous_correction = INFINITY;
   for (int it = 1; it <= max_iterations_; ++it) {
     // x̂ = x0 + h v0 + h² (1/2 − β) a0, v̂ = v0 + h (1 − γ) a0.
     a1_ = (x1_ - x_ - h * v_ - (h * h * (0.5 - beta)) * a_) / (beta * h * h);
     v1_ = v_ + (h * (1.0 - gamma)) * a_ + (h * gamma) * a1_;
-    system_->Evaluate(t1, x1_, v1_, &f1_, &stiffness_, damped ? &damping_ : nullptr);
-    RequireSamePattern(stiffness_, jacobian_);
+    const bool refresh = !factorized_;
+    system_->Evaluate(t1, x1_, v1_, &f1_, refresh ? &stiffness_ : nullptr,
+                      refresh && damped ? &damping_ : nullptr);
     residual_ = (1.0 - af) * f1_ + af * f_;
     inertia_ = (1.0 - am) * a1_ + am * a_;
     residual_.noalias() -= mass_ * inertia_;  // = −R
-    double* j = jacobian_.valuePtr();
-    const double* m = mass_.valuePtr();
-    const double* k = stiffness_.valuePtr();
-    const double* c = damping_.valuePtr();
-    const Eigen::Index nnz = jacobian_.nonZeros();
-    if (damped) {
-      for (Eigen::Index e = 0; e < nnz; ++e) j[e] = c_m * m[e] + c_k * k[e] + c_c * c[e];
-    } else {
-      for (Eigen::Index e = 0; e < nnz; ++e) j[e] = c_m * m[e] + c_k * k[e];
+    if (refresh) {
+      RequireSamePattern(stiffness_, jacobian_);
+      double* j = jacobian_.valuePtr();
+      const double* m = mass_.valuePtr();
+      const double* k = stiffness_.valuePtr();
+      const double* c = damping_.valuePtr();
+      const Eigen::Index nnz = jacobian_.nonZeros();
+      if (damped) {
+        for (Eigen::Index e = 0; e < nnz; ++e) j[e] = c_m * m[e] + c_k * k[e] + c_c * c[e];
+      } else {
+        for (Eigen::Index e = 0; e < nnz; ++e) j[e] = c_m * m[e] + c_k * k[e];
+      }
+      solver_.factorize(jacobian_);
+      if (solver_.info() != Eigen::Success) break;
+      factorized_ = true;
+      factorized_c_m_ = c_m;
+      ++stats.factorizations;
     }
-    solver_.factorize(jacobian_);
-    if (solver_.info() != Eigen::Success) break;
     dx_ = solver_.solve(residual_);
     x1_ += dx_;
     stats.iterations = it;
@@ -143,7 +157,12 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
       stats.converged = true;
       break;
     }
+    // Slow contraction: refresh the tangent at the new iterate (this becomes full Newton when the
+    // step is strongly nonlinear, e.g. an element going slack).
+    if (stats.correction > kRefreshRatio * previous_correction) factorized_ = false;
+    previous_correction = stats.correction;
   }
+  if (!stats.converged) factorized_ = false;
   // Accept the state (also when not converged: the caller decides what to do with the status).
   a1_ = (x1_ - x_ - h * v_ - (h * h * (0.5 - beta)) * a_) / (beta * h * h);
   v1_ = v_ + (h * (1.0 - gamma)) * a_ + (h * gamma) * a1_;

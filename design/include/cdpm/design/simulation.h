@@ -45,7 +45,8 @@ struct SimulationOptions {
   double control_rate = 1000.0;  // [Hz] controller calls, zero-order hold in between
   int steps_per_control_period = 1;  // implicit step h = 1 / (control_rate · this)
   IntegratorKind integrator = IntegratorKind::kGeneralizedAlpha;
-  double rho_inf = 0.9;          // ρ∞ ∈ [0, 1] of generalised-α (1: no numerical damping)
+  double rho_inf = 0.5;          // ρ∞ ∈ [0, 1] of generalised-α (1: no numerical damping;
+                                 // 0.5: robust with slack at n = 40, see docs/simulate-command.md)
   double rk4_step_safety = 0.5;  // RK4 step = safety · 2.78 / ω_max (ω_max: Gershgorin bound)
   StartState start = StartState::kRest;  // rest: static equilibrium under L(0), ẋ = 0
   IkMethod ik = IkMethod::kSag;  // nominal lengths for kNone and kPaper
@@ -133,7 +134,14 @@ struct SimulationSummary {
   double real_time_factor = 0.0;  // duration_s / wall_time_s
 };
 
-enum class SimulationStatus { kCompleted, kNewtonFailure, kNonFinite };
+enum class SimulationStatus {
+  kCompleted,
+  kNewtonFailure,
+  kNonFinite,
+  kDiverged,  // an element tension beyond kDivergedTensionFactor · tension_max (numerical blow-up)
+};
+// A tension this many times the robot's T_max ends the run as kDiverged.
+constexpr double kDivergedTensionFactor = 100.0;
 const char* SimulationStatusName(SimulationStatus status);  // "completed", "newton-failure", ...
 
 struct SimulationResult {

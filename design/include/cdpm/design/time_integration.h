@@ -6,7 +6,8 @@
 //    J. Appl. Mech. 60 (1993) 371–375. Parameters from the spectral radius at infinity ρ∞;
 //    Newton iterations on the sparse tangent, whose pattern is analysed once.
 //  - Rk4Integrator: explicit classical Runge–Kutta on (x, ẋ), for cross-checking.
-// Both step without heap allocation after construction (workspaces sized from the system).
+// Both step without heap allocation after construction (workspaces sized from the system),
+// except inside Eigen's sparse factorisation (one small index array per factorisation).
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -54,6 +55,7 @@ OscillatorAccuracy GeneralizedAlphaAccuracy(double rho_inf, double omega_h);
 
 struct IntegratorStats {
   int iterations = 0;     // Newton iterations of the last step (0 for RK4)
+  int factorizations = 0; // Jacobian factorisations of the last step (modified Newton)
   bool converged = true;  // false: Newton did not reach the tolerance (the state is left as is)
   double correction = 0;  // last max |Δx| [m]
 };
@@ -87,7 +89,11 @@ class GeneralizedAlphaIntegrator final {
   Eigen::VectorXd x_, v_, a_, f_;                     // state and force at t_
   Eigen::VectorXd x1_, v1_, a1_, f1_, residual_, dx_, inertia_;  // the step's iterate
   Eigen::SparseMatrix<double> mass_, stiffness_, damping_, jacobian_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  // Natural ordering: the FE dof order (each cable's chain, then the EE) has no fill-in, and the
+  // input's upper triangle is factorised in place (no permuted copy).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> solver_;
+  bool factorized_ = false;      // solver_ holds a usable Jacobian
+  double factorized_c_m_ = 0.0;  // its mass coefficient (depends on h)
 };
 
 class Rk4Integrator final {
