@@ -54,7 +54,10 @@ int RunSimulate(const std::vector<std::string>& args) {
   parser.AddOption("steps-per-period", "K", "implicit steps per control period", "1");
   parser.AddOption("winch-lag", "S", "winch lag tau [s]; default: the schedule's");
   parser.AddOption("elements", "N", "elements per cable (overrides the robot's)");
-  parser.AddOption("paper-samples", "K", "samples of the paper controller's length synthesis", "40");
+  parser.AddOption("paper-samples", "K", "samples of the paper controller's schedule", "40");
+  parser.AddOption("paper-gain", "G",
+                   "paper controller with a hand-set decentralised gain K_T = G I [m/N] instead of "
+                   "the length synthesis");
   parser.AddOption("output-interval", "S", "time-series spacing [s]; default: every control period");
   parser.AddOption("out", "DIR", "output directory (created)");
   parser.AddFlag("json", "print the summary JSON on stdout");
@@ -92,9 +95,17 @@ int RunSimulate(const std::vector<std::string>& args) {
   const Trajectory trajectory =
       parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
   if (kind == "paper" && !schedule) {
-    std::fprintf(stderr, "simulate: designing the paper controller (length synthesis, %s IK)...\n",
-                 IkMethodName(options.ik));
-    schedule = DesignPaperController(robot, trajectory, options.ik, parser.Integer("paper-samples", 2));
+    const int samples = parser.Integer("paper-samples", 2);
+    if (parser.Has("paper-gain")) {
+      const int n = robot.num_cables();
+      schedule = ConstantGainSchedule(robot, trajectory, options.ik, ActuatorKind::kLength, 0.0,
+                                      parser.Number("paper-gain") * Eigen::MatrixXd::Identity(n, n),
+                                      Eigen::VectorXd::Zero(n), samples);
+    } else {
+      std::fprintf(stderr, "simulate: designing the paper controller (length synthesis, %s IK)...\n",
+                   IkMethodName(options.ik));
+      schedule = DesignPaperController(robot, trajectory, options.ik, samples);
+    }
   }
 
   const FeModel model(robot);

@@ -167,6 +167,16 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
 GainSchedule DesignPaperController(const RobotDescription& robot, const Trajectory& trajectory,
                                    IkMethod ik = IkMethod::kSag, int samples = 40);
 
+// A schedule along a trajectory with the same gains everywhere: at `samples` times (periodic:
+// k·T/K, the end not repeated; else k·T/(K−1)) the nominal configuration of the IK with the EE's
+// d'Alembert force (lengths, EE-end tensions, EE position), and K_T, K_L. For the seed's
+// controller with a hand-set gain (`length`, K_T = g·I, K_L = 0), or a fixed-gain rate baseline.
+// PCHIP interpolation. Throws InputError for an unreachable point or gains of the wrong size.
+GainSchedule ConstantGainSchedule(const RobotDescription& robot, const Trajectory& trajectory,
+                                  IkMethod ik, ActuatorKind actuator, double winch_lag,
+                                  const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L,
+                                  int samples = 40);
+
 // summary.json: the keys of docs/simulate-command.md (ee_error_max_mm [3], ..., wall_time_s).
 std::string SimulationSummaryToJson(const SimulationSummary& summary);
 // The time series as CSV: a header line, then one row per sample (columns in the docs).
