@@ -65,6 +65,8 @@ void SimulationOptions::Validate() const {
   Require(std::isfinite(ik_sample_interval) && ik_sample_interval > 0, "ik_sample_interval",
           ik_sample_interval, "must be > 0 [s]");
   Require(newton_max_iterations >= 1, "newton_max_iterations", newton_max_iterations, "must be >= 1");
+  Require(max_step_halvings >= 0 && max_step_halvings <= 20, "max_step_halvings", max_step_halvings,
+          "must be in [0, 20]");
   Require(std::isfinite(newton_tolerance) && newton_tolerance > 0, "newton_tolerance", newton_tolerance,
           "must be > 0 [m]");
   Require(std::isfinite(output_interval) && output_interval >= 0, "output_interval", output_interval,
@@ -410,21 +412,32 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   record(0.0);
   summary.setup_time_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
 
+  // One implicit step of size dt; a Newton failure is retried as two halves (recursively).
+  IntegratorStats last_stats;
+  auto advance = [&](auto& self, double dt, int depth) -> bool {
+    last_stats = ga->Step(dt);
+    summary.newton_iterations += last_stats.iterations;
+    summary.factorizations += last_stats.factorizations;
+    summary.max_newton_iterations = std::max(summary.max_newton_iterations, last_stats.iterations);
+    if (last_stats.converged) return true;
+    if (depth >= options.max_step_halvings || !std::isfinite(last_stats.correction)) return false;
+    ++summary.step_subdivisions;
+    return self(self, 0.5 * dt, depth + 1) && self(self, 0.5 * dt, depth + 1);
+  };
+
   const auto loop_start = Clock::now();
   for (long period = 0; period < num_periods && result.status == SimulationStatus::kCompleted; ++period) {
     const double t0 = period * control_period;
     for (int sub = 0; sub < substeps; ++sub) {
       const double t_end = t0 + (sub + 1) * h;
       if (ga) {
-        const IntegratorStats stats = ga->Step(h);
-        summary.newton_iterations += stats.iterations;
-        summary.max_newton_iterations = std::max(summary.max_newton_iterations, stats.iterations);
-        if (!stats.converged) {
-          result.status = std::isfinite(stats.correction) ? SimulationStatus::kNewtonFailure
-                                                          : SimulationStatus::kNonFinite;
-          result.message = "Newton did not converge at t = " + Num(t_end) + " s (" +
-                           std::to_string(stats.iterations) + " iterations, last correction " +
-                           Num(stats.correction) + " m)";
+        if (!advance(advance, h, 0)) {
+          result.status = std::isfinite(last_stats.correction) ? SimulationStatus::kNewtonFailure
+                                                               : SimulationStatus::kNonFinite;
+          result.message = "Newton did not converge at t = " + Num(ga->time()) + " s even with h/" +
+                           std::to_string(1 << options.max_step_halvings) + " (" +
+                           std::to_string(last_stats.iterations) + " iterations, last correction " +
+                           Num(last_stats.correction) + " m)";
           break;
         }
       } else {
@@ -521,6 +534,8 @@ std::string SimulationSummaryToJson(const SimulationSummary& s) {
   j["steps"] = s.steps;
   j["newton_iterations"] = s.newton_iterations;
   j["max_newton_iterations"] = s.max_newton_iterations;
+  j["factorizations"] = s.factorizations;
+  j["step_subdivisions"] = s.step_subdivisions;
   j["status"] = s.status;
   j["message"] = s.message;
   j["setup_time_s"] = s.setup_time_s;

@@ -163,7 +163,8 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
     previous_correction = stats.correction;
   }
   if (!stats.converged) factorized_ = false;
-  // Accept the state (also when not converged: the caller decides what to do with the status).
+  // Not converged: the state stays at t (the caller may retry with smaller steps).
+  if (!stats.converged) return stats;
   a1_ = (x1_ - x_ - h * v_ - (h * h * (0.5 - beta)) * a_) / (beta * h * h);
   v1_ = v_ + (h * (1.0 - gamma)) * a_ + (h * gamma) * a1_;
   system_->Evaluate(t1, x1_, v1_, &f1_, nullptr, nullptr);

@@ -53,6 +53,8 @@ struct SimulationOptions {
   double winch_lag = -1.0;       // τ [s]; < 0: the schedule's (0 without a schedule)
   double ik_sample_interval = 0.02;  // [s] spacing of the IK table of L_nom (kNone, kPaper)
   int newton_max_iterations = 30;    // per implicit step
+  int max_step_halvings = 6;         // a step whose Newton fails is retried as two halves, down
+                                     // to h / 2^this (non-smooth slack transitions)
   double newton_tolerance = 1e-10;   // [m] max |Newton correction| of a position
   double output_interval = 0.0;      // [s] time-series spacing; 0: every control period
   bool record_series = true;         // false: summary only (benchmarks)
@@ -128,7 +130,9 @@ struct SimulationSummary {
   double duration_s = 0.0, time_step_s = 0.0, winch_lag_s = 0.0;
   int steps = 0;
   long newton_iterations = 0;  // total (implicit integrator)
+  long factorizations = 0;     // Jacobian factorisations, total (modified Newton)
   int max_newton_iterations = 0;  // worst step
+  int step_subdivisions = 0;      // implicit steps retried as two halves (Newton failed)
   double wall_time_s = 0.0;       // the integration loop (setup excluded; see setup_time_s)
   double setup_time_s = 0.0;      // IK table, initial equilibrium, factorisation analysis
   double real_time_factor = 0.0;  // duration_s / wall_time_s

@@ -56,7 +56,8 @@ OscillatorAccuracy GeneralizedAlphaAccuracy(double rho_inf, double omega_h);
 struct IntegratorStats {
   int iterations = 0;     // Newton iterations of the last step (0 for RK4)
   int factorizations = 0; // Jacobian factorisations of the last step (modified Newton)
-  bool converged = true;  // false: Newton did not reach the tolerance (the state is left as is)
+  bool converged = true;  // false: Newton did not reach the tolerance; the generalised-α state
+                          // is then left at the start of the step (retry with smaller steps)
   double correction = 0;  // last max |Δx| [m]
 };
 

@@ -1,0 +1,81 @@
+// The nonlinear simulation (issue 5 §6): 10 s of the paper case (circle, from rest) with the
+// scheduled controller (target < 1 s wall), and how the cost grows with the elements per cable
+// n = 5, 10, 20, 40. Counters: rtf = simulated / wall time of the integration loop, newton =
+// Newton iterations per step, factor = Jacobian factorisations per step, setup_s = IK table,
+// initial equilibrium, pattern analysis (not in the loop).
+//
+// The schedule: schedules/paper-circle.json (`make schedules`) when present; otherwise a
+// fixed-gain rate schedule along the circle with the decentralised-scan gains at its centre
+// (same cost structure: interpolation, controller, winch state), stated on stderr.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "cdpm/design/gain_synthesis.h"
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/linearization.h"
+#include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/design/simulation.h"
+
+namespace cdpm {
+namespace {
+
+const GainSchedule& PaperSchedule() {
+  static const std::unique_ptr<GainSchedule> schedule = [] {
+    const std::string path = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+    if (std::ifstream(path).good()) {
+      std::fprintf(stderr, "simulation_bench: schedule %s\n", path.c_str());
+      return std::make_unique<GainSchedule>(LoadGainSchedule(path));
+    }
+    RobotDescription robot = PaperRobot();
+    robot.rayleigh_beta = kAssumedStructuralBeta;
+    const FeModel model(robot);
+    const Equilibrium eq =
+        SolveInverseKinematics(model, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), IkMethod::kSag);
+    const ActuatorModel actuator;  // rate, no lag
+    const Gains gains = ScanDecentralizedGain(Linearize(model, eq), actuator, SynthesisOptions{}, 1.0).gains;
+    std::fprintf(stderr, "simulation_bench: %s not found; fixed-gain rate schedule K_T = %.3g I, K_L = 1\n",
+                 path.c_str(), gains.K_T(0, 0));
+    return std::make_unique<GainSchedule>(ConstantGainSchedule(
+        PaperRobot(), PaperCircle(), IkMethod::kSag, ActuatorKind::kRate, 0.0, gains.K_T, gains.K_L));
+  }();
+  return *schedule;
+}
+
+void Run(benchmark::State& state, ControllerKind kind) {
+  RobotDescription robot = kind == ControllerKind::kSchedule ? PaperSchedule().data().robot : PaperRobot();
+  robot.elements_per_cable = static_cast<int>(state.range(0));
+  const FeModel model(robot);
+  SimulationController controller;
+  controller.kind = kind;
+  if (kind == ControllerKind::kSchedule) controller.schedule = &PaperSchedule();
+  SimulationOptions options;  // 10 s, 1 kHz, generalised-α, from rest
+  SimulationResult result;
+  double loop_s = 0.0;
+  for (auto _ : state) {
+    result = Simulate(model, PaperCircle(), controller, options);
+    loop_s += result.summary.wall_time_s;
+    benchmark::DoNotOptimize(result.summary.ee_error_max_mm.data());
+  }
+  const SimulationSummary& s = result.summary;
+  state.counters["rtf"] = s.duration_s * state.iterations() / loop_s;
+  state.counters["loop_s"] = loop_s / state.iterations();
+  state.counters["setup_s"] = s.setup_time_s;
+  state.counters["newton"] = static_cast<double>(s.newton_iterations) / s.steps;
+  state.counters["factor"] = static_cast<double>(s.factorizations) / s.steps;
+  state.counters["dofs"] = model.num_dofs();
+  state.counters["ok"] = s.status == "completed";
+}
+
+void BM_PaperCircleScheduled(benchmark::State& state) { Run(state, ControllerKind::kSchedule); }
+void BM_PaperCircleNoControl(benchmark::State& state) { Run(state, ControllerKind::kNone); }
+
+BENCHMARK(BM_PaperCircleScheduled)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperCircleNoControl)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cdpm
+
+BENCHMARK_MAIN();
