@@ -16,25 +16,14 @@
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/simulation.h"
+#include "simulation/discrete_fit.h"
 
 namespace cdpm {
 namespace {
 
-// Least-squares fit of x_{k+2} = p x_{k+1} + q x_k; returns the continuous eigenvalue
-// log(z)/Δt of the root z with Im z > 0 (a signal made of one damped complex pair).
+// The continuous eigenvalue log(z)/Δt of a sampled single damped complex pair.
 std::complex<double> FitEigenvalue(const std::vector<double>& x, double dt) {
-  const int rows = static_cast<int>(x.size()) - 2;
-  Eigen::MatrixXd a(rows, 2);
-  Eigen::VectorXd b(rows);
-  for (int k = 0; k < rows; ++k) {
-    a(k, 0) = x[k + 1];
-    a(k, 1) = x[k];
-    b[k] = x[k + 2];
-  }
-  const Eigen::Vector2d pq = a.colPivHouseholderQr().solve(b);
-  const std::complex<double> z =
-      0.5 * (pq[0] + std::sqrt(std::complex<double>(pq[0] * pq[0] + 4.0 * pq[1])));
-  return std::log(z.imag() >= 0 ? z : std::conj(z)) / dt;
+  return std::log(testing::FitDiscretePair(x)) / dt;
 }
 
 // A schedule holding one configuration and constant gains over s ∈ [0, 10].

@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 
+#include "simulation/discrete_fit.h"
+
 namespace cdpm {
 namespace {
 
@@ -95,22 +97,7 @@ class SpringChain final : public SecondOrderSystem {
   Eigen::SparseMatrix<double> pattern_;
 };
 
-// Fits x_{k+2} = p x_{k+1} + q x_k by least squares and returns the root with Im > 0 of
-// z² − p z − q, i.e. the discrete eigenvalue of a signal made of one complex pair.
-std::complex<double> FitDiscretePair(const std::vector<double>& x) {
-  const int rows = static_cast<int>(x.size()) - 2;
-  Eigen::MatrixXd a(rows, 2);
-  Eigen::VectorXd b(rows);
-  for (int k = 0; k < rows; ++k) {
-    a(k, 0) = x[k + 1];
-    a(k, 1) = x[k];
-    b[k] = x[k + 2];
-  }
-  const Eigen::Vector2d pq = a.colPivHouseholderQr().solve(b);
-  const std::complex<double> disc = std::sqrt(std::complex<double>(pq[0] * pq[0] + 4.0 * pq[1]));
-  const std::complex<double> z = 0.5 * (pq[0] + disc);
-  return z.imag() > 0 ? z : std::conj(z);
-}
+using testing::FitDiscretePair;
 
 TEST(GeneralizedAlphaAccuracy, RhoOneIsTheTrapezoidalRule) {
   // Newmark average acceleration (β = 1/4, γ = 1/2): |λ| = 1 and Ω̄ = 2 atan(Ω/2)
