@@ -28,7 +28,7 @@ Modes ComputeModes(const LinearModel& model) {
     lambda = solver.eigenvalues();
     modes.shapes = s.asDiagonal() * solver.eigenvectors();
   } else {
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K, M, Eigen::ComputeEigenvectors | Eigen::ABx_lx);
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K, M, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
     CDPM_DEMAND(solver.info() == Eigen::Success);
     lambda = solver.eigenvalues();
     modes.shapes = solver.eigenvectors();
