@@ -1,0 +1,99 @@
+// cdpm-design modes: the equilibrium at a point and the natural frequencies with their EE
+// participation (docs/modes-command.md).
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "arg_parser.h"
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/linearization.h"
+#include "cdpm/design/modal_analysis.h"
+#include "cdpm/runtime/robot_description.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+void PrintTable(const FeModel& model, const Eigen::Vector3d& p, IkMethod method,
+                const Equilibrium& eq, const Modes& modes) {
+  const RobotDescription& r = model.robot();
+  const Eigen::Vector3d ee = eq.ee_position();
+  std::printf("robot %s (%s): N = %d cables, n = %d elements, %s mass, ndof = %d\n",
+              r.name.empty() ? "(unnamed)" : r.name.c_str(), RobotFingerprint(r).c_str(),
+              model.num_cables(), model.elements_per_cable(), MassModelName(r.mass_model),
+              model.num_dofs());
+  std::printf("%s IK at p = (%.6g, %.6g, %.6g) m\n", IkMethodName(method), p.x(), p.y(), p.z());
+  std::printf("equilibrium: EE at (%.9f, %.9f, %.9f) m, EE - p = (%.4f, %.4f, %.4f) mm, "
+              "residual %.2e N\n\n",
+              ee.x(), ee.y(), ee.z(), 1e3 * (ee.x() - p.x()), 1e3 * (ee.y() - p.y()),
+              1e3 * (ee.z() - p.z()), eq.residual);
+  std::printf("cable  unstressed L [m]  tension EE end [N]  tension anchor end [N]\n");
+  for (int i = 0; i < model.num_cables(); ++i) {
+    std::printf("%5d  %16.9f  %18.6f  %22.6f\n", i, eq.L[i], eq.tension_ee_end[i],
+                eq.tension_anchor_end[i]);
+  }
+  std::printf("\nmode  frequency [Hz]  EE participation\n");
+  for (int j = 0; j < modes.frequencies_hz.size(); ++j) {
+    std::printf("%4d  %14.6f  %16.6f\n", j + 1, modes.frequencies_hz[j], modes.ee_participation[j]);
+  }
+}
+
+int RunModes(const std::vector<std::string>& args) {
+  ArgParser parser("modes",
+                   "Solves the inverse kinematics at a point, the FE static equilibrium under the\n"
+                   "lengths found, and the undamped modes of the linearisation there: prints the EE\n"
+                   "position, the unstressed lengths, the tensions at both ends of every cable, and\n"
+                   "every natural frequency with its EE participation.");
+  parser.AddOption("robot", "FILE", "robot file (docs/robot-format.md); default: the paper case");
+  parser.AddOption("at", "X,Y,Z", "desired EE position [m] (negative values: --at=-1,2,0)", "0,0,0");
+  parser.AddOption("ik", "METHOD", "massless (the seed's) | sag (EE exactly at the point)", "massless");
+  parser.AddOption("mass", "MODEL", "lumped | consistent; default: the robot's mass_model");
+  parser.AddOption("elements", "n", "elements per cable; default: the robot's elements_per_cable");
+  parser.AddFlag("json", "print one JSON object instead of the table");
+  if (!parser.Parse(args)) return 0;
+
+  RobotDescription robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot")) : PaperRobot();
+  if (parser.Has("mass")) {
+    robot.mass_model = parser.Choice("mass", {"lumped", "consistent"}) == "lumped" ? MassModel::kLumped
+                                                                                   : MassModel::kConsistent;
+  }
+  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1);
+  const Eigen::Vector3d p = parser.Numbers("at", 3);
+  const IkMethod method =
+      parser.Choice("ik", {"massless", "sag"}) == "massless" ? IkMethod::kMassless : IkMethod::kSag;
+
+  const FeModel model(robot);  // validates (e.g. --elements with a weightless cable)
+  const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), method);
+  const Modes modes = ComputeModes(Linearize(model, eq));
+
+  if (parser.Flag("json")) {
+    const nlohmann::json out = {
+        {"robot", robot.name},
+        {"fingerprint", RobotFingerprint(robot)},
+        {"at", {p.x(), p.y(), p.z()}},
+        {"ik", IkMethodName(method)},
+        {"mass_model", MassModelName(robot.mass_model)},
+        {"elements_per_cable", robot.elements_per_cable},
+        {"ee_equilibrium", ToVector(eq.ee_position())},
+        {"lengths", ToVector(eq.L)},
+        {"tensions_ee_end", ToVector(eq.tension_ee_end)},
+        {"tensions_anchor_end", ToVector(eq.tension_anchor_end)},
+        {"residual", eq.residual},
+        {"frequencies_hz", ToVector(modes.frequencies_hz)},
+        {"ee_participation", ToVector(modes.ee_participation)}};
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    PrintTable(model, p, method, eq, modes);
+  }
+  return 0;
+}
+
+const Registration kModes{{"modes", "equilibrium and natural frequencies (with EE participation) at a point",
+                           &RunModes}};
+
+}  // namespace
+}  // namespace cdpm::cli
