@@ -21,12 +21,12 @@ Modes ComputeModes(const LinearModel& model) {
     CDPM_DEMAND(m.minCoeff() > 0);
     // K φ = ω² M φ  <=>  (M^{-1/2} K M^{-1/2}) v = ω² v, φ = M^{-1/2} v (mass-normalised).
     const Eigen::VectorXd s = m.cwiseSqrt().cwiseInverse();
-    Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
-    A = 0.5 * (A + A.transpose()).eval();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(A);
+    // The solver reads the lower triangle only.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.asDiagonal() * K * s.asDiagonal());
     CDPM_DEMAND(solver.info() == Eigen::Success);
     lambda = solver.eigenvalues();
-    modes.shapes = s.asDiagonal() * solver.eigenvectors();
+    modes.shapes = solver.eigenvectors();
+    modes.shapes.array().colwise() *= s.array();
   } else {
     const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K, M, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
     CDPM_DEMAND(solver.info() == Eigen::Success);
