@@ -89,6 +89,7 @@ TEST(ModesCommand, BadInputsExitNonZeroWithOneLine) {
     EXPECT_NE(run.err.find(c.expected), std::string::npos) << c.args << ": " << run.err;
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << c.args << ": " << run.err;
   }
+  std::remove(bad_robot.c_str());
 }
 
 TEST(ModesCommand, HelpExitsZero) {
