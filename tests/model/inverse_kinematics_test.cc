@@ -190,13 +190,16 @@ TEST(InverseKinematics, UnreachablePointsNamePAndTheCable) {
   ExpectUnreachable(weak_model, {0, 0, 0}, IkMethod::kMassless, "(0, 0, 0)", "above T_max");
 }
 
+// With T_min = 0.5 N the distribution puts cable 1 at its lower bound near the corner (19, 5, 0),
+// but 40 m of cable weigh 16 N: no length lets its last element carry only 0.5 N at p.
 TEST(InverseKinematics, CableThatCannotCarryItsOwnWeightIsNamed) {
-  // A very heavy cable 2: an EE-end tension of T_min cannot hold it up to p.
   RobotDescription robot = PaperRobot();
-  robot.cables[2].mass_per_length = 30.0;
-  robot.tension_min = 10.0;
+  robot.tension_min = 0.5;
   const FeModel model(robot);
-  ExpectUnreachable(model, {-18.0, 14.0, -9.0}, IkMethod::kSag, "(-18, 14, -9)", "cable");
+  ExpectUnreachable(model, {19.0, 5.0, 0.0}, IkMethod::kSag, "(19, 5, 0)",
+                    "cable 1 cannot reach it with an EE-end tension of 0.5 N");
+  // The massless method knows nothing of the weight: it returns lengths (the EE then sags).
+  EXPECT_NO_THROW(SolveInverseKinematics(model, {19.0, 5.0, 0.0}, Eigen::Vector3d::Zero(), IkMethod::kMassless));
 }
 
 }  // namespace

@@ -155,6 +155,33 @@ TEST(StaticEquilibrium, SlackCableIsAnErrorNamingIt) {
   }
 }
 
+// A cable ten times longer than its chord with only 5 elements hangs in a loop whose bottom
+// element carries no tension: slack at the equilibrium, an error naming cable and element. With 50
+// elements the same cable is a taut (deep) chain and converges.
+TEST(StaticEquilibrium, LoopedCableWithASlackElementIsNamed) {
+  RobotDescription robot = PaperRobot();
+  for (int n : {5, 50}) {
+    robot.elements_per_cable = n;
+    const FeModel model(robot);
+    Eigen::VectorXd L = 0.999 * Chords(model, {0.0, 0.0, 0.0});
+    L[2] *= 10.0;
+    if (n == 50) {
+      const Equilibrium eq = SolveEquilibrium(model, L);
+      EXPECT_LT(eq.residual, 1e-7);
+      ExpectAllTaut(model, eq);
+      continue;
+    }
+    try {
+      SolveEquilibrium(model, L);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("cable 2"), std::string::npos) << message;
+      EXPECT_NE(message.find("element 3 of 5 is slack"), std::string::npos) << message;
+    }
+  }
+}
+
 TEST(StaticEquilibrium, NoConvergenceNamesTheResidualAndWhere) {
   const FeModel model(PaperRobot());
   EquilibriumOptions options;

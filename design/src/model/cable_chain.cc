@@ -66,6 +66,19 @@ class ChainShooter {
     return ev;
   }
 
+  // |B − E| when element k carries no tension (it is skipped; the others are taut) [m].
+  double GapWithoutElement(const Eigen::Vector3d& tau_n, int skipped, const Eigen::Vector3d& end) const {
+    Eigen::Vector3d e_sum = anchor_;
+    for (int k = 1; k <= spec_.elements; ++k) {
+      if (k == skipped) continue;
+      const Eigen::Vector3d t = ElementTension(tau_n, k);
+      const double T = t.norm();
+      if (!(T > 0)) return std::numeric_limits<double>::infinity();
+      e_sum += l_ * (t / T + t / spec_.axial_stiffness);
+    }
+    return (end - e_sum).norm();
+  }
+
   // ∂E/∂l at fixed τ_n (the factor l and the node weights ρ·l·g).
   Eigen::Vector3d EndDerivativeWrtElementLength(const Eigen::Vector3d& tau_n) const {
     const double ea = spec_.axial_stiffness;
@@ -94,7 +107,7 @@ CableChain SolveCableChain(const Eigen::Vector3d& anchor, const Eigen::Vector3d&
                            const CableSpec& spec, const Eigen::Vector3d* tension_guess) {
   CDPM_DEMAND(spec.elements >= 1 && spec.axial_stiffness > 0 && spec.mass_per_length >= 0);
   if (!(std::isfinite(L) && L > 0)) {
-    throw InputError("cable: expected a positive unstressed length, got " + Num(L));
+    throw InputError("expected a positive unstressed length, got " + Num(L));
   }
   const int n = spec.elements;
   const double l = L / n;
@@ -102,8 +115,8 @@ CableChain SolveCableChain(const Eigen::Vector3d& anchor, const Eigen::Vector3d&
   const double chord = chord_vector.norm();
   const double weight = spec.mass_per_length * L * spec.gravity;
   if (weight == 0 && chord <= L) {
-    throw InputError("cable: weightless and unstressed length " + Num(L) +
-                     " m >= chord " + Num(chord) + " m: slack, no taut equilibrium");
+    throw InputError("weightless and unstressed length " + Num(L) + " m >= chord " + Num(chord) +
+                     " m: slack, no taut equilibrium");
   }
   const ChainShooter shooter(anchor, l, spec);
 
@@ -134,11 +147,7 @@ CableChain SolveCableChain(const Eigen::Vector3d& anchor, const Eigen::Vector3d&
   for (;; ++iteration) {
     const Eigen::Vector3d gap = ev.end - end;  // ∇Φ
     if (gap.cwiseAbs().maxCoeff() <= 16 * kEps * scale) break;
-    if (iteration == kMaxIterations) {
-      throw InputError("cable: the chain equilibrium did not converge in " +
-                       std::to_string(kMaxIterations) + " iterations (end point gap " +
-                       Num(gap.norm()) + " m)");
-    }
+    if (iteration == kMaxIterations) break;
     const Eigen::Vector3d step = -ev.flexibility.ldlt().solve(gap);
     const double f0 = objective(ev, tau), slope = gap.dot(step);
     double alpha = 1.0;
@@ -153,11 +162,27 @@ CableChain SolveCableChain(const Eigen::Vector3d& anchor, const Eigen::Vector3d&
       if (cut == 60) break;
       alpha *= 0.5;
     }
-    if (!trial.regular) break;  // cannot happen for a strictly convex Φ unless at round-off
+    if (!trial.regular) break;
     const bool stalled = (alpha * step).cwiseAbs().maxCoeff() <= 4 * kEps * tau.cwiseAbs().maxCoeff();
     tau += alpha * step;
     ev = trial;
     if (stalled) break;
+  }
+  // Converged (or stalled at round-off: a gap of a few ulps of the geometry is accepted).
+  const double gap = (ev.end - end).norm();
+  if (!(gap <= 1e-10 * scale)) {
+    // The usual cause: the minimiser sits on the kink τ_k = 0 of Φ, i.e. element k is slack at
+    // the equilibrium (a very long cable hanging in a loop with few elements). Exact test: with
+    // τ_k = 0 (τ_n = (n−k)·w·ẑ) the other elements end within reach l of each other.
+    for (int k = 1; k <= n; ++k) {
+      const Eigen::Vector3d kink = (n - k) * spec.mass_per_length * l * spec.gravity * Eigen::Vector3d::UnitZ();
+      if (shooter.GapWithoutElement(kink, k, end) <= l) {
+        throw InputError("element " + std::to_string(k) + " of " + std::to_string(n) +
+                         " is slack at the equilibrium (zero tension; the cable hangs in a loop)");
+      }
+    }
+    throw InputError("the chain equilibrium did not converge in " + std::to_string(iteration) +
+                     " iterations (end point gap " + Num(gap) + " m)");
   }
 
   CableChain chain;

@@ -37,7 +37,16 @@ CableChain ChainWithEeTension(const FeModel& model, int i, const Eigen::Vector3d
                               double* L) {
   const CableSpec spec = detail::CableSpecOf(model, i);
   const Eigen::Vector3d anchor = model.anchor(i);
-  CableChain chain = SolveCableChain(anchor, p, *L, spec);
+  auto cannot = [&](const std::string& why) {
+    Unreachable(p, "cable " + std::to_string(i) + " cannot reach it with an EE-end tension of " +
+                       FormatNumber(tension) + " N (" + why + ")");
+  };
+  CableChain chain;
+  try {
+    chain = SolveCableChain(anchor, p, *L, spec);
+  } catch (const InputError& e) {
+    cannot(std::string("at L = ") + FormatNumber(*L) + " m: " + e.what());
+  }
   for (int it = 0;; ++it) {
     const Eigen::Vector3d tau = -chain.force_on_end;
     const double gap = tau.norm() - tension;
@@ -46,26 +55,28 @@ CableChain ChainWithEeTension(const FeModel& model, int i, const Eigen::Vector3d
     // The chain's tension carries round-off of (EA/L)·eps·|x|: stop when the step in L is at
     // the 1e-12 level (the EE then sits at p to far better than 1e-9 m).
     if (slope < 0 && std::abs(gap / slope) <= 1e-12 * *L) return chain;
-    if (!(slope < 0) || it == kMaxLengthIterations) {
-      Unreachable(p, "cable " + std::to_string(i) + " cannot reach it with an EE-end tension of " +
-                         FormatNumber(tension) + " N (its own weight needs more; closest " +
-                         FormatNumber(tau.norm()) + " N at L = " + FormatNumber(*L) + " m)");
-    }
+    const std::string closest = "its own weight needs more; closest " + FormatNumber(tau.norm()) +
+                                " N at L = " + FormatNumber(*L) + " m";
+    if (!(slope < 0) || it == kMaxLengthIterations) cannot(closest);
     double step = -gap / slope;
-    // Keep L positive; halve steps that do not reduce the gap.
+    // Keep L positive; halve steps that do not reduce the gap or leave no taut chain.
     for (int cut = 0;; ++cut) {
+      if (cut == 40) cannot(closest);
       const double trial_L = *L + step;
-      if (trial_L > 0) {
-        const Eigen::Vector3d guess = tau;
-        CableChain trial = SolveCableChain(anchor, p, trial_L, spec, &guess);
-        if (std::abs(trial.tension_ee_end() - tension) < std::abs(gap) ||
-            std::abs(gap) < 1e-6 * tension || cut == 30) {
-          *L = trial_L;
-          chain = std::move(trial);
-          break;
-        }
-      }
       step *= 0.5;
+      if (!(trial_L > 0)) continue;
+      CableChain trial;
+      try {
+        const Eigen::Vector3d guess = tau;
+        trial = SolveCableChain(anchor, p, trial_L, spec, &guess);
+      } catch (const InputError&) {
+        continue;  // a slack element: the cable is too long there
+      }
+      if (std::abs(trial.tension_ee_end() - tension) < std::abs(gap) || std::abs(gap) < 1e-6 * tension) {
+        *L = trial_L;
+        chain = std::move(trial);
+        break;
+      }
     }
   }
 }

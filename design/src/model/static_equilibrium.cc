@@ -138,7 +138,12 @@ Condensed EvaluateCondensed(const FeModel& model, const Eigen::VectorXd& L, cons
     Eigen::Vector3d guess;
     if (previous) guess = -previous->chains[i].force_on_end;
     const bool warm = previous && guess.norm() > 0;
-    c.chains.push_back(SolveCableChain(model.anchor(i), p, L[i], spec, warm ? &guess : nullptr));
+    try {
+      c.chains.push_back(SolveCableChain(model.anchor(i), p, L[i], spec, warm ? &guess : nullptr));
+    } catch (const InputError& e) {
+      throw InputError("static equilibrium: cable " + std::to_string(i) + " (EE at " +
+                       FormatVector(p) + " m): " + e.what());
+    }
     const CableChain& chain = c.chains.back();
     c.force += chain.force_on_end;
     c.stiffness += chain.end_stiffness;
@@ -150,13 +155,13 @@ Condensed EvaluateCondensed(const FeModel& model, const Eigen::VectorXd& L, cons
   return c;
 }
 
-// A start for the EE: below the anchors' centroid by the depth at which the mean cable length
+// A start for the EE: below the anchors' centroid by the depth at which the shortest cable
 // reaches the mean horizontal distance.
 Eigen::Vector3d InitialEePosition(const FeModel& model, const Eigen::VectorXd& L) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (int i = 0; i < model.num_cables(); ++i) centroid += model.anchor(i);
   centroid /= model.num_cables();
-  double reach = 0.0, length = L.mean();
+  double reach = 0.0, length = L.minCoeff();
   for (int i = 0; i < model.num_cables(); ++i) {
     reach += (model.anchor(i) - centroid).head<2>().norm() / model.num_cables();
   }
@@ -190,9 +195,17 @@ Eigen::VectorXd SolveCondensed(const FeModel& model, const Eigen::VectorXd& L,
     double alpha = 1.0;
     Condensed trial;
     for (int cut = 0;; ++cut) {
-      trial = EvaluateCondensed(model, L, p + alpha * dp, options.ee_force, &c);
-      if (trial.potential <= c.potential + 1e-4 * alpha * slope ||
-          trial.force.norm() < c.force.norm() || cut == 40) {
+      // A trial EE position where some cable has no taut equilibrium (a slack element) is
+      // rejected like one that does not decrease the potential.
+      bool taut = true;
+      try {
+        trial = EvaluateCondensed(model, L, p + alpha * dp, options.ee_force, &c);
+      } catch (const InputError&) {
+        if (cut == 40) throw;
+        taut = false;
+      }
+      if (taut && (trial.potential <= c.potential + 1e-4 * alpha * slope ||
+                   trial.force.norm() < c.force.norm() || cut == 40)) {
         break;
       }
       alpha *= 0.5;
