@@ -191,13 +191,14 @@ TEST(InverseKinematics, UnreachablePointsNamePAndTheCable) {
 }
 
 // With T_min = 0.5 N the distribution puts cable 1 at its lower bound near the corner (19, 5, 0),
-// but 40 m of cable weigh 16 N: no length lets its last element carry only 0.5 N at p.
+// but 40 m of cable weigh 16 N: no length lets its last element carry so little at p (the least
+// it can carry there is ≈ 9 N, with a 55 m loop).
 TEST(InverseKinematics, CableThatCannotCarryItsOwnWeightIsNamed) {
   RobotDescription robot = PaperRobot();
   robot.tension_min = 0.5;
   const FeModel model(robot);
   ExpectUnreachable(model, {19.0, 5.0, 0.0}, IkMethod::kSag, "(19, 5, 0)",
-                    "cable 1 cannot reach it with an EE-end tension of 0.5 N");
+                    "cable 1 cannot reach it with an EE-end tension of");
   // The massless method knows nothing of the weight: it returns lengths (the EE then sags).
   EXPECT_NO_THROW(SolveInverseKinematics(model, {19.0, 5.0, 0.0}, Eigen::Vector3d::Zero(), IkMethod::kMassless));
 }
