@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "cdpm/design/cable_element.h"
+#include "cdpm/runtime/input_error.h"
 #include "model_test_util.h"
 
 namespace cdpm {
@@ -80,6 +81,20 @@ TEST_P(ForcesOnLayout, ForcesAreMinusTheEnergyGradient) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, ForcesOnLayout, ::testing::Values(0, 1, 2));
+
+TEST(FeModel, DofMapAndValidation) {
+  const FeModel model(test::FiveCableRobot());  // N = 5, n = 3
+  EXPECT_EQ(model.num_dofs(), 3 * (5 * 2 + 1));
+  EXPECT_EQ(model.ee_dof(), 30);
+  EXPECT_EQ(model.NodeDof(0, 0), -1);
+  EXPECT_EQ(model.NodeDof(0, 1), 0);
+  EXPECT_EQ(model.NodeDof(4, 2), 27);
+  EXPECT_EQ(model.NodeDof(2, 3), model.ee_dof());
+  RobotDescription bad = PaperRobot();
+  bad.cables[1].axial_stiffness = -1.0;
+  EXPECT_THROW(FeModel{bad}, InputError);
+  EXPECT_THROW(model.CheckLengths(Eigen::VectorXd::Ones(4)), InputError);
+}
 
 TEST(CableElement, SlackElementHasNoTensionNorStiffness) {
   const CableElementState s = EvaluateCableElement({0, 0, 0}, {1, 0, 0}, 1.2, 1e5);
