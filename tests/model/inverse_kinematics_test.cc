@@ -5,9 +5,11 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
+#include "cdpm/design/cable_chain.h"
 #include "cdpm/design/cable_element.h"
 #include "cdpm/design/fe_forces.h"
 #include "cdpm/design/tension_distribution.h"
@@ -85,7 +87,7 @@ TEST(TensionDistribution, InfeasibleNamesTheCableAndTheLimit) {
   const TensionDistribution d = DistributeTensions(W, Eigen::Vector3d(0, -50, 100), 10, 2000);
   EXPECT_EQ(d.status, TensionStatus::kInfeasible);
   EXPECT_NE(d.message.find("cable 2"), std::string::npos) << d.message;
-  EXPECT_NE(d.message.find("below T_min"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("below its T_min"), std::string::npos) << d.message;
 }
 
 // The seed's massless method (model.md §3): W T = m(a − g⃗), L_i = |A_i − p|/(1 + T_i/EA).
@@ -154,6 +156,30 @@ TEST(InverseKinematics, ActiveLowerBoundNearACorner) {
   }
 }
 
+// With n = 50 the 40 m of cable 2 weigh so much that its EE-end tension at (15, 10, 0) cannot be
+// T_min = 10 N (the least is ≈ 11.3 N): its bound is raised to 1.0001 × the least, found by a
+// golden-section search over L, and the EE still sits at p.
+TEST(InverseKinematics, LeastEeEndTensionOfAHangingCableBecomesItsBound) {
+  RobotDescription robot = PaperRobot();
+  robot.elements_per_cable = 50;
+  const FeModel model(robot);
+  const Eigen::Vector3d p(15.0, 10.0, 0.0);
+  const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+  EXPECT_LT((eq.ee_position() - p).norm(), 1e-9);
+  EXPECT_GT(eq.tension_ee_end[2], 11.0);
+  EXPECT_LT(eq.tension_ee_end[2], 11.6);
+  // Independent check of "least": no length gives cable 2 a smaller EE-end tension at p.
+  const CableSpec spec{model.axial_stiffness(2), model.mass_per_length(2), 50, model.gravity()};
+  double least = std::numeric_limits<double>::infinity();
+  for (double L = eq.L[2] - 3.0; L < eq.L[2] + 20.0; L += 0.01) {
+    try {
+      least = std::min(least, SolveCableChain(model.anchor(2), p, L, spec).tension_ee_end());
+    } catch (const InputError&) {
+    }
+  }
+  EXPECT_NEAR(eq.tension_ee_end[2], 1.0001 * least, 1e-4 * least);
+}
+
 TEST(InverseKinematics, WarmStartGivesTheSameState) {
   const FeModel model(test::ThreeCableRobot());
   const Equilibrium a = SolveInverseKinematics(model, {1.0, 1.0, 0.0}, Eigen::Vector3d::Zero(), IkMethod::kSag);
@@ -181,26 +207,31 @@ TEST(InverseKinematics, UnreachablePointsNamePAndTheCable) {
   const FeModel model(PaperRobot());
   for (IkMethod method : {IkMethod::kMassless, IkMethod::kSag}) {
     ExpectUnreachable(model, {0, 0, 12}, method, "(0, 0, 12)", "cable");          // above the anchors
-    ExpectUnreachable(model, {30, 0, 0}, method, "(30, 0, 0)", "below T_min");     // outside the span
+    ExpectUnreachable(model, {30, 0, 0}, method, "(30, 0, 0)", "below its T_min");     // outside the span
     ExpectUnreachable(model, {20, 15, 10}, method, "(20, 15, 10)", "anchor of cable 0");
   }
   RobotDescription weak = PaperRobot();
   weak.tension_max = 100.0;  // the centre needs 145 N per cable
   const FeModel weak_model(weak);
-  ExpectUnreachable(weak_model, {0, 0, 0}, IkMethod::kMassless, "(0, 0, 0)", "above T_max");
+  ExpectUnreachable(weak_model, {0, 0, 0}, IkMethod::kMassless, "(0, 0, 0)", "above its T_max");
 }
 
 // With T_min = 0.5 N the distribution puts cable 1 at its lower bound near the corner (19, 5, 0),
-// but 40 m of cable weigh 16 N: no length lets its last element carry so little at p (the least
-// it can carry there is ≈ 9 N, with a 55 m loop).
-TEST(InverseKinematics, CableThatCannotCarryItsOwnWeightIsNamed) {
+// but 40 m of cable weigh 16 N: no length lets its last element carry so little at p. The sag IK
+// raises that cable's bound to its least EE-end tension (≈ 9 N, a 55 m loop) and still puts the
+// EE at p.
+TEST(InverseKinematics, CableThatCannotCarryTheLowerBoundGetsItsLeastTension) {
   RobotDescription robot = PaperRobot();
   robot.tension_min = 0.5;
   const FeModel model(robot);
-  ExpectUnreachable(model, {19.0, 5.0, 0.0}, IkMethod::kSag, "(19, 5, 0)",
-                    "cable 1 cannot reach it with an EE-end tension of");
-  // The massless method knows nothing of the weight: it returns lengths (the EE then sags).
-  EXPECT_NO_THROW(SolveInverseKinematics(model, {19.0, 5.0, 0.0}, Eigen::Vector3d::Zero(), IkMethod::kMassless));
+  const Eigen::Vector3d p(19.0, 5.0, 0.0);
+  const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+  EXPECT_LT((eq.ee_position() - p).norm(), 1e-9);
+  EXPECT_GT(eq.tension_ee_end[1], 5.0);
+  EXPECT_LT(eq.tension_ee_end[1], 12.0);
+  // The massless method knows nothing of the weight: cable 1 at 0.5 N, and the EE sags away.
+  const Equilibrium massless = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), IkMethod::kMassless);
+  EXPECT_GT((massless.ee_position() - p).norm(), 1e-3);
 }
 
 }  // namespace

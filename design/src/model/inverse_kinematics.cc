@@ -23,58 +23,87 @@ constexpr int kMaxLengthIterations = 60;
   throw InputError("inverse kinematics: p = " + FormatVector(p) + " m is unreachable: " + why);
 }
 
-Eigen::VectorXd Distribute(const FeModel& model, const Eigen::Vector3d& p, const Eigen::Matrix3Xd& W,
-                           const Eigen::Vector3d& load) {
-  const TensionDistribution d =
-      DistributeTensions(W, load, model.robot().tension_min, model.robot().tension_max);
+Eigen::VectorXd Distribute(const Eigen::Vector3d& p, const Eigen::Matrix3Xd& W, const Eigen::Vector3d& load,
+                           const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  const TensionDistribution d = DistributeTensions(W, load, lo, hi);
   if (d.status != TensionStatus::kOptimal) Unreachable(p, d.message);
   return d.tensions;
 }
 
-// The cable i from its anchor to p whose last element carries the tension `tension`: 1-D Newton
-// on L (the taut branch, where the EE-end tension decreases with L), every step an exact chain.
-CableChain ChainWithEeTension(const FeModel& model, int i, const Eigen::Vector3d& p, double tension,
-                              double* L) {
-  const CableSpec spec = detail::CableSpecOf(model, i);
-  const Eigen::Vector3d anchor = model.anchor(i);
-  auto cannot = [&](const std::string& why) {
-    Unreachable(p, "cable " + std::to_string(i) + " cannot reach it with an EE-end tension of " +
-                       FormatNumber(tension) + " N (" + why + ")");
-  };
-  CableChain chain;
+// EE-end tension of cable i from its anchor to p with unstressed length L; +inf when the chain has
+// no taut equilibrium there (a slack element: the cable is far too long).
+double EeEndTension(const FeModel& model, int i, const Eigen::Vector3d& p, double L, CableChain* chain) {
   try {
-    chain = SolveCableChain(anchor, p, *L, spec);
-  } catch (const InputError& e) {
-    cannot(std::string("at L = ") + FormatNumber(*L) + " m: " + e.what());
+    *chain = SolveCableChain(model.anchor(i), p, L, detail::CableSpecOf(model, i));
+    return chain->tension_ee_end();
+  } catch (const InputError&) {
+    return std::numeric_limits<double>::infinity();
   }
+}
+
+// The least EE-end tension cable i can have at p (over all lengths): golden-section search of the
+// unimodal |τ_n(L)| (it falls while sag takes up length, then rises as the loop deepens) on
+// [L_taut, L_right].
+double LeastEeEndTension(const FeModel& model, int i, const Eigen::Vector3d& p, double L_taut,
+                         double L_right) {
+  constexpr double kGolden = 0.6180339887498949;
+  CableChain scratch;
+  double a = L_taut, b = L_right;
+  double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
+  double fc = EeEndTension(model, i, p, c, &scratch), fd = EeEndTension(model, i, p, d, &scratch);
+  for (int it = 0; it < 80 && b - a > 1e-12 * b; ++it) {
+    if (fc < fd) {
+      b = d, d = c, fd = fc;
+      c = b - kGolden * (b - a);
+      fc = EeEndTension(model, i, p, c, &scratch);
+    } else {
+      a = c, c = d, fc = fd;
+      d = a + kGolden * (b - a);
+      fd = EeEndTension(model, i, p, d, &scratch);
+    }
+  }
+  return std::min(fc, fd);
+}
+
+// Fits cable i from its anchor to p so that its last element carries `tension`: 1-D Newton on L
+// (the taut branch, where the EE-end tension decreases with L), every step an exact chain.
+// Returns false, with *least = the least EE-end tension the cable can have at p, when `tension`
+// is below it.
+bool FitCable(const FeModel& model, int i, const Eigen::Vector3d& p, double tension, double* L,
+              CableChain* chain, double* least) {
+  const double chord = (model.anchor(i) - p).norm();
+  const double L_taut = chord / (1.0 + 2.0 * tension / model.axial_stiffness(i));  // tension > target
+  auto below_least = [&](double L_right) {
+    *least = LeastEeEndTension(model, i, p, std::min(L_taut, *L), L_right);
+    return false;
+  };
+  if (!std::isfinite(EeEndTension(model, i, p, *L, chain))) *L = L_taut;
+  if (!std::isfinite(EeEndTension(model, i, p, *L, chain))) return below_least(*L);
   for (int it = 0;; ++it) {
-    const Eigen::Vector3d tau = -chain.force_on_end;
+    const Eigen::Vector3d tau = -chain->force_on_end;
     const double gap = tau.norm() - tension;
-    if (std::abs(gap) <= 1e-12 * std::max(tension, 1.0)) return chain;
-    const double slope = tau.normalized().dot(-chain.dforce_on_end_dlength);  // d|τ_n|/dL
+    if (std::abs(gap) <= 1e-12 * std::max(tension, 1.0)) return true;
+    const double slope = tau.normalized().dot(-chain->dforce_on_end_dlength);  // d|τ_n|/dL
     // The chain's tension carries round-off of (EA/L)·eps·|x|: stop when the step in L is at
     // the 1e-12 level (the EE then sits at p to far better than 1e-9 m).
-    if (slope < 0 && std::abs(gap / slope) <= 1e-12 * *L) return chain;
-    const std::string closest = "its own weight needs more; closest " + FormatNumber(tau.norm()) +
-                                " N at L = " + FormatNumber(*L) + " m";
-    if (!(slope < 0) || it == kMaxLengthIterations) cannot(closest);
+    if (slope < 0 && std::abs(gap / slope) <= 1e-12 * *L) return true;
+    // Past the minimum of |τ_n(L)| while still above the target: the target is unreachable.
+    if (!(slope < 0) && gap > 0) return below_least(*L);
+    if (it == kMaxLengthIterations) {
+      Unreachable(p, "cable " + std::to_string(i) + ": the length for an EE-end tension of " +
+                         FormatNumber(tension) + " N did not converge");
+    }
     double step = -gap / slope;
-    // Keep L positive; halve steps that do not reduce the gap or leave no taut chain.
+    // Halve steps that do not reduce the gap or leave no taut chain; keep L positive.
     for (int cut = 0;; ++cut) {
-      if (cut == 40) cannot(closest);
+      if (cut == 40) return below_least(*L + 2 * step);
       const double trial_L = *L + step;
       step *= 0.5;
-      if (!(trial_L > 0)) continue;
       CableChain trial;
-      try {
-        const Eigen::Vector3d guess = tau;
-        trial = SolveCableChain(anchor, p, trial_L, spec, &guess);
-      } catch (const InputError&) {
-        continue;  // a slack element: the cable is too long there
-      }
+      if (!(trial_L > 0) || !std::isfinite(EeEndTension(model, i, p, trial_L, &trial))) continue;
       if (std::abs(trial.tension_ee_end() - tension) < std::abs(gap) || std::abs(gap) < 1e-6 * tension) {
         *L = trial_L;
-        chain = std::move(trial);
+        *chain = std::move(trial);
         break;
       }
     }
@@ -104,7 +133,9 @@ Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& 
     if (!(chord[i] > 1e-9)) Unreachable(p, "it coincides with the anchor of cable " + std::to_string(i));
     W.col(i) = d / chord[i];
   }
-  Eigen::VectorXd T = Distribute(model, p, W, load);
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(N, model.robot().tension_min);
+  const Eigen::VectorXd hi = Eigen::VectorXd::Constant(N, model.robot().tension_max);
+  Eigen::VectorXd T = Distribute(p, W, load, lo, hi);
   Eigen::VectorXd L(N);
   for (int i = 0; i < N; ++i) L[i] = chord[i] / (1.0 + T[i] / model.axial_stiffness(i));
 
@@ -116,16 +147,42 @@ Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& 
 
   // Sag-compensated: fixed point T -> (chains with EE-end tensions T) -> directions of the last
   // elements at p -> minimum-norm tensions for those directions (with the EE node's share of the
-  // cable weight added to the load).
+  // cable weight added to the load). A hanging cable cannot have an arbitrarily small EE-end
+  // tension at p: a cable asked for less has its lower bound raised to 1.0001 × its least one.
   if (warm_start && warm_start->L.size() == N) L = warm_start->L;
   std::vector<CableChain> chains(N);
-  for (int it = 0;; ++it) {
+  auto fit_all = [&] {
     for (int i = 0; i < N; ++i) {
-      chains[i] = ChainWithEeTension(model, i, p, T[i], &L[i]);
-      W.col(i) = chains[i].force_on_end.normalized();
+      double least = 0.0;
+      if (FitCable(model, i, p, T[i], &L[i], &chains[i], &least)) continue;
+      lo[i] = std::max(lo[i], (1.0 + 1e-4) * least);
+      if (lo[i] > hi[i]) {
+        Unreachable(p, "cable " + std::to_string(i) + " needs an EE-end tension of at least " +
+                           FormatNumber(least) + " N there (its own weight), above T_max = " +
+                           FormatNumber(hi[i]) + " N");
+      }
+      T[i] = lo[i];
+      // Restart on the taut branch (the search for the least tension went past it).
+      L[i] = chord[i] / (1.0 + 2.0 * T[i] / model.axial_stiffness(i));
+      if (!FitCable(model, i, p, T[i], &L[i], &chains[i], &least)) {
+        Unreachable(p, "cable " + std::to_string(i) + " cannot reach it with an EE-end tension of " +
+                           FormatNumber(T[i]) + " N (its least is " + FormatNumber(least) + " N)");
+      }
     }
+  };
+  for (int it = 0;; ++it) {
+    fit_all();
+    for (int i = 0; i < N; ++i) W.col(i) = chains[i].force_on_end.normalized();
     const Eigen::Vector3d total_load = load + (detail::EeNodeWeight(model, L) - m * g) * Eigen::Vector3d::UnitZ();
-    const Eigen::VectorXd next = Distribute(model, p, W, total_load);
+    const TensionDistribution d = DistributeTensions(W, total_load, lo, hi);
+    if (d.status != TensionStatus::kOptimal) {
+      // Honest about the method's limit: W is frozen at the iterate's directions, which for very
+      // heavy cables near their least tension may point too far down; other tensions may exist.
+      Unreachable(p, "the sag-compensated iteration " + std::to_string(it) + " found " + d.message +
+                         " (for the last elements' directions at its iterate; with very heavy "
+                         "cables the point may still be reachable with other tensions)");
+    }
+    const Eigen::VectorXd& next = d.tensions;
     const double change = (next - T).cwiseAbs().maxCoeff();
     T = next;
     if (change <= 1e-10 * std::max(T.cwiseAbs().maxCoeff(), 1.0)) break;
@@ -134,7 +191,7 @@ Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& 
                          FormatNumber(change) + " N)");
     }
   }
-  for (int i = 0; i < N; ++i) chains[i] = ChainWithEeTension(model, i, p, T[i], &L[i]);
+  fit_all();
   const Eigen::VectorXd x = detail::StateFromChains(model, chains);
   return SolveEquilibrium(model, L, options, &x);
 }

@@ -14,8 +14,8 @@ namespace {
 // KKT of min ½|T|² s.t. W T = w, lo <= T <= hi: T = clamp(Wᵀλ) and W T = w. For an active set
 // (−1 lo, +1 hi, 0 free) with at least 3 free cables of full rank, λ solves
 // (W_F W_Fᵀ) λ = w − W_B T_B. Returns true and fills *T when that point satisfies the KKT conditions.
-bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, double lo, double hi,
-                    const Eigen::VectorXi& active, Eigen::VectorXd* T) {
+bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, const Eigen::VectorXd& lo,
+                    const Eigen::VectorXd& hi, const Eigen::VectorXi& active, Eigen::VectorXd* T) {
   const int N = static_cast<int>(W.cols());
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = w;
@@ -25,7 +25,7 @@ bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, double 
       normal += W.col(i) * W.col(i).transpose();
       ++num_free;
     } else {
-      rhs -= W.col(i) * (active[i] < 0 ? lo : hi);
+      rhs -= W.col(i) * (active[i] < 0 ? lo[i] : hi[i]);
     }
   }
   if (num_free < 3) return false;
@@ -33,19 +33,19 @@ bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, double 
   // Rank test relative to the directions' scale (unit vectors: trace = num_free).
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12 * num_free)) return false;
   const Eigen::Vector3d lambda = ldlt.solve(rhs);
-  const double tol = 1e-10 * std::max({hi, w.norm(), 1.0});
+  const double tol = 1e-10 * std::max({hi.maxCoeff(), w.norm(), 1.0});
   T->resize(N);
   for (int i = 0; i < N; ++i) {
     const double t = W.col(i).dot(lambda);
     if (active[i] == 0) {
-      if (t < lo - tol || t > hi + tol) return false;
-      (*T)[i] = std::clamp(t, lo, hi);
+      if (t < lo[i] - tol || t > hi[i] + tol) return false;
+      (*T)[i] = std::clamp(t, lo[i], hi[i]);
     } else if (active[i] < 0) {
-      if (t > lo + tol) return false;  // multiplier lo − uᵀλ must be >= 0
-      (*T)[i] = lo;
+      if (t > lo[i] + tol) return false;  // multiplier lo − uᵀλ must be >= 0
+      (*T)[i] = lo[i];
     } else {
-      if (t < hi - tol) return false;
-      (*T)[i] = hi;
+      if (t < hi[i] - tol) return false;
+      (*T)[i] = hi[i];
     }
   }
   return true;
@@ -56,7 +56,13 @@ bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, double 
 TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w,
                                        double lo, double hi) {
   const int N = static_cast<int>(W.cols());
-  CDPM_DEMAND(N >= 1 && lo <= hi);
+  return DistributeTensions(W, w, Eigen::VectorXd::Constant(N, lo), Eigen::VectorXd::Constant(N, hi));
+}
+
+TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w,
+                                       const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  const int N = static_cast<int>(W.cols());
+  CDPM_DEMAND(N >= 1 && lo.size() == N && hi.size() == N && (lo.array() <= hi.array()).all());
   TensionDistribution result;
   Eigen::VectorXi active = Eigen::VectorXi::Zero(N);
 
@@ -75,14 +81,14 @@ TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::V
     int num_free = 0;
     for (int i = 0; i < N; ++i) {
       if (active[i] == 0) normal += W.col(i) * W.col(i).transpose(), ++num_free;
-      else rhs -= W.col(i) * (active[i] < 0 ? lo : hi);
+      else rhs -= W.col(i) * (active[i] < 0 ? lo[i] : hi[i]);
     }
     if (num_free < 3) break;
     const Eigen::Vector3d lambda = normal.ldlt().solve(rhs);
     Eigen::VectorXi next(N);
     for (int i = 0; i < N; ++i) {
       const double t = W.col(i).dot(lambda);
-      next[i] = t < lo ? -1 : (t > hi ? 1 : 0);
+      next[i] = t < lo[i] ? -1 : (t > hi[i] ? 1 : 0);
     }
     if (next == active) break;
     active = next;
@@ -127,14 +133,14 @@ TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::V
   double worst_violation = -1.0;
   for (int i = 0; i < N; ++i) {
     const double t = result.tensions[i];
-    const double violation = std::max(lo - t, t - hi);
+    const double violation = std::max(lo[i] - t, t - hi[i]);
     if (violation > worst_violation) worst_violation = violation, worst = i;
   }
   const double t = result.tensions[worst];
-  result.message = "no tensions within [" + detail::FormatNumber(lo) + ", " + detail::FormatNumber(hi) +
-                   "] N balance the load; the minimum-norm distribution needs cable " +
-                   std::to_string(worst) + " at " + detail::FormatNumber(t) + " N (" +
-                   (t < lo ? "below T_min" : (t > hi ? "above T_max" : "within limits, others not")) + ")";
+  result.message = "no tensions within the limits balance the load; the minimum-norm distribution "
+                   "needs cable " + std::to_string(worst) + " at " + detail::FormatNumber(t) + " N (" +
+                   (t < lo[worst] ? "below its T_min = " + detail::FormatNumber(lo[worst])
+                                  : "above its T_max = " + detail::FormatNumber(hi[worst])) + " N)";
   return result;
 }
 

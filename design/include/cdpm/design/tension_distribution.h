@@ -20,5 +20,9 @@ struct TensionDistribution {
 // W: 3 × N unit directions (EE towards anchor) [-]; wrench w: 3 [N].
 TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w,
                                        double tension_min, double tension_max);
+// Per-cable bounds lo, hi: N each [N], lo <= hi.
+TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w,
+                                       const Eigen::VectorXd& tension_min,
+                                       const Eigen::VectorXd& tension_max);
 
 }  // namespace cdpm
