@@ -110,47 +110,23 @@ bool FitCable(const FeModel& model, int i, const Eigen::Vector3d& p, double tens
   }
 }
 
-}  // namespace
-
-const char* IkMethodName(IkMethod method) { return method == IkMethod::kMassless ? "massless" : "sag"; }
-
-Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& p,
-                                   const Eigen::Vector3d& acceleration, IkMethod method,
-                                   const Equilibrium* warm_start) {
-  if (!p.allFinite() || !acceleration.allFinite()) {
-    throw InputError("inverse kinematics: expected a finite position and acceleration, got p = " +
-                     FormatVector(p) + " m, a = " + FormatVector(acceleration) + " m/s^2");
-  }
+// Sag-compensated fixed point: T -> (chains with EE-end tensions T) -> directions of the last
+// elements at p -> minimum-norm tensions for those directions (with the EE node's share of the
+// cable weight added to the load). A hanging cable cannot have an arbitrarily small EE-end
+// tension at p: a cable asked for less has its lower bound raised to 1.0001 × its least one.
+// T, L: start (N each) and result; chains: the cables at the result.
+void SagFixedPoint(const FeModel& model, const Eigen::Vector3d& p, const Eigen::Vector3d& load,
+                   Eigen::VectorXd lo, const Eigen::VectorXd& hi, Eigen::VectorXd* T_io,
+                   Eigen::VectorXd* L_io, std::vector<CableChain>* chains_out) {
   const int N = model.num_cables();
   const double m = model.robot().ee_mass, g = model.gravity();
-  // W·T = m·(a − g⃗), g⃗ = (0, 0, −g): the cables balance the EE's weight and d'Alembert force.
-  const Eigen::Vector3d load = m * (acceleration + g * Eigen::Vector3d::UnitZ());
-  Eigen::Matrix3Xd W(3, N);
+  Eigen::VectorXd& T = *T_io;
+  Eigen::VectorXd& L = *L_io;
   Eigen::VectorXd chord(N);
-  for (int i = 0; i < N; ++i) {
-    const Eigen::Vector3d d = model.anchor(i) - p;
-    chord[i] = d.norm();
-    if (!(chord[i] > 1e-9)) Unreachable(p, "it coincides with the anchor of cable " + std::to_string(i));
-    W.col(i) = d / chord[i];
-  }
-  Eigen::VectorXd lo = Eigen::VectorXd::Constant(N, model.robot().tension_min);
-  const Eigen::VectorXd hi = Eigen::VectorXd::Constant(N, model.robot().tension_max);
-  Eigen::VectorXd T = Distribute(p, W, load, lo, hi);
-  Eigen::VectorXd L(N);
-  for (int i = 0; i < N; ++i) L[i] = chord[i] / (1.0 + T[i] / model.axial_stiffness(i));
-
-  EquilibriumOptions options;
-  options.ee_force = -m * acceleration;
-  const Eigen::VectorXd* initial_x =
-      warm_start && warm_start->x.size() == model.num_dofs() ? &warm_start->x : nullptr;
-  if (method == IkMethod::kMassless) return SolveEquilibrium(model, L, options, initial_x);
-
-  // Sag-compensated: fixed point T -> (chains with EE-end tensions T) -> directions of the last
-  // elements at p -> minimum-norm tensions for those directions (with the EE node's share of the
-  // cable weight added to the load). A hanging cable cannot have an arbitrarily small EE-end
-  // tension at p: a cable asked for less has its lower bound raised to 1.0001 × its least one.
-  if (warm_start && warm_start->L.size() == N) L = warm_start->L;
-  std::vector<CableChain> chains(N);
+  for (int i = 0; i < N; ++i) chord[i] = (model.anchor(i) - p).norm();
+  Eigen::Matrix3Xd W(3, N);
+  std::vector<CableChain>& chains = *chains_out;
+  chains.resize(N);
   auto fit_all = [&] {
     for (int i = 0; i < N; ++i) {
       double least = 0.0;
@@ -192,6 +168,65 @@ Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& 
     }
   }
   fit_all();
+}
+
+}  // namespace
+
+const char* IkMethodName(IkMethod method) { return method == IkMethod::kMassless ? "massless" : "sag"; }
+
+Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& p,
+                                   const Eigen::Vector3d& acceleration, IkMethod method,
+                                   const Equilibrium* warm_start) {
+  if (!p.allFinite() || !acceleration.allFinite()) {
+    throw InputError("inverse kinematics: expected a finite position and acceleration, got p = " +
+                     FormatVector(p) + " m, a = " + FormatVector(acceleration) + " m/s^2");
+  }
+  const int N = model.num_cables();
+  const double m = model.robot().ee_mass, g = model.gravity();
+  // W·T = m·(a − g⃗), g⃗ = (0, 0, −g): the cables balance the EE's weight and d'Alembert force.
+  const Eigen::Vector3d load = m * (acceleration + g * Eigen::Vector3d::UnitZ());
+  Eigen::Matrix3Xd W(3, N);
+  Eigen::VectorXd chord(N);
+  for (int i = 0; i < N; ++i) {
+    const Eigen::Vector3d d = model.anchor(i) - p;
+    chord[i] = d.norm();
+    if (!(chord[i] > 1e-9)) Unreachable(p, "it coincides with the anchor of cable " + std::to_string(i));
+    W.col(i) = d / chord[i];
+  }
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(N, model.robot().tension_min);
+  const Eigen::VectorXd hi = Eigen::VectorXd::Constant(N, model.robot().tension_max);
+  Eigen::VectorXd T = Distribute(p, W, load, lo, hi);
+  Eigen::VectorXd L(N);
+  for (int i = 0; i < N; ++i) L[i] = chord[i] / (1.0 + T[i] / model.axial_stiffness(i));
+
+  EquilibriumOptions options;
+  options.ee_force = -m * acceleration;
+  const Eigen::VectorXd* initial_x =
+      warm_start && warm_start->x.size() == model.num_dofs() ? &warm_start->x : nullptr;
+  if (method == IkMethod::kMassless) return SolveEquilibrium(model, L, options, initial_x);
+
+  // Sag-compensated (SagFixedPoint). For heavy cables the frozen-direction fixed point may start
+  // in a trap (massless tensions below a cable's least one, whose last element then points down):
+  // on failure, continuation in the cable weight (ρ scaled by 1/8, 2/8, ..., 1), warm-started.
+  if (warm_start && warm_start->L.size() == N) L = warm_start->L;
+  std::vector<CableChain> chains;
+  const Eigen::VectorXd T_massless = T, L_massless = L;
+  try {
+    SagFixedPoint(model, p, load, lo, hi, &T, &L, &chains);
+  } catch (const InputError& direct_failure) {
+    T = T_massless;
+    L = L_massless;
+    constexpr int kSteps = 8;
+    try {
+      for (int step = 1; step <= kSteps; ++step) {
+        RobotDescription lighter = model.robot();
+        for (auto& c : lighter.cables) c.mass_per_length *= double(step) / kSteps;
+        SagFixedPoint(step == kSteps ? model : FeModel(lighter), p, load, lo, hi, &T, &L, &chains);
+      }
+    } catch (const InputError&) {
+      throw direct_failure;
+    }
+  }
   const Eigen::VectorXd x = detail::StateFromChains(model, chains);
   return SolveEquilibrium(model, L, options, &x);
 }
