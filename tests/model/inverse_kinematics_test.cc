@@ -180,6 +180,20 @@ TEST(InverseKinematics, LeastEeEndTensionOfAHangingCableBecomesItsBound) {
   EXPECT_NEAR(eq.tension_ee_end[2], 1.0001 * least, 1e-4 * least);
 }
 
+// Cables 12× heavier than the paper's (ρ = 0.5 kg/m, 13.5 kg each): the massless tensions are
+// below what the cables need, the frozen-direction fixed point fails from them, and continuation
+// in the cable weight finds the sag-compensated state (the EE at p, four equal tensions).
+TEST(InverseKinematics, HeavyCablesThroughContinuationInTheWeight) {
+  RobotDescription robot = PaperRobot();
+  for (auto& c : robot.cables) c.mass_per_length = 0.5;
+  const FeModel model(robot);
+  const Equilibrium eq = SolveInverseKinematics(model, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                IkMethod::kSag);
+  EXPECT_LT(eq.ee_position().norm(), 1e-9);
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(eq.tension_ee_end[i], eq.tension_ee_end[0], 1e-8 * eq.tension_ee_end[0]);
+  EXPECT_GT(eq.tension_ee_end[0], 250.0);  // the light-cable value is 145 N
+}
+
 TEST(InverseKinematics, WarmStartGivesTheSameState) {
   const FeModel model(test::ThreeCableRobot());
   const Equilibrium a = SolveInverseKinematics(model, {1.0, 1.0, 0.0}, Eigen::Vector3d::Zero(), IkMethod::kSag);
