@@ -7,6 +7,7 @@
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
+#include "robot_json.h"
 
 namespace cdpm {
 namespace {
@@ -310,7 +311,7 @@ ScheduleProvenance ParseProvenance(const JsonField& f) {
   if (auto extras = f.Optional("extras")) {
     extras->RequireObject();
     for (const auto& item : extras->json().items()) {
-      p.extras[item.key()] = (*extras)[item.key().c_str()].String();
+      p.extras[item.key()] = JsonField(item.value(), extras->path() + "." + item.key()).String();
     }
   }
   return p;
@@ -334,7 +335,7 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
   ScheduleData data;
   const JsonField robot = root["robot"];
   robot.RequireObject();
-  data.robot = ParseRobotJson(robot.json().dump(), robot.path());
+  data.robot = detail::ParseRobotJsonValue(robot.json(), robot.path());
   const JsonField fingerprint = root["robot_fingerprint"];
   const std::string expected_fingerprint = RobotFingerprint(data.robot);
   if (fingerprint.String() != expected_fingerprint) {

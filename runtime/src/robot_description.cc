@@ -6,6 +6,7 @@
 
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
+#include "robot_json.h"
 
 namespace cdpm {
 namespace {
@@ -99,7 +100,10 @@ void ValidateRobot(const RobotDescription& r, const std::string& where) {
 }
 
 RobotDescription ParseRobotJson(const std::string& json_text, const std::string& where) {
-  const json document = detail::ParseJsonText(json_text, where);
+  return detail::ParseRobotJsonValue(detail::ParseJsonText(json_text, where), where);
+}
+
+RobotDescription detail::ParseRobotJsonValue(const json& document, const std::string& where) {
   const JsonField root(document, where);
   root.RequireObject();
   if (root["format"].String() != "cdpm-robot") root["format"].FailExpected("\"cdpm-robot\"");

@@ -316,5 +316,32 @@ TEST(GainSchedule, StoredExamplesLoadAndRoundTrip) {
   }
 }
 
+
+// Found by hand while hardening: the loader used to dump() the embedded robot and every value it
+// described in a message, recursively, so 100 000 nested brackets overflowed the stack.
+TEST(GainSchedule, DeeplyNestedValuesDoNotExhaustTheStack) {
+  const std::string deep = std::string(1000000, '[') + std::string(1000000, ']');
+  const std::string base = GainScheduleToJson(GainSchedule::FromData(AwkwardSchedule(ActuatorKind::kRate)));
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  const std::string cut = std::string(40, '[') + "...";
+  const auto message = [](const std::string& text) {
+    try {
+      ParseGainSchedule(text);
+      return std::string("accepted");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_EQ(message(deep), "schedule: expected an object, got an array " + cut);
+  EXPECT_EQ(message(with("\"goal\":", "\"goal\": " + deep + ", \"was_goal\":")),
+            "schedule.provenance.goal: expected a string, got an array " + cut);
+  // An unknown field of the embedded robot, however deep, is ignored.
+  EXPECT_EQ(message(with("\"robot\": {", "\"robot\": {\"deep\": " + deep + ",")), "accepted");
+}
+
 }  // namespace
 }  // namespace cdpm

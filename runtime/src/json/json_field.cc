@@ -12,9 +12,48 @@
 
 namespace cdpm::detail {
 
+namespace {
+
+// The compact dump() text, but only its first `limit` characters or so: the recursion stops
+// with the budget, so a deeply nested value cannot exhaust the stack.
+void RenderPrefix(const nlohmann::json& value, std::size_t limit, std::string* out) {
+  if (out->size() > limit) return;
+  if (value.is_array()) {
+    *out += '[';
+    bool first = true;
+    for (const auto& element : value) {
+      if (out->size() > limit) return;
+      if (!first) *out += ',';
+      first = false;
+      RenderPrefix(element, limit, out);
+    }
+    *out += ']';
+  } else if (value.is_object()) {
+    *out += '{';
+    bool first = true;
+    for (const auto& item : value.items()) {
+      if (out->size() > limit) return;
+      if (!first) *out += ',';
+      first = false;
+      *out += nlohmann::json(item.key()).dump() + ':';
+      RenderPrefix(item.value(), limit, out);
+    }
+    *out += '}';
+  } else {
+    *out += value.dump();
+  }
+}
+
+}  // namespace
+
 std::string DescribeJson(const nlohmann::json& value) {
-  std::string text = value.is_discarded() ? "nothing" : value.dump();
   constexpr std::size_t kMaxLength = 40;
+  std::string text;
+  if (value.is_discarded()) {
+    text = "nothing";
+  } else {
+    RenderPrefix(value, kMaxLength, &text);
+  }
   if (text.size() > kMaxLength) text = text.substr(0, kMaxLength) + "...";
   if (value.is_array()) text = "an array " + text;
   if (value.is_object()) text = "an object " + text;
