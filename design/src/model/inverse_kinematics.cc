@@ -32,9 +32,10 @@ Eigen::VectorXd Distribute(const Eigen::Vector3d& p, const Eigen::Matrix3Xd& W, 
 
 // EE-end tension of cable i from its anchor to p with unstressed length L; +inf when the chain has
 // no taut equilibrium there (a slack element: the cable is far too long).
-double EeEndTension(const FeModel& model, int i, const Eigen::Vector3d& p, double L, CableChain* chain) {
+double EeEndTension(const FeModel& model, int i, const Eigen::Vector3d& p, double L, CableChain* chain,
+                    const Eigen::Vector3d* tension_guess = nullptr) {
   try {
-    *chain = SolveCableChain(model.anchor(i), p, L, detail::CableSpecOf(model, i));
+    *chain = SolveCableChain(model.anchor(i), p, L, detail::CableSpecOf(model, i), tension_guess);
     return chain->tension_ee_end();
   } catch (const InputError&) {
     return std::numeric_limits<double>::infinity();
@@ -77,7 +78,10 @@ bool FitCable(const FeModel& model, int i, const Eigen::Vector3d& p, double tens
     *least = LeastEeEndTension(model, i, p, std::min(L_taut, *L), L_right);
     return false;
   };
-  if (!std::isfinite(EeEndTension(model, i, p, *L, chain))) *L = L_taut;
+  // Warm start from the previous fit of this cable, if any.
+  const bool warm = chain->element_tension.cols() == model.elements_per_cable();
+  const Eigen::Vector3d previous = warm ? Eigen::Vector3d(-chain->force_on_end) : Eigen::Vector3d::Zero();
+  if (!std::isfinite(EeEndTension(model, i, p, *L, chain, warm ? &previous : nullptr))) *L = L_taut;
   if (!std::isfinite(EeEndTension(model, i, p, *L, chain))) return below_least(*L);
   for (int it = 0;; ++it) {
     const Eigen::Vector3d tau = -chain->force_on_end;
@@ -100,7 +104,7 @@ bool FitCable(const FeModel& model, int i, const Eigen::Vector3d& p, double tens
       const double trial_L = *L + step;
       step *= 0.5;
       CableChain trial;
-      if (!(trial_L > 0) || !std::isfinite(EeEndTension(model, i, p, trial_L, &trial))) continue;
+      if (!(trial_L > 0) || !std::isfinite(EeEndTension(model, i, p, trial_L, &trial, &tau))) continue;
       if (std::abs(trial.tension_ee_end() - tension) < std::abs(gap) || std::abs(gap) < 1e-6 * tension) {
         *L = trial_L;
         *chain = std::move(trial);

@@ -18,7 +18,9 @@ enum class IkMethod {
 // (tension_distribution.h) on W·T = m·(a − g⃗); W = straight-chord directions (massless) or the
 // directions of the cables' last elements at the EE (sag; solved as a fixed point: T is the
 // minimum-norm distribution for the directions it produces, applied to the EE-end tensions, with
-// the EE node's share of the cable weight included in the load).
+// the EE node's share of the cable weight included in the load; a cable whose weight does not allow
+// an EE-end tension as low as asked gets its lower bound raised to 1.0001 × its least one at p;
+// continuation in the cable weight when the direct iteration fails; docs/modes-command.md).
 // Returns the FE equilibrium under the lengths found, with ee_force = −m·a. Throws InputError
 // naming p and the cable for an unreachable point (no tensions within limits, or a cable that
 // cannot reach p with the required EE-end tension).
