@@ -24,3 +24,24 @@ inline LinearModel IffModel(const Eigen::Vector3d& big_omega, const Eigen::Vecto
 }
 
 }  // namespace cdpm::testing
+
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/linearization.h"
+
+namespace cdpm::testing {
+
+// The paper robot (model.md §1) linearised at p with sag-compensated IK, at rest, with
+// n elements per cable and Rayleigh β [s].
+inline LinearModel PaperLinearModel(const Eigen::Vector3d& p, int elements_per_cable = 5,
+                                    double beta = 1e-5, double rho_scale = 1.0) {
+  RobotDescription robot = PaperRobot();
+  robot.elements_per_cable = elements_per_cable;
+  robot.rayleigh_beta = beta;
+  for (CableProperties& cable : robot.cables) cable.mass_per_length *= rho_scale;
+  const FeModel fe(robot);
+  const Equilibrium equilibrium =
+      SolveInverseKinematics(fe, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+  return Linearize(fe, equilibrium);
+}
+
+}  // namespace cdpm::testing

@@ -8,6 +8,42 @@
 #include "cdpm/runtime/demand.h"
 
 namespace cdpm::detail {
+namespace {
+
+// Diagonal similarity scaling by powers of 2 that equalises row and column norms (the
+// Parlett–Reinsch balancing of LAPACK's dgebal, without permutations): A ← S⁻¹ A S, exactly,
+// so eigenvalues are unchanged but their rounding errors scale with the balanced norm.
+void Balance(Eigen::MatrixXd* a, Eigen::VectorXd* scale) {
+  const int n = static_cast<int>(a->rows());
+  scale->setOnes(n);
+  for (bool converged = false; !converged;) {
+    converged = true;
+    for (int i = 0; i < n; ++i) {
+      const double c = a->col(i).cwiseAbs().sum() - std::abs((*a)(i, i));
+      const double r = a->row(i).cwiseAbs().sum() - std::abs((*a)(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0, cf = c, rf = r;
+      while (cf < rf / 2) {
+        f *= 2;
+        cf *= 2;
+        rf /= 2;
+      }
+      while (cf >= rf * 2) {
+        f /= 2;
+        cf /= 2;
+        rf *= 2;
+      }
+      if (cf + rf < 0.95 * (c + r)) {
+        converged = false;
+        (*scale)(i) *= f;
+        a->row(i) /= f;
+        a->col(i) *= f;
+      }
+    }
+  }
+}
+
+}  // namespace
 
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
     : model_(model), plant_(std::move(plant)), actuator_(actuator) {
@@ -20,9 +56,10 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
   K_T_ = K_T;
   if (!AssembleClosedLoop(plant_, actuator_, K_T, K_L, &a_cl_)) return false;
   if (!a_cl_.allFinite()) return false;
+  Balance(&a_cl_, &balance_);
   solver_.compute(a_cl_, /*computeEigenvectors=*/true);
   if (solver_.info() != Eigen::Success) return false;
-  vectors_ = solver_.eigenvectors();
+  vectors_ = balance_.asDiagonal() * solver_.eigenvectors();  // of the unbalanced A_cl
   const Eigen::VectorXcd& lambda = solver_.eigenvalues();
   modes_.clear();
   spectral_abscissa_ = -std::numeric_limits<double>::infinity();

@@ -58,6 +58,7 @@ class Spectrum final {
   CommandRows rows_;
   int num_states_ = 0;
   Eigen::MatrixXd a_cl_;
+  Eigen::VectorXd balance_;  // A_cl = S A_b S⁻¹, S = diag(balance_)
   Eigen::MatrixXd K_T_;
   Eigen::EigenSolver<Eigen::MatrixXd> solver_;
   Eigen::MatrixXcd vectors_;
