@@ -11,6 +11,7 @@
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "synthesis/first_order_plant.h"
+#include "synthesis/spectrum.h"
 
 namespace cdpm {
 
@@ -87,7 +88,10 @@ ClosedLoopFigures AnalyzeClosedLoop(const LinearModel& model, const ActuatorMode
     mode.decay = -lambda(k).real();
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
     mode.frequency_hz = lambda(k).imag() / (2.0 * M_PI);
-    mode.ee_participation = EeParticipation(model, vectors.col(k).head(n));
+    const double winch = actuator.kind == ActuatorKind::kRate
+                             ? vectors.col(k).segment(2 * n, model.num_cables()).norm()
+                             : 0.0;
+    mode.ee_participation = detail::ModeParticipation(model, vectors.col(k).head(n), winch);
     mode.is_ee_mode = mode.ee_participation >= participation_min;
     if (mode.is_ee_mode) {
       ++figures.num_ee_modes;

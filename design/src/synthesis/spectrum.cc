@@ -45,6 +45,12 @@ void Balance(Eigen::MatrixXd* a, Eigen::VectorXd* scale) {
 
 }  // namespace
 
+double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
+                         double winch_norm) {
+  if (displacement.norm() <= 1e-9 * winch_norm) return 0.0;
+  return EeParticipation(model, displacement);
+}
+
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
     : model_(model), plant_(std::move(plant)), actuator_(actuator) {
   rows_ = CommandRowsOf(plant_, actuator_);
@@ -73,7 +79,11 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
     const Eigen::VectorXcd displacement =
         plant_.displacement * vectors_.col(k).head(plant_.num_states());
-    mode.participation = EeParticipation(model_, displacement);
+    const double winch = actuator_.kind == ActuatorKind::kRate
+                             ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
+                                                                             plant_.num_cables()).norm()
+                             : 0.0;
+    mode.participation = ModeParticipation(model_, displacement, winch);
     mode.column = k;
     modes_.push_back(mode);
   }

@@ -30,6 +30,13 @@ struct EigenvalueSensitivity {
   Eigen::VectorXcd dK_L;
 };
 
+// EE participation (model.md §6) of a closed-loop mode with physical displacement part Δx and
+// winch part ΔL (both [m]; empty for length). A mode that does not move the structure
+// (‖Δx‖ <= 1e-9 ‖ΔL‖, e.g. the prestress mode ΔL ∈ ker B) has π = 0: its displacement part is
+// rounding noise, whose π would be meaningless (1 for a model made of the EE alone).
+double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
+                         double winch_norm);
+
 class Spectrum final {
  public:
   // model: only its participation weights and ee_dof are read; it must outlive *this.

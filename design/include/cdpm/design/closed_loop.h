@@ -43,6 +43,9 @@ struct ClosedLoopFigures {
 // Recomputes everything from scratch, independently of any optimiser: builds ClosedLoopMatrix,
 // eigen-decomposes it (Eigen::EigenSolver, dense), takes the EE participation of each
 // eigenvector's displacement part (ee_participation.h), then ζ, σ and the figures above.
+// A mode that does not move the structure (‖Δx‖ <= 1e-9 ‖ΔL‖, e.g. the prestress mode with
+// ΔL ∈ ker B) has π = 0. Cost: one dense eigen-decomposition with eigenvectors, O(n³)
+// (≈ 10 ms for the paper case's 106 states).
 ClosedLoopFigures AnalyzeClosedLoop(const LinearModel& model, const ActuatorModel& actuator,
                                     const Gains& gains, double participation_min = 0.2);
 
