@@ -31,7 +31,7 @@ TEST_P(GradientTest, MatchesCentralDifferences) {
   const LinearModel model = testing::PaperLinearModel({1.0, -0.6, 0.3}, 2, 1e-4);
   const double d_ref = model.feedthrough.cwiseAbs().mean();
   const ActuatorModel actuator{c.kind, c.lag};
-  Spectrum spectrum(model, ModalPlant(model, 0.0, 1.0 / d_ref), actuator);
+  Spectrum spectrum(model, ModalPlant(model, {}, 1.0 / d_ref), actuator);
   GainLayout layout;
   layout.num_cables = model.num_cables();
   layout.structure = c.structure;

@@ -1,11 +1,14 @@
 #include "synthesis/first_order_plant.h"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "cdpm/design/ee_participation.h"
 #include "cdpm/runtime/demand.h"
 
 namespace cdpm::detail {
@@ -30,7 +33,8 @@ FirstOrderPlant PhysicalPlant(const LinearModel& model) {
   return plant;
 }
 
-FirstOrderPlant ModalPlant(const LinearModel& model, double cutoff_hz, double length_unit) {
+FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selection,
+                           double length_unit) {
   const int n = model.num_dofs();
   const int N = model.num_cables();
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(model.stiffness,
@@ -38,15 +42,32 @@ FirstOrderPlant ModalPlant(const LinearModel& model, double cutoff_hz, double le
   CDPM_DEMAND(modes.info() == Eigen::Success);
   const Eigen::VectorXd omega2 = modes.eigenvalues();  // ascending
   CDPM_DEMAND(omega2(0) > 0.0);                        // an equilibrium of a taut robot
-  int r = n;
-  if (cutoff_hz > 0.0) {
-    const double limit = std::pow(2.0 * M_PI * cutoff_hz, 2);
-    r = 0;
-    while (r < n && omega2(r) < limit) ++r;
-    if (r == 0) r = 1;
+  const Eigen::MatrixXd& all = modes.eigenvectors();   // mass-normalised
+  const double limit = selection.cutoff_hz > 0.0 ? std::pow(2.0 * M_PI * selection.cutoff_hz, 2)
+                                                 : std::numeric_limits<double>::infinity();
+  const double d_ref = model.feedthrough.cwiseAbs().mean();
+  std::vector<int> kept, quasi_static;
+  for (int i = 0; i < n; ++i) {
+    if (omega2(i) >= limit) {
+      quasi_static.push_back(i);
+      continue;
+    }
+    const double coupling =
+        (model.output * all.col(i)).norm() * (model.input.transpose() * all.col(i)).norm() /
+        (omega2(i) * d_ref);
+    if (coupling >= selection.coupling_min ||
+        EeParticipation(model, all.col(i)) >= selection.participation_keep) {
+      kept.push_back(i);
+    }
   }
-  const Eigen::MatrixXd phi = modes.eigenvectors().leftCols(r);  // mass-normalised
-  const Eigen::VectorXd omega = omega2.head(r).cwiseSqrt();
+  if (kept.empty()) kept.push_back(0);
+  const int r = static_cast<int>(kept.size());
+  Eigen::MatrixXd phi(n, r);
+  Eigen::VectorXd omega(r);
+  for (int j = 0; j < r; ++j) {
+    phi.col(j) = all.col(kept[j]);
+    omega(j) = std::sqrt(omega2(kept[j]));
+  }
   FirstOrderPlant plant;
   plant.length_unit = length_unit;
   plant.A = Eigen::MatrixXd::Zero(2 * r, 2 * r);
@@ -55,16 +76,11 @@ FirstOrderPlant ModalPlant(const LinearModel& model, double cutoff_hz, double le
   plant.A.bottomRightCorner(r, r) = -phi.transpose() * model.damping * phi;
   plant.B = Eigen::MatrixXd::Zero(2 * r, N);
   plant.B.bottomRows(r) = length_unit * (phi.transpose() * model.input);
-  const Eigen::MatrixXd c_modal = model.output * phi;  // N × r, per unit of q
   plant.C = Eigen::MatrixXd::Zero(N, 2 * r);
-  plant.C.leftCols(r) = c_modal * omega.cwiseInverse().asDiagonal();
+  plant.C.leftCols(r) = model.output * phi * omega.cwiseInverse().asDiagonal();
   Eigen::MatrixXd d = model.feedthrough.asDiagonal();
-  if (r < n) {
-    // Quasi-static response of the dropped modes: Φ_h Ω_h⁻² Φ_hᵀ = K⁻¹ − Φ_r Ω_r⁻² Φ_rᵀ.
-    const Eigen::MatrixXd phi_h = modes.eigenvectors().rightCols(n - r);
-    const Eigen::MatrixXd flex = phi_h * omega2.tail(n - r).cwiseInverse().asDiagonal() *
-                                 phi_h.transpose();
-    d += model.output * flex * model.input;
+  for (int i : quasi_static) {
+    d += (model.output * all.col(i)) * (all.col(i).transpose() * model.input) / omega2(i);
   }
   plant.D = length_unit * d;
   plant.displacement = Eigen::MatrixXd::Zero(n, 2 * r);

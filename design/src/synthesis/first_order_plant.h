@@ -25,12 +25,22 @@ struct FirstOrderPlant {
 // x_p = [Δx; Δẋ], ℓ = ΔL [m]: the model as it is (model.md §4).
 FirstOrderPlant PhysicalPlant(const LinearModel& model);
 
-// x_p = [Ω q; q̇] over the mass-normalised undamped modes Φ (K Φ = M Φ Ω², Δx = Φ q) below
-// cutoff_hz (all of them if cutoff_hz <= 0 or none is above), with ℓ = ΔL / length_unit. The
-// dropped modes enter quasi-statically: D += C (K⁻¹ − Φ Ω⁻² Φᵀ) B (static correction). With all
-// modes kept it is a similarity transform of PhysicalPlant (same closed-loop spectrum).
+// Which undamped modes a modal plant keeps.
+struct ModalSelection {
+  double cutoff_hz = 0.0;     // modes at or above it enter quasi-statically (<= 0: none)
+  double coupling_min = 0.0;  // below the cutoff, drop modes with coupling below it (0: none)
+  double participation_keep = 0.05;  // ... unless their open-loop EE participation is >= this
+};
+
+// x_p = [Ω q; q̇] over the kept mass-normalised undamped modes Φ (K Φ = M Φ Ω², Δx = Φ q),
+// with ℓ = ΔL / length_unit. Modes at or above the cutoff enter quasi-statically:
+// D += C Φ_h Ω_h⁻² Φ_hᵀ B (static correction). A mode below the cutoff is dropped when its
+// coupling ‖C φ‖ ‖φᵀ B‖ / (ω² mean|D_ii|) (its share of the static tension response) is below
+// coupling_min and its EE participation is below participation_keep. Keeping every mode is a
+// similarity transform of PhysicalPlant (same closed-loop spectrum).
 // Cost: one generalised symmetric eigen-decomposition of (K, M), O(ndof³).
-FirstOrderPlant ModalPlant(const LinearModel& model, double cutoff_hz, double length_unit);
+FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selection,
+                           double length_unit);
 
 // The closed-loop matrix for the plant and gains expressed in the plant's ℓ units
 // (K_T: N × N per newton, K_L: N [1/s]); state layout as in closed_loop.h with ΔL replaced by ℓ.

@@ -58,6 +58,8 @@ void SynthesisOptions::Validate() const {
           "must be in (0, 1)");
   Require(finite(modal_cutoff_hz) && modal_cutoff_hz >= 0.0, "modal_cutoff_hz", modal_cutoff_hz,
           "must be >= 0 [Hz] (0: full model)");
+  Require(finite(modal_coupling_min) && modal_coupling_min >= 0.0, "modal_coupling_min",
+          modal_coupling_min, "must be >= 0");
 }
 
 const char* ToString(SynthesisStatus status) {
@@ -391,7 +393,12 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   Setup setup = MakeSetup(model, actuator, options);
   const int N = model.num_cables();
   const double unit = 1.0 / setup.d_ref;
-  Spectrum reduced(model, detail::ModalPlant(model, options.modal_cutoff_hz, unit), actuator);
+  Spectrum reduced(model,
+                   detail::ModalPlant(model,
+                                      {options.modal_cutoff_hz,
+                                       options.modal_cutoff_hz > 0 ? options.modal_coupling_min : 0.0},
+                                      unit),
+                   actuator);
   const bool is_reduced = reduced.plant().num_states() < 2 * model.num_dofs();
 
   Eigen::VectorXd k0;
@@ -416,7 +423,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
-    Spectrum full(model, detail::ModalPlant(model, 0.0, unit), actuator);
+    Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
     GoalRun polish = RunGoal(setup, &full, run.k);
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
@@ -436,7 +443,7 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
   setup.layout.structure = GainStructure::kDiagonal;
   setup.layout.leak_free = false;
   setup.layout.leak_fixed = actuator.kind == ActuatorKind::kRate ? leak : 0.0;
-  Spectrum full(model, detail::ModalPlant(model, 0.0, 1.0 / setup.d_ref), actuator);
+  Spectrum full(model, detail::ModalPlant(model, {}, 1.0 / setup.d_ref), actuator);
   const ScanOutcome scan = ScanGain(setup, &full, leak);
   GoalRun run;
   run.k = Eigen::VectorXd::Constant(model.num_cables(), scan.g);

@@ -17,8 +17,10 @@ enum class SynthesisGoal {
   kMinEffort,   // min ‖K‖ s.t. stability, ζ >= damping_target, bounds
 };
 enum class SolverBackend {
-  kIpopt,  // interior point on the smooth epigraph form (limited-memory Hessian)
-  kNlopt,  // NLopt SLSQP on the same epigraph form (optionally started by COBYLA)
+  kIpopt,  // Ipopt interior point on the epigraph form (limited-memory Hessian); runs are
+           // serialised process-wide (its MUMPS is not thread-safe)
+  kNlopt,  // NLopt SLSQP on the same epigraph form (optionally started by COBYLA); the
+           // default: ~20x fewer evaluations than Ipopt on the paper case, thread-safe
 };
 
 // Gains are optimised in normalised units: k̂_T = K_T · d_ref with d_ref = mean_i |D_ii| [N/m]
@@ -27,7 +29,7 @@ enum class SolverBackend {
 struct SynthesisOptions {
   SynthesisGoal goal = SynthesisGoal::kMaxDamping;
   GainStructure structure = GainStructure::kFull;  // of K_T; K_L is diagonal
-  SolverBackend solver = SolverBackend::kIpopt;
+  SolverBackend solver = SolverBackend::kNlopt;
   double participation_min = 0.2;   // π_min: a mode with π >= π_min is an EE mode
   double decay_min = 0.5;           // σ_min [1/s] on EE modes (kMaxDamping)
   double damping_target = 0.7;      // ζ_target on EE modes (kMaxDecay, kMinEffort)
@@ -39,10 +41,12 @@ struct SynthesisOptions {
   double tie_tolerance = 1e-4;
   int max_iterations = 300;         // per optimiser run
   double tolerance = 1e-8;          // optimiser's convergence tolerance
-  // The optimiser iterates on the modal model truncated to the modes below this frequency [Hz]
-  // (with a static correction of the dropped ones), then checks on, and if needed continues
-  // with, the full model. 0: always the full model.
+  // The optimiser iterates on a reduced modal model, then checks on, and if the check fails
+  // continues with, the full model. Reduced: the modes below modal_cutoff_hz [Hz] (those above
+  // enter quasi-statically) whose tension coupling is >= modal_coupling_min or whose EE
+  // participation is >= 0.05 (docs/synthesis.md). modal_cutoff_hz = 0: the full model only.
   double modal_cutoff_hz = 40.0;
+  double modal_coupling_min = 1e-2;
   bool nlopt_cobyla_start = false;  // kNlopt: run COBYLA (derivative-free) before SLSQP
 
   // Throws InputError "synthesis.<field> = <value>: <rule>" for the first broken rule.
