@@ -49,5 +49,122 @@ TEST_P(IffTest, MaxDampingMatchesPreumontClosedForm) {
 INSTANTIATE_TEST_SUITE_P(Backends, IffTest,
                          ::testing::Values(SolverBackend::kIpopt, SolverBackend::kNlopt));
 
+// The baseline scan on the same cubic with three identical axes: one common g is optimal.
+TEST(BaselineScanTest, FindsPreumontOptimumOfIdenticalAxes) {
+  const double ratio = 2.0;  // Ω/ω: ζ* = 0.5 at g* = Ω·sqrt(2)
+  const Eigen::Vector3d omega = Eigen::Vector3d::Constant(3.0);
+  const LinearModel model = testing::IffModel(ratio * omega, omega);
+  SynthesisOptions options;
+  options.decay_min = 0.0;
+  options.gain_bound = 100.0;
+  options.participation_min = 0.5;
+  const SynthesisResult result = ScanDecentralizedGain(model, ActuatorModel{}, options, 0.0);
+  ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
+  EXPECT_NEAR(result.figures.min_ee_damping, 0.5 * (ratio - 1.0), 1e-6);
+  EXPECT_NEAR(-result.gains.K_T(0, 0), ratio * 3.0 * std::sqrt(ratio), 1e-3 * ratio * 3.0);
+  EXPECT_TRUE(result.gains.K_T.isDiagonal());
+  EXPECT_EQ(result.gains.K_L, Eigen::Vector3d::Zero());
+}
+
+LinearModel SmallPaperModel() {
+  return testing::PaperLinearModel({0.5, -0.3, 0.0}, 2, 1e-5);  // 15 dofs, fast
+}
+
+// Ipopt and NLopt on the same problem reach the same optimum. min-effort (smallest ‖K‖ with
+// min EE ζ >= 0.5) has an isolated optimum here; both must meet the target in the independent
+// check and agree on the optimal gain norm.
+TEST(BackendComparisonTest, MinEffortAgrees) {
+  const LinearModel model = SmallPaperModel();
+  const double d_ref = model.feedthrough.cwiseAbs().mean();
+  double norms[2];
+  for (int b = 0; b < 2; ++b) {
+    SynthesisOptions options;
+    options.goal = SynthesisGoal::kMinEffort;
+    options.damping_target = 0.5;
+    options.solver = b == 0 ? SolverBackend::kIpopt : SolverBackend::kNlopt;
+    const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
+    ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
+    EXPECT_GE(result.figures.min_ee_damping, 0.5 - 1e-6);
+    EXPECT_TRUE(result.figures.stable);
+    norms[b] = std::hypot((result.gains.K_T * d_ref).norm(), result.gains.K_L.norm());
+  }
+  EXPECT_NEAR(norms[0], norms[1], 2e-3 * norms[1]);
+}
+
+// The result's figures are those of AnalyzeClosedLoop on the full model, not the optimiser's.
+TEST(SynthesisTest, FiguresAreTheIndependentCheck) {
+  const LinearModel model = SmallPaperModel();
+  const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, SynthesisOptions{});
+  ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
+  const ClosedLoopFigures check = AnalyzeClosedLoop(model, ActuatorModel{}, result.gains, 0.2);
+  EXPECT_EQ(result.figures.min_ee_damping, check.min_ee_damping);
+  EXPECT_EQ(result.figures.min_ee_decay, check.min_ee_decay);
+  EXPECT_EQ(result.figures.spectral_abscissa, check.spectral_abscissa);
+  EXPECT_TRUE(check.stable);
+  EXPECT_GE(check.min_ee_decay, 0.5 - 1e-6);
+  // Warm-started from its own solution it stays there (one branch of solutions).
+  const SynthesisResult again = SynthesizeGains(model, ActuatorModel{}, SynthesisOptions{}, &result.gains);
+  ASSERT_EQ(again.status, SynthesisStatus::kConverged) << again.message;
+  EXPECT_LT((again.gains.K_T - result.gains.K_T).norm(), 1e-2 * result.gains.K_T.norm());
+  EXPECT_NEAR(again.figures.min_ee_damping, result.figures.min_ee_damping, 1e-2);
+}
+
+TEST(SynthesisFailureTest, UnreachableDampingTargetIsAResult) {
+  const LinearModel model = SmallPaperModel();
+  for (SolverBackend solver : {SolverBackend::kIpopt, SolverBackend::kNlopt}) {
+    SynthesisOptions options;
+    options.solver = solver;
+    options.goal = SynthesisGoal::kMinEffort;
+    options.damping_target = 0.95;
+    options.gain_bound = 2.0;  // far too small a loop gain for ζ = 0.95
+    const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
+    EXPECT_EQ(result.status, SynthesisStatus::kInfeasible) << result.message;
+    EXPECT_NE(result.message.find("damping_target"), std::string::npos) << result.message;
+    EXPECT_LT(result.figures.min_ee_damping, 0.95);
+  }
+}
+
+TEST(SynthesisFailureTest, InfeasibleDecayFloorIsAResult) {
+  const LinearModel model = SmallPaperModel();
+  SynthesisOptions options;
+  options.decay_min = 500.0;  // no EE mode can decay that fast within the bounds
+  const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
+  EXPECT_EQ(result.status, SynthesisStatus::kInfeasible) << result.message;
+  EXPECT_NE(result.message.find("decay_min"), std::string::npos) << result.message;
+}
+
+TEST(SynthesisFailureTest, IterationLimitIsAResult) {
+  const LinearModel model = SmallPaperModel();
+  SynthesisOptions options;
+  options.max_iterations = 2;
+  options.modal_cutoff_hz = 0.0;
+  const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
+  EXPECT_EQ(result.status, SynthesisStatus::kMaxIterations) << result.message;
+  EXPECT_EQ(result.gains.K_T.rows(), model.num_cables());
+}
+
+TEST(SynthesisFailureTest, BadOptionsAndWarmStartsThrowInputError) {
+  const LinearModel model = SmallPaperModel();
+  auto message = [&](SynthesisOptions options, const Gains* warm = nullptr) {
+    try {
+      SynthesizeGains(model, ActuatorModel{}, options, warm);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SynthesisOptions options;
+  options.leak_min = 2.0;
+  options.leak_max = 1.0;
+  EXPECT_EQ(message(options), "synthesis.leak_max = 1: must be finite and >= leak_min");
+  options = SynthesisOptions{};
+  options.participation_min = 0.0;
+  EXPECT_EQ(message(options), "synthesis.participation_min = 0: must be in (0, 1]");
+  const Gains wrong{Eigen::MatrixXd::Zero(3, 3), Eigen::VectorXd::Ones(3)};
+  EXPECT_EQ(message(SynthesisOptions{}, &wrong), "warm_start.K_T: expected 4 × 4, got 3 × 3");
+  EXPECT_THROW(SynthesizeGains(model, ActuatorModel{ActuatorKind::kLength, 0.1}, SynthesisOptions{}),
+               InputError);
+}
+
 }  // namespace
 }  // namespace cdpm

@@ -228,17 +228,24 @@ GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k
   return run;
 }
 
-// The constraints of the goal, checked on the independent full-model figures; empty if met.
+// The constraints of the goal, checked on the independent full-model figures: every violated
+// one, "; "-separated; empty if all are met.
 std::string Violation(const SynthesisOptions& o, const ClosedLoopFigures& f) {
   std::ostringstream out;
+  const char* separator = "";
   if (!f.stable) {
     out << "unstable: spectral abscissa " << f.spectral_abscissa << " 1/s >= 0";
-  } else if (o.goal == SynthesisGoal::kMaxDamping && f.num_ee_modes > 0 &&
-             f.min_ee_decay < o.decay_min - kCheckTolerance) {
-    out << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min << " 1/s";
-  } else if (o.goal != SynthesisGoal::kMaxDamping &&
-             f.min_ee_damping < o.damping_target - kCheckTolerance) {
-    out << "min EE damping " << f.min_ee_damping << " < damping_target " << o.damping_target;
+    separator = "; ";
+  }
+  if (o.goal == SynthesisGoal::kMaxDamping && f.num_ee_modes > 0 &&
+      f.min_ee_decay < o.decay_min - kCheckTolerance) {
+    out << separator << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min
+        << " 1/s";
+  }
+  if (o.goal != SynthesisGoal::kMaxDamping &&
+      f.min_ee_damping < o.damping_target - kCheckTolerance) {
+    out << separator << "min EE damping " << f.min_ee_damping << " < damping_target "
+        << o.damping_target;
   }
   return out.str();
 }
