@@ -188,8 +188,20 @@ bool MinimaAt(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k, 
   return true;
 }
 
-GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0) {
-  const SynthesisOptions& o = setup.options;
+// Extra margins on the floors while optimising on a reduced model, so that its truncation
+// error (measured ~1e-3 on σ and ζ at the paper case) does not fail the full-model check and
+// force the (~20x more expensive) full-model continuation.
+struct FloorMargins {
+  double damping = 0.0;
+  double decay = 0.0;  // [1/s]
+};
+constexpr FloorMargins kReducedMargins{2e-3, 1e-2};
+
+GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0,
+                FloorMargins margins) {
+  SynthesisOptions o = setup.options;
+  o.decay_min += margins.decay;
+  o.damping_target += margins.damping;
   ProblemSpec spec = BaseSpec(setup);
   GoalRun run;
   switch (o.goal) {
@@ -425,13 +437,13 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     }());
     k0 = k0.cwiseMax(bounds.lower()).cwiseMin(bounds.upper());
   }
-  GoalRun run = RunGoal(setup, &reduced, k0);
+  GoalRun run = RunGoal(setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
     Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
-    GoalRun polish = RunGoal(setup, &full, run.k);
+    GoalRun polish = RunGoal(setup, &full, run.k, FloorMargins{});
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");
