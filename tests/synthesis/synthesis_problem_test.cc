@@ -22,6 +22,7 @@ struct Case {
   ProblemSpec::Epigraph epigraph;
   bool minimise_norm;
 };
+void PrintTo(const Case& c, std::ostream* out) { *out << c.name; }
 
 class GradientTest : public ::testing::TestWithParam<Case> {};
 

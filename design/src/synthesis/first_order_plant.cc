@@ -58,6 +58,8 @@ FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selec
     if (coupling >= selection.coupling_min ||
         EeParticipation(model, all.col(i)) >= selection.participation_keep) {
       kept.push_back(i);
+    } else {
+      quasi_static.push_back(i);  // its static compliance still matters to slow (real) modes
     }
   }
   if (kept.empty()) kept.push_back(0);

@@ -34,9 +34,10 @@ struct ModalSelection {
 
 // x_p = [Ω q; q̇] over the kept mass-normalised undamped modes Φ (K Φ = M Φ Ω², Δx = Φ q),
 // with ℓ = ΔL / length_unit. Modes at or above the cutoff enter quasi-statically:
-// D += C Φ_h Ω_h⁻² Φ_hᵀ B (static correction). A mode below the cutoff is dropped when its
-// coupling ‖C φ‖ ‖φᵀ B‖ / (ω² mean|D_ii|) (its share of the static tension response) is below
-// coupling_min and its EE participation is below participation_keep. Keeping every mode is a
+// D += C Φ_h Ω_h⁻² Φ_hᵀ B (static correction). A mode below the cutoff is not kept as a state
+// when its coupling ‖C φ‖ ‖φᵀ B‖ / (ω² mean|D_ii|) (its share of the static tension response)
+// is below coupling_min and its EE participation is below participation_keep; it enters
+// quasi-statically too (its static compliance matters to the slow real modes of the leak). Keeping every mode is a
 // similarity transform of PhysicalPlant (same closed-loop spectrum).
 // Cost: one generalised symmetric eigen-decomposition of (K, M), O(ndof³).
 FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selection,

@@ -437,7 +437,10 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     }());
     k0 = k0.cwiseMax(bounds.lower()).cwiseMin(bounds.upper());
   }
-  GoalRun run = RunGoal(setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
+  // Reduced-model evaluations are cheap (0.06 ms vs 3.5 ms at the paper case): 3x the budget.
+  Setup reduced_setup = setup;
+  if (is_reduced) reduced_setup.options.max_iterations *= 3;
+  GoalRun run = RunGoal(reduced_setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {

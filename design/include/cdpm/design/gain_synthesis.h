@@ -39,7 +39,7 @@ struct SynthesisOptions {
   double leak_max = 20.0;
   // kMaxDamping second phase: minimise ‖K‖ keeping min ζ >= ζ* − tie_tolerance (0: skip it).
   double tie_tolerance = 1e-4;
-  int max_iterations = 300;         // per optimiser run
+  int max_iterations = 300;         // per optimiser run (3x on the reduced model)
   double tolerance = 1e-8;          // optimiser's convergence tolerance
   // The optimiser iterates on a reduced modal model, then checks on, and if the check fails
   // continues with, the full model. Reduced: the modes below modal_cutoff_hz [Hz] (those above
