@@ -81,6 +81,7 @@ TEST(BackendComparisonTest, MinEffortAgrees) {
     SynthesisOptions options;
     options.goal = SynthesisGoal::kMinEffort;
     options.damping_target = 0.5;
+    options.modal_cutoff_hz = 0.0;  // same model for both: no reduced-model floor margins
     options.solver = b == 0 ? SolverBackend::kIpopt : SolverBackend::kNlopt;
     const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
     ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
@@ -102,11 +103,30 @@ TEST(SynthesisTest, FiguresAreTheIndependentCheck) {
   EXPECT_EQ(result.figures.spectral_abscissa, check.spectral_abscissa);
   EXPECT_TRUE(check.stable);
   EXPECT_GE(check.min_ee_decay, 0.5 - 1e-6);
-  // Warm-started from its own solution it stays there (one branch of solutions).
-  const SynthesisResult again = SynthesizeGains(model, ActuatorModel{}, SynthesisOptions{}, &result.gains);
+}
+
+// Warm-started from its own solution, min-effort returns to the same optimum value (one branch
+// of solutions). The minimiser itself is only weakly determined along the K_T/K_L trade-off
+// (measured: K_L moves by ~5% for a 1e-5 change of the norm), so the value is compared.
+// (max-damping is degenerate at this robot, see docs/synthesis.md.)
+TEST(SynthesisTest, WarmStartFromTheSolutionStaysThere) {
+  const LinearModel model = SmallPaperModel();
+  SynthesisOptions options;
+  options.goal = SynthesisGoal::kMinEffort;
+  options.damping_target = 0.5;
+  options.modal_cutoff_hz = 0.0;
+  const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
+  ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
+  const SynthesisResult again = SynthesizeGains(model, ActuatorModel{}, options, &result.gains);
   ASSERT_EQ(again.status, SynthesisStatus::kConverged) << again.message;
-  EXPECT_LT((again.gains.K_T - result.gains.K_T).norm(), 1e-2 * result.gains.K_T.norm());
-  EXPECT_NEAR(again.figures.min_ee_damping, result.figures.min_ee_damping, 1e-2);
+  const double d_ref = model.feedthrough.cwiseAbs().mean();
+  auto norm = [&](const Gains& g) { return std::hypot((g.K_T * d_ref).norm(), g.K_L.norm()); };
+  // Never worse than the point it starts from; equal to the cold run's convergence accuracy
+  // (SLSQP stops when its steps stall: measured 1.6e-4 relative here).
+  EXPECT_LE(norm(again.gains), norm(result.gains) * (1 + 1e-9));
+  EXPECT_NEAR(norm(again.gains), norm(result.gains), 1e-3 * norm(result.gains));
+  EXPECT_GE(again.figures.min_ee_damping, 0.5 - 1e-6);
+  EXPECT_LT((again.gains.K_T - result.gains.K_T).norm(), 0.02 * result.gains.K_T.norm());
 }
 
 TEST(SynthesisFailureTest, UnreachableDampingTargetIsAResult) {
