@@ -77,8 +77,8 @@ std::string ProvenanceDate() {
 double Finite(double x) { return std::isfinite(x) ? x : std::nan(""); }
 
 void PrintTable(const ScheduleDesign& design, std::FILE* out) {
-  std::fprintf(out, "%4s %9s %10s %12s %14s %10s  %s\n", "k", "s [s]", "min EE z", "min EE s[1/s]",
-               "abscissa[1/s]", "|K| [1/s]", "notes");
+  std::fprintf(out, "%4s %9s %10s %13s %14s %10s %6s  %s\n", "k", "s [s]", "min EE z",
+               "min EE s[1/s]", "abscissa[1/s]", "|K| [1/s]", "iter", "status");
   double z_min = INFINITY, z_max = -INFINITY, s_min = INFINITY, s_max = -INFINITY;
   double abscissa = -INFINITY;
   for (std::size_t k = 0; k < design.samples.size(); ++k) {
@@ -86,8 +86,8 @@ void PrintTable(const ScheduleDesign& design, std::FILE* out) {
     const ClosedLoopFigures& f = s.figures;
     std::string notes = ToString(s.status);
     if (s.smoothed) notes += ", smoothed";
-    std::fprintf(out, "%4zu %9.4f %10.4f %12.4f %14.4e %10.4g  %s\n", k, s.s, f.min_ee_damping,
-                 f.min_ee_decay, f.spectral_abscissa, s.gain_norm, notes.c_str());
+    std::fprintf(out, "%4zu %9.4f %10.4f %13.4f %14.4e %10.4g %6d  %s\n", k, s.s, f.min_ee_damping,
+                 f.min_ee_decay, f.spectral_abscissa, s.gain_norm, s.iterations, notes.c_str());
     z_min = std::min(z_min, f.min_ee_damping);
     z_max = std::max(z_max, f.min_ee_damping);
     s_min = std::min(s_min, f.min_ee_decay);

@@ -15,11 +15,12 @@
 namespace cdpm {
 namespace {
 
-// Few samples keep the test short; the paper case's 40 samples run in the stored-schedule test
-// and the benchmark.
+// Few samples and no tie-break phase (the second, min-norm run of max-damping) keep the test
+// short; the paper case's full design runs in the benchmark and `make schedules`.
 DesignOptions SmallDesign(int samples = 6) {
   DesignOptions options;
   options.samples = samples;
+  options.synthesis.tie_tolerance = 0.0;
   options.date = "2026-01-01T00:00:00Z";  // everything else is deterministic
   return options;
 }

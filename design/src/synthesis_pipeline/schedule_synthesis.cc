@@ -192,8 +192,15 @@ std::string IsoDateUtcNow() {
   return buffer;
 }
 
+// A time for a message: 6 significant digits ("3.33333"), not the 17 of a round trip.
+std::string Time(double t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", t);
+  return buffer;
+}
+
 std::string SampleLabel(int k, double s) {
-  return "trajectory at t = " + ShortestDouble(s) + " s (sample " + std::to_string(k) + ")";
+  return "trajectory at t = " + Time(s) + " s (sample " + std::to_string(k) + ")";
 }
 
 }  // namespace
@@ -310,7 +317,7 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
     const int k = mid ? task - count : task;
     const double t = mid ? mid_times[k] : times[k];
     const std::string label =
-        mid ? "trajectory at t = " + ShortestDouble(t) + " s (between samples " +
+        mid ? "trajectory at t = " + Time(t) + " s (between samples " +
                   std::to_string(k) + " and " + std::to_string((k + 1) % count) + ")"
             : SampleLabel(k, t);
     (mid ? mid_nominal[k] : nominal[k]) =
@@ -469,7 +476,7 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
     SampleDesign& out = design.samples[k];
     data.samples[k].min_ee_damping = out.figures.min_ee_damping;
     data.samples[k].spectral_abscissa = out.figures.spectral_abscissa;
-    const std::string where = "sample " + std::to_string(k) + " (t = " + ShortestDouble(out.s) + " s)";
+    const std::string where = "sample " + std::to_string(k) + " (t = " + Time(out.s) + " s)";
     if (!Usable(results[k])) {
       design.failures.push_back(where + ": synthesis " + ToString(out.status) + ": " + out.message);
     } else if (const std::string v = ConstraintViolation(synthesis, out.figures); !v.empty()) {
@@ -489,7 +496,7 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   }
   for (const MidpointCheck& mid : design.midpoints) {
     if (!mid.figures.stable) {
-      design.failures.push_back("between samples at t = " + ShortestDouble(mid.s) +
+      design.failures.push_back("between samples at t = " + Time(mid.s) +
                                 " s: the interpolated gains are not strictly stable (spectral "
                                 "abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
     }
