@@ -203,6 +203,326 @@ std::string SampleLabel(int k, double s) {
   return "trajectory at t = " + Time(s) + " s (sample " + std::to_string(k) + ")";
 }
 
+
+// The phases of DesignSchedule over shared state; every parallel loop writes one slot per task.
+class ScheduleDesigner final {
+ public:
+  ScheduleDesigner(const RobotDescription& robot, const Trajectory& trajectory,
+                   const DesignOptions& options, const DesignProgressCallback& progress)
+      : model_(robot), trajectory_(trajectory), options_(options), progress_(progress),
+        count_(options.samples), periodic_(trajectory.periodic()),
+        times_(SampleTimes(trajectory, count_)) {
+    const int num_midpoints = periodic_ ? count_ : count_ - 1;
+    for (int k = 0; k < num_midpoints; ++k) {
+      const double next = k + 1 < count_ ? times_[k + 1] : trajectory.duration();
+      mid_times_.push_back(0.5 * (times_[k] + next));
+    }
+  }
+
+  ScheduleDesign Run() {
+    const Clock::time_point start = Clock::now();
+    design_.threads = options_.threads;
+    ChooseStructuralDamping();
+    Timed(&design_.wall_time_s.nominal, [&] { ComputeNominals(); });
+    Timed(&design_.wall_time_s.synthesis, [&] { options_.baseline ? RunBaseline() : RunChains(); });
+    Timed(&design_.wall_time_s.smoothing, [&] {
+      for (int pass = 0; pass < options_.smoothing_passes && !options_.baseline && count_ >= 3; ++pass) {
+        if (!SmoothingPass()) break;
+      }
+    });
+    FillSchedule();
+    Timed(&design_.wall_time_s.validation, [&] { Check(); });
+    Judge();
+    FillProvenance();
+    design_.wall_time_s.total = SecondsSince(start);
+    return std::move(design_);
+  }
+
+ private:
+  template <typename F>
+  static void Timed(double* seconds, const F& f) {
+    const Clock::time_point start = Clock::now();
+    f();
+    *seconds = SecondsSince(start);
+  }
+
+  const LinearModel& Linear(int k) const { return nominal_[k].linear; }
+  Eigen::VectorXd Normalized(int k) const { return NormalizedGains(Linear(k), results_[k].gains); }
+  bool Valid(const SynthesisResult& r) const {
+    return Usable(r) && ConstraintViolation(options_.synthesis, r.figures).empty();
+  }
+  double Goal(int k, const SynthesisResult& r) const {
+    return GoalValue(options_.synthesis, r.figures, NormalizedGainNorm(Linear(k), r.gains));
+  }
+
+  void ChooseStructuralDamping() {
+    const RobotDescription& robot = model_.robot();
+    design_.structural_alpha = robot.rayleigh_alpha;
+    design_.structural_beta = robot.rayleigh_beta;
+    damping_source_ = "the robot's Rayleigh coefficients";
+    if (options_.structural_beta) {
+      design_.structural_beta = *options_.structural_beta;
+      damping_source_ = "given (--beta)";
+    } else if (robot.rayleigh_alpha == 0.0 && robot.rayleigh_beta == 0.0 &&
+               options_.actuator.kind == ActuatorKind::kRate) {
+      design_.structural_beta = kAssumedStructuralBeta;
+      design_.structural_damping_assumed = true;
+      damping_source_ = "assumed (the robot states none)";
+      design_.notes.push_back(
+          "structural damping: the robot has none; assuming Rayleigh beta = " +
+          ShortestDouble(kAssumedStructuralBeta) +
+          " s (without it the axial FE modes cannot be strictly stable under rate feedback, "
+          "shared/docs/model.md §6); recorded in the schedule's provenance");
+    }
+  }
+
+  // 1. Nominal configurations and linearisations: every sample and every mid time, independent.
+  void ComputeNominals() {
+    const int num_midpoints = static_cast<int>(mid_times_.size());
+    nominal_.resize(count_);
+    mid_nominal_.resize(num_midpoints);
+    progress_.Start("nominal", count_ + num_midpoints);
+    detail::ParallelFor(count_ + num_midpoints, options_.threads, [&](int task) {
+      const bool mid = task >= count_;
+      const int k = mid ? task - count_ : task;
+      const double t = mid ? mid_times_[k] : times_[k];
+      const std::string label =
+          mid ? "trajectory at t = " + Time(t) + " s (between samples " + std::to_string(k) +
+                    " and " + std::to_string((k + 1) % count_) + ")"
+              : SampleLabel(k, t);
+      (mid ? mid_nominal_[k] : nominal_[k]) =
+          ComputeNominalPoint(model_, trajectory_.Evaluate(t), options_.ik,
+                              design_.structural_alpha, design_.structural_beta, label);
+      progress_.Tick();
+    });
+  }
+
+  // 2a. The baseline: every sample independently.
+  void RunBaseline() {
+    results_.assign(count_, SynthesisResult());
+    progress_.Start("synthesis", count_);
+    const double leak = options_.actuator.kind == ActuatorKind::kRate ? options_.baseline_leak : 0.0;
+    detail::ParallelFor(count_, options_.threads, [&](int k) {
+      results_[k] = ScanDecentralizedGain(Linear(k), options_.actuator, options_.synthesis, leak);
+      progress_.Tick();
+    });
+  }
+
+  // 2b. The synthesis along the chain plan: the anchor, then its chains in parallel.
+  void RunChains() {
+    results_.assign(count_, SynthesisResult());
+    progress_.Start("synthesis", count_);
+    const ChainPlan plan = MakeChainPlan(count_, periodic_);
+    results_[plan.anchor] = SolveSample(Linear(plan.anchor), options_, nullptr);
+    progress_.Tick();
+    detail::ParallelFor(static_cast<int>(plan.chains.size()), options_.threads, [&](int c) {
+      int previous = plan.anchor;
+      for (int k : plan.chains[c]) {
+        results_[k] = SolveSample(Linear(k), options_, &results_[previous].gains);
+        // A failed sample does not break the chain: the next starts from the last usable one.
+        if (Usable(results_[k])) previous = k;
+        progress_.Tick();
+      }
+    });
+  }
+
+  // 3. One Jacobi smoothing pass (every re-solve depends only on the gains before the pass).
+  // Returns false when no sample was rough.
+  bool SmoothingPass() {
+    std::vector<Eigen::VectorXd> g(count_);
+    for (int k = 0; k < count_; ++k) g[k] = Normalized(k);
+    // Where sample k "should" be: the neighbours' mean; at the ends of an open trajectory, the
+    // linear extrapolation of the next two.
+    auto target_of = [&](int k) -> Eigen::VectorXd {
+      if (periodic_) return 0.5 * (g[(k + count_ - 1) % count_] + g[(k + 1) % count_]);
+      if (k == 0) return 2.0 * g[1] - g[2];
+      if (k == count_ - 1) return 2.0 * g[count_ - 2] - g[count_ - 3];
+      return 0.5 * (g[k - 1] + g[k + 1]);
+    };
+    auto start_of = [&](int k) -> Gains {
+      if (periodic_) {
+        return Mean(results_[(k + count_ - 1) % count_].gains, results_[(k + 1) % count_].gains);
+      }
+      if (k == 0) return results_[1].gains;
+      if (k == count_ - 1) return results_[count_ - 2].gains;
+      return Mean(results_[k - 1].gains, results_[k + 1].gains);
+    };
+    std::vector<int> rough;
+    std::vector<double> roughness(count_);
+    for (int k = 0; k < count_; ++k) {
+      roughness[k] = RelativeDifference(g[k], target_of(k));
+      if (roughness[k] > options_.smoothing_threshold) rough.push_back(k);
+    }
+    if (rough.empty()) return false;
+    std::vector<SynthesisResult> candidates(rough.size());
+    progress_.Start("smoothing", static_cast<int>(rough.size()));
+    detail::ParallelFor(static_cast<int>(rough.size()), options_.threads, [&](int j) {
+      const Gains from = start_of(rough[j]);
+      candidates[j] = SynthesizeGains(Linear(rough[j]), options_.actuator, options_.synthesis, &from);
+      progress_.Tick();
+    });
+    for (std::size_t j = 0; j < rough.size(); ++j) {
+      const int k = rough[j];
+      const SynthesisResult& candidate = candidates[j];
+      if (!Valid(candidate)) continue;
+      const double old_value = Goal(k, results_[k]);
+      const double new_roughness =
+          RelativeDifference(NormalizedGains(Linear(k), candidate.gains), target_of(k));
+      const bool no_worse =
+          Goal(k, candidate) >= old_value - options_.smoothing_max_loss * std::fabs(old_value);
+      if (Valid(results_[k]) && !(no_worse && new_roughness < roughness[k])) continue;
+      const int iterations = results_[k].iterations + candidate.iterations;
+      results_[k] = candidate;
+      results_[k].iterations = iterations;
+      smoothed_[k] = true;
+    }
+    return true;
+  }
+
+  // 4. The schedule data (figures are filled by Check).
+  void FillSchedule() {
+    ScheduleData& data = design_.schedule;
+    data.robot = model_.robot();
+    data.actuator = options_.actuator.kind;
+    data.winch_lag = options_.actuator.winch_lag;
+    data.variable = "time";
+    data.s_min = 0.0;
+    data.s_max = periodic_ ? trajectory_.duration() : times_.back();
+    data.periodic = periodic_;
+    data.interpolation = options_.interpolation;
+    design_.samples.resize(count_);
+    data.samples.resize(count_);
+    for (int k = 0; k < count_; ++k) {
+      const Equilibrium& eq = nominal_[k].equilibrium;
+      SampleDesign& out = design_.samples[k];
+      out.s = times_[k];
+      out.desired = trajectory_.Evaluate(times_[k]);
+      out.ee_position = eq.ee_position();
+      out.lengths = eq.L;
+      out.tensions_ref = eq.tension_ee_end;
+      out.gains = results_[k].gains;
+      if (options_.actuator.kind == ActuatorKind::kLength) {
+        out.gains.K_L = Eigen::VectorXd::Zero(model_.num_cables());
+      }
+      out.gain_norm = NormalizedGainNorm(Linear(k), out.gains);
+      out.status = results_[k].status;
+      out.message = results_[k].message;
+      out.iterations = results_[k].iterations;
+      out.smoothed = smoothed_[k];
+      ScheduleSample& sample = data.samples[k];
+      sample.s = out.s;
+      sample.ee_position = out.ee_position;
+      sample.lengths = out.lengths;
+      sample.tensions_ref = out.tensions_ref;
+      sample.K_T = out.gains.K_T;
+      sample.K_L = out.gains.K_L;
+    }
+  }
+
+  // 5. Every figure recomputed from scratch: at the samples, and between them with the gains
+  // the runtime interpolates there.
+  void Check() {
+    const GainSchedule interpolated = GainSchedule::FromData(design_.schedule);
+    const int num_midpoints = static_cast<int>(mid_times_.size());
+    const double participation_min = options_.synthesis.participation_min;
+    design_.midpoints.resize(num_midpoints);
+    progress_.Start("validation", count_ + num_midpoints);
+    detail::ParallelFor(count_ + num_midpoints, options_.threads, [&](int task) {
+      if (task < count_) {
+        SampleDesign& out = design_.samples[task];
+        out.figures = AnalyzeClosedLoop(Linear(task), options_.actuator, out.gains, participation_min);
+      } else {
+        const int k = task - count_;
+        ScheduleWorkspace workspace(interpolated);
+        ScheduleEvaluation evaluation(interpolated);
+        Evaluate(interpolated, mid_times_[k], &workspace, &evaluation);
+        design_.midpoints[k].s = mid_times_[k];
+        design_.midpoints[k].figures =
+            AnalyzeClosedLoop(mid_nominal_[k].linear, options_.actuator,
+                              Gains{evaluation.K_T, evaluation.K_L}, participation_min);
+      }
+      progress_.Tick();
+    });
+  }
+
+  // 6. Failures, notes, and the recomputed figures into the schedule.
+  void Judge() {
+    const SynthesisOptions& synthesis = options_.synthesis;
+    for (int k = 0; k < count_; ++k) {
+      SampleDesign& out = design_.samples[k];
+      design_.schedule.samples[k].min_ee_damping = out.figures.min_ee_damping;
+      design_.schedule.samples[k].spectral_abscissa = out.figures.spectral_abscissa;
+      const std::string where = "sample " + std::to_string(k) + " (t = " + Time(out.s) + " s)";
+      if (!Usable(results_[k])) {
+        design_.failures.push_back(where + ": synthesis " + ToString(out.status) + ": " + out.message);
+      } else if (const std::string v = ConstraintViolation(synthesis, out.figures); !v.empty()) {
+        design_.failures.push_back(where + ": " + v);
+      } else if (out.status == SynthesisStatus::kMaxIterations) {
+        design_.notes.push_back(where + ": iteration limit reached (constraints met): " + out.message);
+      }
+      const int next = (k + 1) % count_;
+      if (next == 0 && !periodic_) continue;
+      out.change_to_next = RelativeDifference(Normalized(k), Normalized(next));
+      if (out.change_to_next > options_.jump_threshold) {
+        design_.notes.push_back("gain jump between samples " + std::to_string(k) + " and " +
+                                std::to_string(next) + ": " + Fixed(100 * out.change_to_next, 1) +
+                                "% of the gain norm");
+      }
+    }
+    for (const MidpointCheck& mid : design_.midpoints) {
+      if (mid.figures.stable) continue;
+      design_.failures.push_back("between samples at t = " + Time(mid.s) +
+                                 " s: the interpolated gains are not strictly stable (spectral "
+                                 "abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
+    }
+  }
+
+  void FillProvenance() {
+    const SynthesisOptions& synthesis = options_.synthesis;
+    ScheduleProvenance& prov = design_.schedule.provenance;
+    prov.goal = options_.baseline ? "baseline" : SynthesisGoalName(synthesis.goal);
+    prov.solver = options_.baseline ? "scan" : SolverBackendName(synthesis.solver);
+    prov.tool_version = std::string("cdpm-design ") + ToolVersion();
+    prov.date = options_.date.empty() ? IsoDateUtcNow() : options_.date;
+    prov.structural_alpha = design_.structural_alpha;
+    prov.structural_beta = design_.structural_beta;
+    prov.elements_per_cable = model_.elements_per_cable();
+    auto& extras = prov.extras;
+    extras["structural_damping"] = damping_source_;
+    extras["trajectory"] = trajectory_.name();
+    extras["trajectory_json"] = nlohmann::json::parse(trajectory_.ToJson()).dump();
+    extras["ik"] = IkMethodName(options_.ik);
+    extras["samples"] = std::to_string(count_);
+    extras["structure"] = GainStructureName(synthesis.structure);
+    extras["participation_min"] = ShortestDouble(synthesis.participation_min);
+    extras["decay_min"] = ShortestDouble(synthesis.decay_min);
+    extras["damping_target"] = ShortestDouble(synthesis.damping_target);
+    extras["gain_bound"] = ShortestDouble(synthesis.gain_bound);
+    if (options_.baseline) extras["baseline_leak"] = ShortestDouble(options_.baseline_leak);
+    double mid_min_damping = 1.0, mid_abscissa = -INFINITY;
+    for (const MidpointCheck& mid : design_.midpoints) {
+      mid_min_damping = std::min(mid_min_damping, mid.figures.min_ee_damping);
+      mid_abscissa = std::max(mid_abscissa, mid.figures.spectral_abscissa);
+    }
+    extras["between_samples_min_ee_damping"] = ShortestDouble(mid_min_damping);
+    extras["between_samples_spectral_abscissa"] = ShortestDouble(mid_abscissa);
+  }
+
+  const FeModel model_;
+  const Trajectory& trajectory_;
+  const DesignOptions& options_;
+  Progress progress_;
+  const int count_;
+  const bool periodic_;
+  const std::vector<double> times_;
+  std::vector<double> mid_times_;
+  std::vector<NominalPoint> nominal_, mid_nominal_;
+  std::vector<SynthesisResult> results_;
+  std::vector<bool> smoothed_ = std::vector<bool>(count_, false);  // replaced by smoothing
+  std::string damping_source_;
+  ScheduleDesign design_;
+};
+
 }  // namespace
 
 void DesignOptions::Validate() const {
@@ -268,269 +588,11 @@ NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& po
 
 ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& trajectory,
                               const DesignOptions& options,
-                              const DesignProgressCallback& progress_callback) {
+                              const DesignProgressCallback& progress) {
   options.Validate();
   // Concurrent Ipopt runs need MUMPS serialised (mumps_serialization.h).
   CDPM_DEMAND(detail::SerializeMumpsCalls());
-  const Clock::time_point start = Clock::now();
-  const FeModel model(robot);
-  const int count = options.samples;
-  const bool periodic = trajectory.periodic();
-  const int num_midpoints = periodic ? count : count - 1;
-  const int threads = options.threads;
-  const SynthesisOptions& synthesis = options.synthesis;
-  const ActuatorModel& actuator = options.actuator;
-  Progress progress(progress_callback);
-
-  ScheduleDesign design;
-  design.threads = threads;
-  design.structural_alpha = robot.rayleigh_alpha;
-  design.structural_beta = robot.rayleigh_beta;
-  std::string damping_source = "the robot's Rayleigh coefficients";
-  if (options.structural_beta) {
-    design.structural_beta = *options.structural_beta;
-    damping_source = "given (--beta)";
-  } else if (robot.rayleigh_alpha == 0.0 && robot.rayleigh_beta == 0.0 &&
-             actuator.kind == ActuatorKind::kRate) {
-    design.structural_beta = kAssumedStructuralBeta;
-    design.structural_damping_assumed = true;
-    damping_source = "assumed (the robot states none)";
-    design.notes.push_back(
-        "structural damping: the robot has none; assuming Rayleigh beta = " +
-        ShortestDouble(kAssumedStructuralBeta) +
-        " s (without it the axial FE modes cannot be strictly stable under rate feedback, "
-        "shared/docs/model.md §6); recorded in the schedule's provenance");
-  }
-
-  // 1. Nominal configurations and linearisations: every sample and every midpoint, independent.
-  const std::vector<double> times = SampleTimes(trajectory, count);
-  std::vector<double> mid_times(num_midpoints);
-  for (int k = 0; k < num_midpoints; ++k) {
-    const double next = k + 1 < count ? times[k + 1] : trajectory.duration();
-    mid_times[k] = 0.5 * (times[k] + next);
-  }
-  std::vector<NominalPoint> nominal(count), mid_nominal(num_midpoints);
-  Clock::time_point phase = Clock::now();
-  progress.Start("nominal", count + num_midpoints);
-  detail::ParallelFor(count + num_midpoints, threads, [&](int task) {
-    const bool mid = task >= count;
-    const int k = mid ? task - count : task;
-    const double t = mid ? mid_times[k] : times[k];
-    const std::string label =
-        mid ? "trajectory at t = " + Time(t) + " s (between samples " +
-                  std::to_string(k) + " and " + std::to_string((k + 1) % count) + ")"
-            : SampleLabel(k, t);
-    (mid ? mid_nominal[k] : nominal[k]) =
-        ComputeNominalPoint(model, trajectory.Evaluate(t), options.ik,
-                            design.structural_alpha, design.structural_beta, label);
-    progress.Tick();
-  });
-  design.wall_time_s.nominal = SecondsSince(phase);
-
-  // 2. Gains: the baseline at every sample independently, or the warm-start chains.
-  std::vector<SynthesisResult> results(count);
-  phase = Clock::now();
-  progress.Start("synthesis", count);
-  if (options.baseline) {
-    detail::ParallelFor(count, threads, [&](int k) {
-      results[k] = ScanDecentralizedGain(nominal[k].linear, actuator, synthesis,
-                                         actuator.kind == ActuatorKind::kRate ? options.baseline_leak : 0.0);
-      progress.Tick();
-    });
-  } else {
-    const ChainPlan plan = MakeChainPlan(count, periodic);
-    results[plan.anchor] = SolveSample(nominal[plan.anchor].linear, options, nullptr);
-    progress.Tick();
-    detail::ParallelFor(static_cast<int>(plan.chains.size()), threads, [&](int c) {
-      int previous = plan.anchor;
-      for (int k : plan.chains[c]) {
-        results[k] = SolveSample(nominal[k].linear, options, &results[previous].gains);
-        // A failed sample does not break the chain: the next starts from the last usable one.
-        if (Usable(results[k])) previous = k;
-        progress.Tick();
-      }
-    });
-  }
-  design.wall_time_s.synthesis = SecondsSince(phase);
-
-  // 3. Smoothing: Jacobi passes (every re-solve depends only on the previous pass's gains).
-  auto normalized = [&](int k) { return NormalizedGains(nominal[k].linear, results[k].gains); };
-  std::vector<bool> smoothed(count, false);
-  phase = Clock::now();
-  for (int pass = 0; pass < options.smoothing_passes && !options.baseline && count >= 3; ++pass) {
-    // Roughness: distance to the neighbours' mean (ends of an open trajectory: to the linear
-    // extrapolation of the next two), relative to the sample's norm.
-    std::vector<Eigen::VectorXd> g(count);
-    for (int k = 0; k < count; ++k) g[k] = normalized(k);
-    auto target_of = [&](int k) -> Eigen::VectorXd {
-      if (periodic) return 0.5 * (g[(k + count - 1) % count] + g[(k + 1) % count]);
-      if (k == 0) return 2.0 * g[1] - g[2];
-      if (k == count - 1) return 2.0 * g[count - 2] - g[count - 3];
-      return 0.5 * (g[k - 1] + g[k + 1]);
-    };
-    auto start_of = [&](int k) -> Gains {
-      if (periodic) return Mean(results[(k + count - 1) % count].gains, results[(k + 1) % count].gains);
-      if (k == 0) return results[1].gains;
-      if (k == count - 1) return results[count - 2].gains;
-      return Mean(results[k - 1].gains, results[k + 1].gains);
-    };
-    std::vector<int> rough;
-    std::vector<double> roughness(count);
-    for (int k = 0; k < count; ++k) {
-      roughness[k] = RelativeDifference(g[k], target_of(k));
-      if (roughness[k] > options.smoothing_threshold) rough.push_back(k);
-    }
-    if (rough.empty()) break;
-    std::vector<SynthesisResult> candidates(rough.size());
-    progress.Start("smoothing", static_cast<int>(rough.size()));
-    detail::ParallelFor(static_cast<int>(rough.size()), threads, [&](int j) {
-      const int k = rough[j];
-      const Gains from = start_of(k);
-      candidates[j] = SynthesizeGains(nominal[k].linear, actuator, synthesis, &from);
-      progress.Tick();
-    });
-    for (std::size_t j = 0; j < rough.size(); ++j) {
-      const int k = rough[j];
-      const SynthesisResult& candidate = candidates[j];
-      const LinearModel& linear = nominal[k].linear;
-      if (!Usable(candidate) || !ConstraintViolation(synthesis, candidate.figures).empty()) continue;
-      const double old_value =
-          GoalValue(synthesis, results[k].figures, NormalizedGainNorm(linear, results[k].gains));
-      const double new_value =
-          GoalValue(synthesis, candidate.figures, NormalizedGainNorm(linear, candidate.gains));
-      const bool old_valid =
-          Usable(results[k]) && ConstraintViolation(synthesis, results[k].figures).empty();
-      const double new_roughness =
-          RelativeDifference(NormalizedGains(linear, candidate.gains), target_of(k));
-      if (old_valid && (new_value < old_value - options.smoothing_max_loss * std::fabs(old_value) ||
-                        !(new_roughness < roughness[k]))) {
-        continue;
-      }
-      const int iterations = results[k].iterations + candidate.iterations;
-      results[k] = candidate;
-      results[k].iterations = iterations;
-      smoothed[k] = true;
-    }
-  }
-  design.wall_time_s.smoothing = SecondsSince(phase);
-
-  // 4. The schedule, then every figure recomputed from scratch, at the samples and between them.
-  ScheduleData& data = design.schedule;
-  data.robot = robot;
-  data.actuator = actuator.kind;
-  data.winch_lag = actuator.winch_lag;
-  data.variable = "time";
-  data.s_min = 0.0;
-  data.s_max = periodic ? trajectory.duration() : times.back();
-  data.periodic = periodic;
-  data.interpolation = options.interpolation;
-  design.samples.resize(count);
-  data.samples.resize(count);
-  for (int k = 0; k < count; ++k) {
-    const Equilibrium& eq = nominal[k].equilibrium;
-    SampleDesign& out = design.samples[k];
-    out.s = times[k];
-    out.desired = trajectory.Evaluate(times[k]);
-    out.ee_position = eq.ee_position();
-    out.lengths = eq.L;
-    out.tensions_ref = eq.tension_ee_end;
-    out.gains = results[k].gains;
-    if (actuator.kind == ActuatorKind::kLength) out.gains.K_L = Eigen::VectorXd::Zero(model.num_cables());
-    out.gain_norm = NormalizedGainNorm(nominal[k].linear, out.gains);
-    out.status = results[k].status;
-    out.message = results[k].message;
-    out.iterations = results[k].iterations;
-    out.smoothed = smoothed[k];
-    ScheduleSample& sample = data.samples[k];
-    sample.s = out.s;
-    sample.ee_position = out.ee_position;
-    sample.lengths = out.lengths;
-    sample.tensions_ref = out.tensions_ref;
-    sample.K_T = out.gains.K_T;
-    sample.K_L = out.gains.K_L;
-  }
-  const GainSchedule interpolated = GainSchedule::FromData(data);  // figures filled below
-  design.midpoints.resize(num_midpoints);
-  phase = Clock::now();
-  progress.Start("validation", count + num_midpoints);
-  detail::ParallelFor(count + num_midpoints, threads, [&](int task) {
-    if (task < count) {
-      design.samples[task].figures = AnalyzeClosedLoop(nominal[task].linear, actuator,
-                                                       design.samples[task].gains,
-                                                       synthesis.participation_min);
-    } else {
-      const int k = task - count;
-      ScheduleWorkspace workspace(interpolated);
-      ScheduleEvaluation evaluation(interpolated);
-      Evaluate(interpolated, mid_times[k], &workspace, &evaluation);
-      design.midpoints[k].s = mid_times[k];
-      design.midpoints[k].figures =
-          AnalyzeClosedLoop(mid_nominal[k].linear, actuator,
-                            Gains{evaluation.K_T, evaluation.K_L}, synthesis.participation_min);
-    }
-    progress.Tick();
-  });
-  design.wall_time_s.validation = SecondsSince(phase);
-
-  for (int k = 0; k < count; ++k) {
-    SampleDesign& out = design.samples[k];
-    data.samples[k].min_ee_damping = out.figures.min_ee_damping;
-    data.samples[k].spectral_abscissa = out.figures.spectral_abscissa;
-    const std::string where = "sample " + std::to_string(k) + " (t = " + Time(out.s) + " s)";
-    if (!Usable(results[k])) {
-      design.failures.push_back(where + ": synthesis " + ToString(out.status) + ": " + out.message);
-    } else if (const std::string v = ConstraintViolation(synthesis, out.figures); !v.empty()) {
-      design.failures.push_back(where + ": " + v);
-    } else if (out.status == SynthesisStatus::kMaxIterations) {
-      design.notes.push_back(where + ": iteration limit reached (constraints met): " + out.message);
-    }
-    const int next = (k + 1) % count;
-    if (next != 0 || periodic) {
-      out.change_to_next = RelativeDifference(normalized(k), normalized(next));
-      if (out.change_to_next > options.jump_threshold) {
-        design.notes.push_back("gain jump between samples " + std::to_string(k) + " and " +
-                               std::to_string(next) + ": " + Fixed(100 * out.change_to_next, 1) +
-                               "% of the gain norm");
-      }
-    }
-  }
-  for (const MidpointCheck& mid : design.midpoints) {
-    if (!mid.figures.stable) {
-      design.failures.push_back("between samples at t = " + Time(mid.s) +
-                                " s: the interpolated gains are not strictly stable (spectral "
-                                "abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
-    }
-  }
-
-  ScheduleProvenance& prov = data.provenance;
-  prov.goal = options.baseline ? "baseline" : SynthesisGoalName(synthesis.goal);
-  prov.solver = options.baseline ? "scan" : SolverBackendName(synthesis.solver);
-  prov.tool_version = std::string("cdpm-design ") + ToolVersion();
-  prov.date = options.date.empty() ? IsoDateUtcNow() : options.date;
-  prov.structural_alpha = design.structural_alpha;
-  prov.structural_beta = design.structural_beta;
-  prov.elements_per_cable = model.elements_per_cable();
-  auto& extras = prov.extras;
-  extras["structural_damping"] = damping_source;
-  extras["trajectory"] = trajectory.name();
-  extras["trajectory_json"] = nlohmann::json::parse(trajectory.ToJson()).dump();
-  extras["ik"] = IkMethodName(options.ik);
-  extras["samples"] = std::to_string(count);
-  extras["structure"] = GainStructureName(synthesis.structure);
-  extras["participation_min"] = ShortestDouble(synthesis.participation_min);
-  extras["decay_min"] = ShortestDouble(synthesis.decay_min);
-  extras["damping_target"] = ShortestDouble(synthesis.damping_target);
-  extras["gain_bound"] = ShortestDouble(synthesis.gain_bound);
-  if (options.baseline) extras["baseline_leak"] = ShortestDouble(options.baseline_leak);
-  double mid_min_damping = 1.0, mid_abscissa = -INFINITY;
-  for (const MidpointCheck& mid : design.midpoints) {
-    mid_min_damping = std::min(mid_min_damping, mid.figures.min_ee_damping);
-    mid_abscissa = std::max(mid_abscissa, mid.figures.spectral_abscissa);
-  }
-  extras["between_samples_min_ee_damping"] = ShortestDouble(mid_min_damping);
-  extras["between_samples_spectral_abscissa"] = ShortestDouble(mid_abscissa);
-  design.wall_time_s.total = SecondsSince(start);
-  return design;
+  return ScheduleDesigner(robot, trajectory, options, progress).Run();
 }
 
 const char* SynthesisGoalName(SynthesisGoal goal) {
