@@ -178,6 +178,11 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    FormatDefault(defaults.synthesis.participation_min));
   parser.AddOption("gain-bound", "G", "bound on the normalised tension gains |K_T d_ref|",
                    FormatDefault(defaults.synthesis.gain_bound));
+  parser.AddOption("tie-tolerance", "DZ",
+                   "max-damping: the min-norm second run keeps min zeta >= zeta* - DZ (0: skip it)",
+                   FormatDefault(defaults.synthesis.tie_tolerance));
+  parser.AddOption("max-iterations", "N", "per optimiser run",
+                   std::to_string(defaults.synthesis.max_iterations));
   parser.AddOption("interpolation", "KIND", "runtime interpolation: pchip | linear", "pchip");
   parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
                              "(1-D scan) with a fixed leak");
@@ -212,6 +217,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.damping_target = parser.Number("damping-target");
   synthesis.participation_min = parser.Number("participation-min");
   synthesis.gain_bound = parser.Number("gain-bound");
+  synthesis.tie_tolerance = parser.Number("tie-tolerance");
+  synthesis.max_iterations = parser.Integer("max-iterations", 1);
   if (parser.Has("beta")) options.structural_beta = parser.Number("beta");
   options.interpolation = parser.Choice("interpolation", {"pchip", "linear"}) == "pchip"
                               ? Interpolation::kPchip

@@ -326,9 +326,19 @@ class ScheduleDesigner final {
     });
   }
 
-  // 3. One Jacobi smoothing pass (every re-solve depends only on the gains before the pass).
-  // Returns false when no sample was rough.
+  // 3. Smoothing, in colours: the samples of one colour have no neighbour of that colour, so a
+  // colour is re-solved in parallel against fixed neighbours (red-black ordering; a periodic
+  // schedule with an odd K gives its last sample a third colour). Deterministic: the colours
+  // depend on K alone. Returns false when no sample was rough.
+  int Colour(int k) const { return periodic_ && count_ % 2 == 1 && k == count_ - 1 ? 2 : k % 2; }
+
   bool SmoothingPass() {
+    bool any = false;
+    for (int colour = 0; colour < 3; ++colour) any = SmoothColour(colour) || any;
+    return any;
+  }
+
+  bool SmoothColour(int colour) {
     std::vector<Eigen::VectorXd> g(count_);
     for (int k = 0; k < count_; ++k) g[k] = Normalized(k);
     // Where sample k "should" be: the neighbours' mean; at the ends of an open trajectory, the
@@ -350,6 +360,7 @@ class ScheduleDesigner final {
     std::vector<int> rough;
     std::vector<double> roughness(count_);
     for (int k = 0; k < count_; ++k) {
+      if (Colour(k) != colour) continue;
       roughness[k] = RelativeDifference(g[k], target_of(k));
       if (roughness[k] > options_.smoothing_threshold) rough.push_back(k);
     }
