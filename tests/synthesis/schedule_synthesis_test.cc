@@ -188,7 +188,7 @@ TEST(ScheduleSynthesis, UnmetDampingTargetIsAFailureNamingTheSample) {
   DesignOptions options = SmallDesign(3);
   options.synthesis.goal = SynthesisGoal::kMinEffort;
   options.synthesis.gain_bound = 1e-3;
-  options.smoothing_passes = 0;
+  options.synthesis.max_iterations = 30;  // infeasible either way; keeps the test short
   const ScheduleDesign d = DesignSchedule(PaperRobot(), PaperCircle(), options);
   EXPECT_FALSE(d.ok());
   ASSERT_EQ(d.failures.size(), 3u);

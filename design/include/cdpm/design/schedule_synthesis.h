@@ -42,7 +42,7 @@ struct DesignOptions {
   int threads = 2;                        // worker threads >= 1 (results do not depend on it)
   // Smoothing: a sample whose normalised gains differ from the mean of its neighbours by more
   // than this fraction of their norm is re-solved from that mean [-].
-  double smoothing_threshold = 0.02;
+  double smoothing_threshold = 0.05;
   // A re-solved sample is accepted if its goal value is no worse than this fraction of the
   // original one (and it is smoother) [-].
   double smoothing_max_loss = 0.01;

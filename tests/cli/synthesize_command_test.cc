@@ -1,0 +1,96 @@
+// cdpm-design synthesize, run as a process (docs/synthesize-command.md): the JSON summary, the
+// schedule written atomically, and a failing design exiting non-zero without writing anything.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cdpm/runtime/gain_schedule.h"
+
+namespace {
+
+const std::string kScratch = std::string(CDPM_BINARY_DIR) + "/tests/synthesize_command_test." +
+                             std::to_string(getpid());
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+CommandRun Synthesize(const std::string& arguments) {
+  static int call = 0;
+  const std::string err_path = kScratch + "." + std::to_string(call++) + ".stderr";
+  const std::string command = std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design synthesize " +
+                              arguments + " 2>" + err_path;
+  CommandRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) run.out += buffer.data();
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  run.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
+  std::remove(err_path.c_str());
+  return run;
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+// Three samples, no tie-break run: a few seconds.
+const std::string kQuick = " --samples 3 --tie-tolerance 0 --threads 2";
+
+TEST(SynthesizeCommand, WritesTheScheduleAndAJsonSummary) {
+  const std::string out = kScratch + ".schedule.json";
+  const CommandRun run = Synthesize("--out " + out + kQuick + " --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json summary = nlohmann::json::parse(run.out);  // stdout is one object
+  ASSERT_EQ(summary.at("samples").size(), 3u);
+  for (const auto& s : summary.at("samples")) {
+    for (const char* key : {"s", "min_ee_damping", "min_ee_decay", "spectral_abscissa", "gain_norm"}) {
+      EXPECT_TRUE(s.at(key).is_number()) << key;
+    }
+    EXPECT_LT(s.at("spectral_abscissa").get<double>(), 0.0);
+  }
+  EXPECT_EQ(summary.at("solver"), "ipopt");
+  EXPECT_EQ(summary.at("goal"), "max-damping");
+  EXPECT_GT(summary.at("wall_time_s").get<double>(), 0.0);
+  EXPECT_NE(run.err.find("note: structural damping"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("min EE z"), std::string::npos) << "the table goes to stderr with --json";
+  const cdpm::GainSchedule schedule = cdpm::LoadGainSchedule(out);
+  EXPECT_EQ(schedule.num_samples(), 3);
+  EXPECT_EQ(schedule.data().samples[1].min_ee_damping,
+            summary.at("samples")[1].at("min_ee_damping").get<double>());
+  EXPECT_FALSE(Exists(out + ".tmp." + std::to_string(getpid())));
+  std::remove(out.c_str());
+}
+
+TEST(SynthesizeCommand, FailingSamplesExitNonZeroAndWriteNothing) {
+  const std::string out = kScratch + ".failed.json";
+  const CommandRun run = Synthesize("--out " + out + kQuick + " --goal min-effort --gain-bound 0.001 --max-iterations 30");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("failed: sample 0 (t = 0 s): synthesis infeasible"), std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("not written"), std::string::npos) << run.err;
+  EXPECT_FALSE(Exists(out));
+}
+
+TEST(SynthesizeCommand, BadInputIsOneLineNamingIt) {
+  CommandRun run = Synthesize(kQuick);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("--out: required"), std::string::npos) << run.err;
+  run = Synthesize("--out x.json --samples 1");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.err.find("--samples"), std::string::npos) << run.err;
+  run = Synthesize("--out x.json --trajectory /nonexistent/t.json");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("/nonexistent/t.json: cannot open"), std::string::npos) << run.err;
+}
+
+}  // namespace
