@@ -58,6 +58,8 @@ void SynthesisOptions::Validate() const {
           "must be in (0, 1)");
   Require(finite(modal_cutoff_hz) && modal_cutoff_hz >= 0.0, "modal_cutoff_hz", modal_cutoff_hz,
           "must be >= 0 [Hz] (0: full model)");
+  Require(finite(modal_coupling_min) && modal_coupling_min >= 0.0, "modal_coupling_min",
+          modal_coupling_min, "must be >= 0");
 }
 
 const char* ToString(SynthesisStatus status) {
@@ -186,8 +188,20 @@ bool MinimaAt(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k, 
   return true;
 }
 
-GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0) {
-  const SynthesisOptions& o = setup.options;
+// Extra margins on the floors while optimising on a reduced model, so that its truncation
+// error (measured ~1e-3 on σ and ζ at the paper case) does not fail the full-model check and
+// force the (~20x more expensive) full-model continuation.
+struct FloorMargins {
+  double damping = 0.0;
+  double decay = 0.0;  // [1/s]
+};
+constexpr FloorMargins kReducedMargins{2e-3, 1e-2};
+
+GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0,
+                FloorMargins margins) {
+  SynthesisOptions o = setup.options;
+  o.decay_min += margins.decay;
+  o.damping_target += margins.damping;
   ProblemSpec spec = BaseSpec(setup);
   GoalRun run;
   switch (o.goal) {
@@ -226,17 +240,24 @@ GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k
   return run;
 }
 
-// The constraints of the goal, checked on the independent full-model figures; empty if met.
+// The constraints of the goal, checked on the independent full-model figures: every violated
+// one, "; "-separated; empty if all are met.
 std::string Violation(const SynthesisOptions& o, const ClosedLoopFigures& f) {
   std::ostringstream out;
+  const char* separator = "";
   if (!f.stable) {
     out << "unstable: spectral abscissa " << f.spectral_abscissa << " 1/s >= 0";
-  } else if (o.goal == SynthesisGoal::kMaxDamping && f.num_ee_modes > 0 &&
-             f.min_ee_decay < o.decay_min - kCheckTolerance) {
-    out << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min << " 1/s";
-  } else if (o.goal != SynthesisGoal::kMaxDamping &&
-             f.min_ee_damping < o.damping_target - kCheckTolerance) {
-    out << "min EE damping " << f.min_ee_damping << " < damping_target " << o.damping_target;
+    separator = "; ";
+  }
+  if (o.goal == SynthesisGoal::kMaxDamping && f.num_ee_modes > 0 &&
+      f.min_ee_decay < o.decay_min - kCheckTolerance) {
+    out << separator << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min
+        << " 1/s";
+  }
+  if (o.goal != SynthesisGoal::kMaxDamping &&
+      f.min_ee_damping < o.damping_target - kCheckTolerance) {
+    out << separator << "min EE damping " << f.min_ee_damping << " < damping_target "
+        << o.damping_target;
   }
   return out.str();
 }
@@ -391,7 +412,12 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   Setup setup = MakeSetup(model, actuator, options);
   const int N = model.num_cables();
   const double unit = 1.0 / setup.d_ref;
-  Spectrum reduced(model, detail::ModalPlant(model, options.modal_cutoff_hz, unit), actuator);
+  Spectrum reduced(model,
+                   detail::ModalPlant(model,
+                                      {options.modal_cutoff_hz,
+                                       options.modal_cutoff_hz > 0 ? options.modal_coupling_min : 0.0},
+                                      unit),
+                   actuator);
   const bool is_reduced = reduced.plant().num_states() < 2 * model.num_dofs();
 
   Eigen::VectorXd k0;
@@ -411,13 +437,13 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     }());
     k0 = k0.cwiseMax(bounds.lower()).cwiseMin(bounds.upper());
   }
-  GoalRun run = RunGoal(setup, &reduced, k0);
+  GoalRun run = RunGoal(setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
-    Spectrum full(model, detail::ModalPlant(model, 0.0, unit), actuator);
-    GoalRun polish = RunGoal(setup, &full, run.k);
+    Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
+    GoalRun polish = RunGoal(setup, &full, run.k, FloorMargins{});
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");
@@ -436,7 +462,7 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
   setup.layout.structure = GainStructure::kDiagonal;
   setup.layout.leak_free = false;
   setup.layout.leak_fixed = actuator.kind == ActuatorKind::kRate ? leak : 0.0;
-  Spectrum full(model, detail::ModalPlant(model, 0.0, 1.0 / setup.d_ref), actuator);
+  Spectrum full(model, detail::ModalPlant(model, {}, 1.0 / setup.d_ref), actuator);
   const ScanOutcome scan = ScanGain(setup, &full, leak);
   GoalRun run;
   run.k = Eigen::VectorXd::Constant(model.num_cables(), scan.g);
