@@ -15,11 +15,12 @@
 namespace cdpm {
 namespace {
 
-// Few samples keep the test short; the paper case's 40 samples run in the stored-schedule test
-// and the benchmark.
+// Few samples and no tie-break phase (the second, min-norm run of max-damping) keep the test
+// short; the paper case's full design runs in the benchmark and `make schedules`.
 DesignOptions SmallDesign(int samples = 6) {
   DesignOptions options;
   options.samples = samples;
+  options.synthesis.tie_tolerance = 0.0;
   options.date = "2026-01-01T00:00:00Z";  // everything else is deterministic
   return options;
 }
@@ -187,7 +188,7 @@ TEST(ScheduleSynthesis, UnmetDampingTargetIsAFailureNamingTheSample) {
   DesignOptions options = SmallDesign(3);
   options.synthesis.goal = SynthesisGoal::kMinEffort;
   options.synthesis.gain_bound = 1e-3;
-  options.smoothing_passes = 0;
+  options.synthesis.max_iterations = 30;  // infeasible either way; keeps the test short
   const ScheduleDesign d = DesignSchedule(PaperRobot(), PaperCircle(), options);
   EXPECT_FALSE(d.ok());
   ASSERT_EQ(d.failures.size(), 3u);
