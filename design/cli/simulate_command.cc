@@ -54,6 +54,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   parser.AddOption("steps-per-period", "K", "implicit steps per control period", "1");
   parser.AddOption("winch-lag", "S", "winch lag tau [s]; default: the schedule's");
   parser.AddOption("elements", "N", "elements per cable (overrides the robot's)");
+  parser.AddOption("beta", "B", "Rayleigh beta [s] of the simulated robot (overrides the robot's)");
   parser.AddOption("paper-samples", "K", "samples of the paper controller's schedule", "40");
   parser.AddOption("paper-gain", "G",
                    "paper controller with a hand-set decentralised gain K_T = G I [m/N] instead of "
@@ -88,6 +89,7 @@ int RunSimulate(const std::vector<std::string>& args) {
                            : schedule          ? schedule->data().robot
                                                : PaperRobot();
   if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1);
+  if (parser.Has("beta")) robot.rayleigh_beta = parser.Number("beta");
   if (schedule && RobotFingerprint(robot) != schedule->fingerprint()) {
     std::fprintf(stderr, "simulate: note: the simulated robot differs from the schedule's (fingerprint %s, schedule %s)\n",
                  RobotFingerprint(robot).c_str(), schedule->fingerprint().c_str());
