@@ -44,10 +44,6 @@ TEST_P(GradientTest, MatchesCentralDifferences) {
   spec.damping_floor = 0.3;
   spec.decay_floor = 0.5;
   spec.participation_min = 0.05;
-  if (c.epigraph != ProblemSpec::Epigraph::kNone) {  // with the continuation term
-    spec.proximal_center = Eigen::VectorXd::LinSpaced(layout.num_gains(), -3.0, 3.0);
-    spec.proximal_weight = 0.5;
-  }
   SynthesisProblem problem(&spectrum, layout, spec);
 
   std::mt19937 random(42);

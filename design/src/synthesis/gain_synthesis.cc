@@ -141,15 +141,8 @@ struct GoalRun {
 };
 
 // Runs one epigraph problem (maximise t) from k0.
-// Weight of the continuation term of the epigraph goals (synthesis_problem.h): at a distance
-// of gain_bound from the start it costs 5e-5 in ζ (or σ).
-constexpr double kProximalWeight = 1e-4;
-
-GoalRun RunEpigraph(const Setup& setup, Spectrum* spectrum, ProblemSpec spec,
+GoalRun RunEpigraph(const Setup& setup, Spectrum* spectrum, const ProblemSpec& spec,
                     const Eigen::VectorXd& k0) {
-  spec.proximal_center = k0;
-  spec.proximal_weight = kProximalWeight;
-  spec.norm_scale = setup.options.gain_bound;
   SynthesisProblem problem(spectrum, setup.layout, spec);
   double t0 = 0.0;
   if (!problem.EpigraphStart(k0, &t0)) t0 = 0.0;
@@ -204,7 +197,7 @@ struct FloorMargins {
 };
 constexpr FloorMargins kReducedMargins{2e-3, 1e-2};
 
-GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0, bool warm,
+GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0,
                 FloorMargins margins) {
   SynthesisOptions o = setup.options;
   o.decay_min += margins.decay;
@@ -225,9 +218,7 @@ GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k
       ProblemSpec tie = BaseSpec(setup);
       tie.damping_floor = at.damping - o.tie_tolerance;
       tie.decay_floor = o.decay_min;
-      // From a warm start, phase 2 starts again from it: the min-norm point near the
-      // neighbour's solution, not one near wherever phase 1 ended (continuity of the branch).
-      GoalRun second = RunNorm(setup, spectrum, tie, warm ? k0 : run.k);
+      GoalRun second = RunNorm(setup, spectrum, tie, run.k);
       if (second.outcome.code == NlpCode::kConverged) {
         second.iterations += run.iterations;
         run = second;
@@ -449,13 +440,13 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   // Reduced-model evaluations are cheap (0.06 ms vs 3.5 ms at the paper case): 3x the budget.
   Setup reduced_setup = setup;
   if (is_reduced) reduced_setup.options.max_iterations *= 3;
-  GoalRun run = RunGoal(reduced_setup, &reduced, k0, warm_start != nullptr, is_reduced ? kReducedMargins : FloorMargins{});
+  GoalRun run = RunGoal(reduced_setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
     Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
-    GoalRun polish = RunGoal(setup, &full, run.k, true, FloorMargins{});
+    GoalRun polish = RunGoal(setup, &full, run.k, FloorMargins{});
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");

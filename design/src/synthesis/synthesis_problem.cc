@@ -213,12 +213,6 @@ bool SynthesisProblem::Evaluate(const Eigen::VectorXd& x, double* f, Eigen::Vect
   } else {
     *f = -t;
     (*grad_f)(n - 1) = -1.0;
-    if (spec_.proximal_center.size() == n_k && spec_.proximal_weight > 0.0) {
-      const double w = spec_.proximal_weight / (spec_.norm_scale * spec_.norm_scale);
-      const Eigen::VectorXd step = k - spec_.proximal_center;
-      *f += 0.5 * w * step.squaredNorm();
-      grad_f->head(n_k) = w * step;
-    }
   }
   return true;
 }

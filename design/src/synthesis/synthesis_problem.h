@@ -44,11 +44,6 @@ struct ProblemSpec {
   double stability_margin = 1e-6;        // max Re λ <= −margin, all modes [1/s]
   bool minimise_norm = false;            // objective ½‖k‖² / norm_scale² (else −t)
   double norm_scale = 1.0;
-  // Epigraph goals: objective −t + ½ proximal_weight ‖k − proximal_center‖² / norm_scale²,
-  // a continuation term that keeps a warm-started run on the branch it starts from where the
-  // maximiser of t is not isolated (empty center: none).
-  Eigen::VectorXd proximal_center;
-  double proximal_weight = 0.0;
   double participation_min = 0.2;
   double gain_bound = 100.0;             // |k_T,ij| <= bound
   double leak_min = 0.0, leak_max = 0.0; // bounds of free K_L entries
