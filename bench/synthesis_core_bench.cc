@@ -5,7 +5,9 @@
 // from the full-model check.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "cdpm/design/gain_synthesis.h"
 #include "cdpm/design/inverse_kinematics.h"
@@ -90,6 +92,46 @@ void BM_BaselineScan(benchmark::State& state) {
   Report(state, result);
 }
 BENCHMARK(BM_BaselineScan)->Unit(benchmark::kMillisecond);
+
+// The 40 circle samples chained one after the other on one thread (each warm-started from the
+// previous sample's gains, no smoothing): the synthesis part of the paper-case schedule. The
+// linear models are built outside the timed loop.
+void BM_CircleChain(benchmark::State& state) {
+  std::vector<LinearModel> models;
+  for (int k = 0; k < 40; ++k) {
+    const double a = 2 * M_PI * k / 40;
+    models.push_back(PaperModelAt({std::cos(a), std::sin(a), 0.0}));
+  }
+  const SynthesisOptions options = Options(state.range(0));
+  double min_damping = 1, min_decay = INFINITY, abscissa = -INFINITY, max_change = 0;
+  int converged = 0, jumps = 0;
+  for (auto _ : state) {
+    Gains previous;
+    for (int k = 0; k < 40; ++k) {
+      const SynthesisResult r =
+          SynthesizeGains(models[k], ActuatorModel{}, options, k > 0 ? &previous : nullptr);
+      converged += r.status == SynthesisStatus::kConverged;
+      min_damping = std::min(min_damping, r.figures.min_ee_damping);
+      min_decay = std::min(min_decay, r.figures.min_ee_decay);
+      abscissa = std::max(abscissa, r.figures.spectral_abscissa);
+      if (k > 0) {
+        const double change = (r.gains.K_T - previous.K_T).norm() / previous.K_T.norm();
+        max_change = std::max(max_change, change);
+        jumps += change > 0.05;
+      }
+      previous = r.gains;
+    }
+  }
+  state.counters["converged"] = converged;
+  state.counters["min_ee_damping"] = min_damping;
+  state.counters["min_ee_decay"] = min_decay;
+  state.counters["abscissa"] = abscissa;
+  state.counters["max_gain_change"] = max_change;
+  state.counters["jumps_over_5pct"] = jumps;
+}
+// NLopt only by default: the Ipopt chain takes ~74 s CPU (--benchmark_filter plus Arg 1 by
+// editing, figures in docs/synthesis.md).
+BENCHMARK(BM_CircleChain)->Arg(0)->ArgName("ipopt")->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace cdpm
