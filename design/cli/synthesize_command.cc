@@ -178,6 +178,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    FormatDefault(defaults.synthesis.participation_min));
   parser.AddOption("gain-bound", "G", "bound on the normalised tension gains |K_T d_ref|",
                    FormatDefault(defaults.synthesis.gain_bound));
+  parser.AddOption("leak-min", "KL", "lower bound of the leak gains K_L,i [1/s] (rate)",
+                   FormatDefault(defaults.synthesis.leak_min));
+  parser.AddOption("leak-max", "KL", "upper bound of the leak gains K_L,i [1/s] (rate; = leak-min: fixed)",
+                   FormatDefault(defaults.synthesis.leak_max));
   parser.AddOption("tie-tolerance", "DZ",
                    "max-damping: the min-norm second run keeps min zeta >= zeta* - DZ (0: skip it)",
                    FormatDefault(defaults.synthesis.tie_tolerance));
@@ -217,6 +221,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.damping_target = parser.Number("damping-target");
   synthesis.participation_min = parser.Number("participation-min");
   synthesis.gain_bound = parser.Number("gain-bound");
+  synthesis.leak_min = parser.Number("leak-min");
+  synthesis.leak_max = parser.Number("leak-max");
   synthesis.tie_tolerance = parser.Number("tie-tolerance");
   synthesis.max_iterations = parser.Integer("max-iterations", 1);
   if (parser.Has("beta")) options.structural_beta = parser.Number("beta");

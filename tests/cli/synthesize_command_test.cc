@@ -81,6 +81,22 @@ TEST(SynthesizeCommand, FailingSamplesExitNonZeroAndWriteNothing) {
   EXPECT_FALSE(Exists(out));
 }
 
+TEST(SynthesizeCommand, LeakBoundsReachTheSynthesis) {
+  // --leak-min = --leak-max fixes K_L (synthesis.leak_min/leak_max, docs/synthesis.md).
+  const std::string out = kScratch + ".leak.json";
+  const CommandRun run = Synthesize("--out " + out + kQuick + " --solver nlopt --leak-min 2.5 --leak-max 2.5");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const cdpm::GainSchedule schedule = cdpm::LoadGainSchedule(out);
+  for (const cdpm::ScheduleSample& sample : schedule.data().samples) {
+    for (int i = 0; i < sample.K_L.size(); ++i) EXPECT_EQ(sample.K_L[i], 2.5);
+  }
+  std::remove(out.c_str());
+  const CommandRun bad = Synthesize("--out " + out + kQuick + " --leak-min 3 --leak-max 1");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("synthesis.leak_max = 1"), std::string::npos) << bad.err;
+  EXPECT_FALSE(Exists(out));
+}
+
 TEST(SynthesizeCommand, BadInputIsOneLineNamingIt) {
   CommandRun run = Synthesize(kQuick);
   EXPECT_EQ(run.exit_code, 1);
