@@ -1,0 +1,181 @@
+// cdpm-design report: the seed's study end to end on the embedded default, side by side with
+// ours, as a self-contained HTML page (docs/report-command.md).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <thread>
+
+#include "arg_parser.h"
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/design/schedule_validation.h"
+#include "cdpm/design/simulation.h"
+#include "cdpm/design/study_report.h"
+#include "cdpm/design/trajectory.h"
+#include "cdpm/runtime/gain_schedule.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Runs a and b at the same time (the machine has two cores).
+void InParallel(const std::function<void()>& a, const std::function<void()>& b) {
+  std::exception_ptr error;
+  std::thread worker([&] {
+    try {
+      a();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  b();
+  worker.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// Nominal lengths and EE-end tensions along the trajectory (the seed's Figs 7–8), `count` points.
+void NominalAlong(const FeModel& model, const Trajectory& trajectory, IkMethod ik, int count,
+                  std::vector<double>* time, Eigen::MatrixXd* lengths, Eigen::MatrixXd* tensions) {
+  const int N = model.num_cables();
+  time->resize(count);
+  lengths->resize(N, count);
+  tensions->resize(N, count);
+  Equilibrium previous;
+  for (int k = 0; k < count; ++k) {
+    const double t = trajectory.duration() * k / (count - 1);
+    const TrajectoryPoint p = trajectory.Evaluate(t);
+    previous = SolveInverseKinematics(model, p.position, p.acceleration, ik, k > 0 ? &previous : nullptr);
+    (*time)[k] = t;
+    lengths->col(k) = previous.L;
+    tensions->col(k) = previous.tension_ee_end;
+  }
+}
+
+int RunReport(const std::vector<std::string>& args) {
+  ArgParser parser(
+      "report",
+      "Runs the seed's study on the embedded default (paper robot, circle): nominal lengths and\n"
+      "tensions, simulations without control, with the seed's controller and with our schedule,\n"
+      "the damping along the trajectory and the validation, and writes DIR/index.html (self-\n"
+      "contained, inline SVG) and DIR/summary.json. Our schedule is schedules/paper-circle.json\n"
+      "when its fingerprint matches the embedded robot, else it is synthesized with the defaults.");
+  parser.AddOption("out", "DIR", "output directory");
+  parser.AddOption("schedule", "FILE", "our schedule",
+                   std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
+  parser.AddOption("duration", "S", "simulated time of every run [s]; 0: one period", "0");
+  parser.AddOption("threads", "T", "worker threads for the synthesis and the validation", "2");
+  if (!parser.Parse(args)) return 0;
+  const std::string out = parser.String("out");
+  const double duration = parser.Number("duration");
+  const int threads = parser.Integer("threads", 1);
+  const auto start = Clock::now();
+
+  const RobotDescription robot = PaperRobot();
+  const Trajectory trajectory = PaperCircle();
+  const FeModel model(robot);
+  StudyInputs in;
+  in.robot = robot;
+  in.trajectory_description =
+      "the seed's horizontal circle p(t) = (R cos wt, R sin wt, 0), R = 1 m, T = 10 s, centred "
+      "(0, 0, 0), 10 m below the anchors' plane";
+
+  // Our schedule: the stored one if it is this robot's, else synthesized now.
+  auto stage = Clock::now();
+  const std::string schedule_path = parser.String("schedule");
+  std::optional<GainSchedule> ours;
+  if (std::filesystem::exists(schedule_path)) {
+    const std::string text = ReadScheduleFile(schedule_path);
+    const ValidationCheck fingerprint = CheckScheduleFingerprint(text, &robot);
+    if (fingerprint.passed) {
+      ours = ParseGainSchedule(text, schedule_path);
+      in.schedule_source = schedule_path + " (its fingerprint matches the embedded paper robot: " +
+                           fingerprint.detail + ")";
+    } else {
+      in.schedule_source = "synthesized now with the defaults, because " + schedule_path +
+                           " does not match the embedded robot (" + fingerprint.detail + ")";
+    }
+  } else {
+    in.schedule_source = "synthesized now with the defaults (" + schedule_path + " does not exist)";
+  }
+  std::fprintf(stderr, "report: our schedule: %s\n", in.schedule_source.c_str());
+
+  // The seed's controller (simulation.h: the `length` synthesis along the circle, with the
+  // seed's massless IK) and, if needed, ours with the defaults. Both at once.
+  std::optional<GainSchedule> paper;
+  ScheduleDesign our_design;
+  InParallel([&] { paper = DesignPaperController(robot, trajectory, IkMethod::kMassless); },
+             [&] {
+               if (ours) return;
+               DesignOptions options;
+               options.threads = 1;
+               our_design = DesignSchedule(robot, trajectory, options);
+             });
+  if (!ours) {
+    for (const auto& f : our_design.failures) in.notes.push_back("Our synthesis: " + f);
+    ours = GainSchedule::FromData(our_design.schedule);
+  }
+  for (const auto& sample : paper->data().samples) {
+    in.paper_damping_s.push_back(sample.s);
+    in.paper_damping.push_back(sample.min_ee_damping);
+  }
+  in.timings_s.push_back({"schedules (seed's controller designed; ours loaded or synthesized)", Since(stage)});
+
+  // Nominal configuration along the trajectory (both IKs at once).
+  stage = Clock::now();
+  std::vector<double> time_massless;
+  InParallel([&] { NominalAlong(model, trajectory, IkMethod::kMassless, 201, &time_massless,
+                                &in.lengths_massless, &in.tensions_massless); },
+             [&] { NominalAlong(model, trajectory, IkMethod::kSag, 201, &in.nominal_time,
+                                &in.lengths_sag, &in.tensions_sag); });
+  in.timings_s.push_back({"nominal lengths and tensions (201 points, both IKs)", Since(stage)});
+
+  // Our schedule validated: its closed-loop scan, and its simulation with the uncontrolled one.
+  stage = Clock::now();
+  ValidationOptions validation;
+  validation.simulation_duration = duration;
+  validation.threads = threads;
+  ValidationReport report = ValidateSchedule(*ours, validation);
+  in.validation = report.checks;
+  in.ours_scan = report.scan;
+  in.damping_target = report.context.targets.min_ee_damping;
+  for (const auto& note : report.context.notes) in.notes.push_back("Validation: " + note + ".");
+  in.timings_s.push_back({"validation of our schedule (with 2 simulations)", Since(stage)});
+
+  // The seed's set-up: massless IK, without control and with its controller.
+  stage = Clock::now();
+  SimulationOptions seed_setup;
+  seed_setup.duration = duration;
+  seed_setup.ik = IkMethod::kMassless;
+  SimulationResult uncontrolled_seed, paper_run;
+  InParallel([&] { uncontrolled_seed = Simulate(model, trajectory, {ControllerKind::kNone, nullptr}, seed_setup); },
+             [&] { paper_run = Simulate(model, trajectory, {ControllerKind::kPaper, &*paper}, seed_setup); });
+  in.timings_s.push_back({"simulations of the seed's set-up (2 runs)", Since(stage)});
+
+  in.uncontrolled_seed = {"no control (massless IK)", "#999999", true, std::move(uncontrolled_seed)};
+  in.paper = {"seed's controller (length, massless IK)", "#D55E00", false, std::move(paper_run)};
+  in.uncontrolled_ours = {"no control (sag IK)", "#000000", false, std::move(report.uncontrolled)};
+  in.ours = {"our schedule (rate, sag IK)", "#0072B2", false, std::move(report.scheduled)};
+  in.notes.push_back(
+      "The seed's controller here is a length-actuator schedule synthesized by this project's "
+      "`length` synthesis along the circle (" + std::to_string(paper->num_samples()) +
+      " samples, massless IK); the seed's own gains are not published.");
+  in.timings_s.push_back({"total", Since(start)});
+
+  const std::string index = WriteStudyReport(out, in);
+  std::printf("report: %s (%.1f s)\n", index.c_str(), Since(start));
+  return 0;
+}
+
+const Registration kReport{{"report", "the seed's study side by side with ours, as an HTML report", &RunReport}};
+
+}  // namespace
+}  // namespace cdpm::cli

@@ -1,0 +1,81 @@
+// cdpm-design validate: checks a gain schedule against the robot it will run on
+// (docs/validate-command.md). Exit 0 when every check passes, 1 otherwise.
+#include <cstdio>
+#include <optional>
+
+#include "arg_parser.h"
+#include "cdpm/design/schedule_validation.h"
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/robot_description.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+int RunValidate(const std::vector<std::string>& args) {
+  ArgParser parser(
+      "validate",
+      "Validates a gain schedule: (a) its robot fingerprint; (b) at every sample and between\n"
+      "samples, with the runtime's interpolated gains and the nominal configuration recomputed,\n"
+      "strict stability and the min EE damping and decay against the schedule's targets; (c)\n"
+      "robustness (EE mass +-20 %, winch lag 10 and 20 ms, twice the elements per cable); (d) a\n"
+      "nonlinear simulation of the trajectory with the schedule against the uncontrolled run.\n"
+      "Prints a table and exits 1 when any check fails.");
+  parser.AddOption("schedule", "FILE", "the gain-schedule file (docs/schedule-format.md)");
+  parser.AddOption("robot", "FILE",
+                   "the robot it will run on; default: the embedded paper robot when the schedule's\n"
+                   "robot is named like it, else the schedule's own robot (integrity only)");
+  parser.AddOption("between", "P", "evaluation points between neighbouring samples", "4");
+  parser.AddOption("duration", "S", "simulated time [s]; 0: the schedule's range (one period)", "0");
+  parser.AddFlag("no-simulation", "skip (d), the nonlinear simulation");
+  parser.AddOption("threads", "T", "worker threads; 0: all cores", "0");
+  parser.AddFlag("json", "print the result as one JSON object instead of the table");
+  if (!parser.Parse(args)) return 0;
+
+  const std::string path = parser.String("schedule");
+  const std::string text = ReadScheduleFile(path);
+  std::optional<RobotDescription> robot;
+  if (parser.Has("robot")) robot = LoadRobotFile(parser.String("robot"));
+  const bool json = parser.Flag("json");
+
+  std::vector<ValidationCheck> checks{CheckScheduleFingerprint(text, robot ? &*robot : nullptr)};
+  std::vector<std::string> notes;
+  double wall_time = 0.0;
+  if (checks.front().passed) {
+    const GainSchedule schedule = ParseGainSchedule(text, path);
+    ValidationOptions options;
+    options.points_between_samples = parser.Integer("between", 1);
+    options.simulation_duration = parser.Number("duration");
+    options.simulate = !parser.Flag("no-simulation");
+    options.threads = parser.Integer("threads", 0);
+    const ValidationReport report = ValidateSchedule(schedule, options);
+    checks.insert(checks.end(), report.checks.begin(), report.checks.end());
+    notes = report.context.notes;
+    wall_time = report.wall_time_s;
+  } else {
+    notes.push_back("the fingerprint check failed: the other checks were not run");
+  }
+
+  bool passed = true;
+  for (const auto& c : checks) passed = passed && c.passed;
+  if (json) {
+    std::fputs(ValidationJson(checks, notes, wall_time).c_str(), stdout);
+  } else {
+    std::printf("schedule: %s\n", path.c_str());
+    for (const auto& note : notes) std::printf("  %s\n", note.c_str());
+    std::fputs(ValidationTable(checks).c_str(), stdout);
+    std::printf("validation took %.2f s\n", wall_time);
+  }
+  if (!passed) {
+    for (const auto& c : checks) {
+      if (!c.passed) std::fprintf(stderr, "cdpm-design validate: FAILED %s\n", c.name.c_str());
+    }
+  }
+  return passed ? 0 : 1;
+}
+
+const Registration kValidate{{"validate", "check a gain schedule: fingerprint, closed loop, robustness, simulation",
+                              &RunValidate}};
+
+}  // namespace
+}  // namespace cdpm::cli

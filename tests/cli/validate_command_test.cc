@@ -1,0 +1,191 @@
+// `cdpm-design validate`: every schedule stored in schedules/ passes; a tampered schedule (wrong
+// fingerprint, a gain scaled to destabilise) fails with a non-zero exit naming the check.
+// The stored schedules' nonlinear simulation is shortened here to 3 s of the 10 s circle (the
+// full period runs in `make demo`); everything else is the command's default.
+#include "cdpm/design/schedule_validation.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/robot_description.h"
+
+namespace cdpm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kPaperSchedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+
+std::vector<std::string> StoredSchedules() {
+  std::vector<std::string> files;
+  const fs::path dir = fs::path(CDPM_SOURCE_DIR) / "schedules";
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+CommandResult RunCdpmDesign(const std::string& arguments) {
+  const std::string binary = std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design";
+  EXPECT_TRUE(fs::exists(binary)) << binary << " is missing: build the cdpm-design target first";
+  const std::string out = testing::TempDir() + "/validate_out.txt";
+  const std::string err = testing::TempDir() + "/validate_err.txt";
+  const int status = std::system((binary + " " + arguments + " > " + out + " 2> " + err).c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  return r;
+}
+
+const ValidationCheck* Find(const std::vector<ValidationCheck>& checks, const std::string& name) {
+  for (const auto& c : checks) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+TEST(StoredSchedules, EveryOneValidates) {
+  const auto files = StoredSchedules();
+  ASSERT_FALSE(files.empty()) << "no schedule stored in schedules/";
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const std::string text = Slurp(file);
+    const ValidationCheck fingerprint = CheckScheduleFingerprint(text, nullptr);
+    EXPECT_TRUE(fingerprint.passed) << fingerprint.detail;
+    const GainSchedule schedule = ParseGainSchedule(text, file);
+    ValidationOptions options;
+    options.simulation_duration = 3.0;  // shortened (see the file comment)
+    const ValidationReport report = ValidateSchedule(schedule, options);
+    EXPECT_TRUE(report.passed()) << ValidationTable(report.checks);
+    // The checks of the issue are all there: (b) closed loop, (c) robustness, (d) simulation.
+    for (const char* name : {"closed_loop.spectral_abscissa", "closed_loop.min_ee_damping",
+                             "closed_loop.min_ee_decay", "robust.elements_x2.spectral_abscissa",
+                             "simulation.slack_events", "simulation.ee_error_max_z"}) {
+      EXPECT_NE(Find(report.checks, name), nullptr) << name;
+    }
+    // Every sample and 4 points between each pair of neighbours were evaluated.
+    const int between = static_cast<int>(std::count(report.scan.at_sample.begin(),
+                                                    report.scan.at_sample.end(), false));
+    EXPECT_GE(between, 4 * (schedule.num_samples() - 1));
+  }
+}
+
+TEST(ValidateCommand, PassingScheduleExitsZeroWithJson) {
+  ASSERT_TRUE(fs::exists(kPaperSchedule));
+  const CommandResult r = RunCdpmDesign("validate --schedule " + kPaperSchedule + " --no-simulation --json");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("passed").get<bool>());
+  ASSERT_GE(j.at("checks").size(), 10u);
+  EXPECT_EQ(j["checks"][0]["name"], "fingerprint");
+  for (const auto& c : j["checks"]) {
+    for (const char* key : {"name", "passed", "value", "limit"}) EXPECT_TRUE(c.contains(key)) << c.dump();
+  }
+}
+
+TEST(ValidateCommand, WrongFingerprintFailsNamingTheCheck) {
+  ASSERT_TRUE(fs::exists(kPaperSchedule));
+  const std::string text = Slurp(kPaperSchedule);
+  const GainSchedule schedule = ParseGainSchedule(text);
+
+  // 1. The recorded fingerprint edited: the file no longer describes its own robot.
+  nlohmann::json edited = nlohmann::json::parse(text);
+  edited["robot_fingerprint"] = "fnv1a64:0123456789abcdef";
+  EXPECT_FALSE(CheckScheduleFingerprint(edited.dump(), nullptr).passed);
+  CommandResult r = RunCdpmDesign("validate --schedule " + WriteTemp("bad_fingerprint.json", edited.dump()));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("FAILED fingerprint"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+
+  // 2. A consistent file for another robot (EE mass +10 %) that still calls itself the paper
+  //    robot: it does not match the embedded paper robot.
+  ScheduleData data = schedule.data();
+  data.robot.ee_mass *= 1.1;
+  const std::string other = GainScheduleToJson(GainSchedule::FromData(data));
+  const ValidationCheck check = CheckScheduleFingerprint(other, nullptr);
+  EXPECT_FALSE(check.passed);
+  EXPECT_NE(check.detail.find("paper"), std::string::npos) << check.detail;
+  r = RunCdpmDesign("validate --schedule " + WriteTemp("other_robot.json", other));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("FAILED fingerprint"), std::string::npos) << r.err;
+  // ... but it is consistent for the robot it names, given explicitly.
+  const std::string robot_file = WriteTemp("other_robot_robot.json", RobotToJson(data.robot));
+  EXPECT_TRUE(CheckScheduleFingerprint(other, &data.robot).passed);
+  r = RunCdpmDesign("validate --schedule " + WriteTemp("other_robot.json", other) + " --robot " +
+                    robot_file + " --no-simulation --json");
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["checks"][0]["passed"].get<bool>()) << r.out;
+}
+
+TEST(ValidateCommand, DestabilisingGainFailsNamingTheCheck) {
+  ASSERT_TRUE(fs::exists(kPaperSchedule));
+  ScheduleData data = ParseGainSchedule(Slurp(kPaperSchedule)).data();
+  // One sample's tension gain scaled by −1: positive force feedback there, and (interpolated)
+  // on both sides of it.
+  const int k = static_cast<int>(data.samples.size()) / 3;
+  data.samples[k].K_T *= -1.0;
+  const GainSchedule tampered = GainSchedule::FromData(data);
+
+  ValidationOptions options;
+  options.simulate = false;
+  const ValidationReport report = ValidateSchedule(tampered, options);
+  const ValidationCheck* stability = Find(report.checks, "closed_loop.spectral_abscissa");
+  ASSERT_NE(stability, nullptr);
+  EXPECT_FALSE(stability->passed);
+  EXPECT_GT(stability->value, 0.0);
+  EXPECT_NE(stability->detail.find("s = " ), std::string::npos);
+  EXPECT_FALSE(report.passed());
+
+  const CommandResult r = RunCdpmDesign(
+      "validate --no-simulation --schedule " + WriteTemp("destabilised.json", GainScheduleToJson(tampered)));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("FAILED closed_loop.spectral_abscissa"), std::string::npos) << r.err;
+}
+
+TEST(ValidationOptions, RejectsBadSettingsNamingTheField) {
+  ValidationOptions options;
+  options.points_between_samples = 0;
+  try {
+    options.Validate();
+    FAIL() << "expected InputError";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("points_between_samples"), std::string::npos) << e.what();
+  }
+  options = {};
+  options.winch_lags = {-0.01};
+  EXPECT_THROW(options.Validate(), std::exception);
+}
+
+}  // namespace
+}  // namespace cdpm
