@@ -16,6 +16,7 @@
 #include "cdpm/design/study_report.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
 #include "command.h"
 
 namespace cdpm::cli {
@@ -72,11 +73,9 @@ int RunReport(const std::vector<std::string>& args) {
   parser.AddOption("schedule", "FILE", "our schedule",
                    std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
   parser.AddOption("duration", "S", "simulated time of every run [s]; 0: one period", "0");
-  parser.AddOption("threads", "T", "worker threads for the synthesis and the validation", "2");
   if (!parser.Parse(args)) return 0;
   const std::string out = parser.String("out");
   const double duration = parser.Number("duration");
-  const int threads = parser.Integer("threads", 1);
   const auto start = Clock::now();
 
   const RobotDescription robot = PaperRobot();
@@ -89,7 +88,6 @@ int RunReport(const std::vector<std::string>& args) {
       "(0, 0, 0), 10 m below the anchors' plane";
 
   // Our schedule: the stored one if it is this robot's, else synthesized now.
-  auto stage = Clock::now();
   const std::string schedule_path = parser.String("schedule");
   std::optional<GainSchedule> ours;
   if (std::filesystem::exists(schedule_path)) {
@@ -108,66 +106,80 @@ int RunReport(const std::vector<std::string>& args) {
   }
   std::fprintf(stderr, "report: our schedule: %s\n", in.schedule_source.c_str());
 
-  // The seed's controller (simulation.h: the `length` synthesis along the circle, with the
-  // seed's massless IK) and, if needed, ours with the defaults. Both at once.
+  // Two lanes at once (the machine has two cores):
+  //  seed's: its controller (simulation.h: the `length` synthesis along the circle on the seed's
+  //          massless IK), the nominal configuration on the massless IK, the runs without control
+  //          and with its controller;
+  //  ours:   our schedule (synthesized if needed), the nominal configuration on the sag IK, and the
+  //          validation (its closed-loop scan and its two simulations, with and without control).
   std::optional<GainSchedule> paper;
-  ScheduleDesign our_design;
-  InParallel([&] { paper = DesignPaperController(robot, trajectory, IkMethod::kMassless); },
-             [&] {
-               if (ours) return;
-               DesignOptions options;
-               options.threads = 1;
-               our_design = DesignSchedule(robot, trajectory, options);
-             });
-  if (!ours) {
-    for (const auto& f : our_design.failures) in.notes.push_back("Our synthesis: " + f);
-    ours = GainSchedule::FromData(our_design.schedule);
-  }
-  for (const auto& sample : paper->data().samples) {
-    in.paper_damping_s.push_back(sample.s);
-    in.paper_damping.push_back(sample.min_ee_damping);
-  }
-  in.timings_s.push_back({"schedules (seed's controller designed; ours loaded or synthesized)", Since(stage)});
+  std::string paper_error;
+  SimulationResult uncontrolled_seed, paper_run;
+  double seed_lane = 0.0, ours_lane = 0.0;
+  ValidationReport report;
+  std::vector<std::string> our_failures;
+  InParallel(
+      [&] {
+        const auto lane = Clock::now();
+        try {
+          paper = DesignPaperController(robot, trajectory, IkMethod::kMassless);
+        } catch (const InputError& e) {
+          paper_error = e.what();
+        }
+        std::vector<double> time_massless;
+        NominalAlong(model, trajectory, IkMethod::kMassless, 201, &time_massless,
+                     &in.lengths_massless, &in.tensions_massless);
+        SimulationOptions seed_setup;
+        seed_setup.duration = duration;
+        seed_setup.ik = IkMethod::kMassless;
+        uncontrolled_seed = Simulate(model, trajectory, {ControllerKind::kNone, nullptr}, seed_setup);
+        if (paper) paper_run = Simulate(model, trajectory, {ControllerKind::kPaper, &*paper}, seed_setup);
+        seed_lane = Since(lane);
+      },
+      [&] {
+        const auto lane = Clock::now();
+        if (!ours) {
+          DesignOptions options;
+          options.threads = 1;
+          ScheduleDesign design = DesignSchedule(robot, trajectory, options);
+          our_failures = design.failures;
+          ours = GainSchedule::FromData(std::move(design.schedule));
+        }
+        NominalAlong(model, trajectory, IkMethod::kSag, 201, &in.nominal_time, &in.lengths_sag,
+                     &in.tensions_sag);
+        ValidationOptions validation;
+        validation.simulation_duration = duration;
+        validation.threads = 1;
+        report = ValidateSchedule(*ours, validation);
+        ours_lane = Since(lane);
+      });
+  in.timings_s.push_back({"seed's lane: its controller designed, nominal (massless IK), 2 runs", seed_lane});
+  in.timings_s.push_back({"our lane: schedule loaded or synthesized, nominal (sag IK), validation with 2 runs",
+                          ours_lane});
 
-  // Nominal configuration along the trajectory (both IKs at once).
-  stage = Clock::now();
-  std::vector<double> time_massless;
-  InParallel([&] { NominalAlong(model, trajectory, IkMethod::kMassless, 201, &time_massless,
-                                &in.lengths_massless, &in.tensions_massless); },
-             [&] { NominalAlong(model, trajectory, IkMethod::kSag, 201, &in.nominal_time,
-                                &in.lengths_sag, &in.tensions_sag); });
-  in.timings_s.push_back({"nominal lengths and tensions (201 points, both IKs)", Since(stage)});
-
-  // Our schedule validated: its closed-loop scan, and its simulation with the uncontrolled one.
-  stage = Clock::now();
-  ValidationOptions validation;
-  validation.simulation_duration = duration;
-  validation.threads = threads;
-  ValidationReport report = ValidateSchedule(*ours, validation);
+  for (const auto& f : our_failures) in.notes.push_back("Our synthesis reported: " + f);
   in.validation = report.checks;
   in.ours_scan = report.scan;
   in.damping_target = report.context.targets.min_ee_damping;
-  for (const auto& note : report.context.notes) in.notes.push_back("Validation: " + note + ".");
-  in.timings_s.push_back({"validation of our schedule (with 2 simulations)", Since(stage)});
-
-  // The seed's set-up: massless IK, without control and with its controller.
-  stage = Clock::now();
-  SimulationOptions seed_setup;
-  seed_setup.duration = duration;
-  seed_setup.ik = IkMethod::kMassless;
-  SimulationResult uncontrolled_seed, paper_run;
-  InParallel([&] { uncontrolled_seed = Simulate(model, trajectory, {ControllerKind::kNone, nullptr}, seed_setup); },
-             [&] { paper_run = Simulate(model, trajectory, {ControllerKind::kPaper, &*paper}, seed_setup); });
-  in.timings_s.push_back({"simulations of the seed's set-up (2 runs)", Since(stage)});
-
+  for (const auto& note : report.context.notes) in.notes.push_back("Validation context: " + note + ".");
+  if (paper) {
+    for (const auto& sample : paper->data().samples) {
+      in.paper_damping_s.push_back(sample.s);
+      in.paper_damping.push_back(sample.min_ee_damping);
+    }
+    in.notes.push_back(
+        "The seed's controller here is a length-actuator schedule synthesized by this project's "
+        "`length` synthesis along the circle (" + std::to_string(paper->num_samples()) +
+        " samples, massless IK); the seed's own gains are not published.");
+  } else {
+    const std::string shown = paper_error.size() > 600 ? paper_error.substr(0, 600) + " ..." : paper_error;
+    in.notes.push_back("THE SEED'S CONTROLLER COULD NOT BE DESIGNED, so its run is missing: " + shown);
+    std::fprintf(stderr, "report: the seed's controller could not be designed (its run is left out)\n");
+  }
   in.uncontrolled_seed = {"no control (massless IK)", "#999999", true, std::move(uncontrolled_seed)};
   in.paper = {"seed's controller (length, massless IK)", "#D55E00", false, std::move(paper_run)};
   in.uncontrolled_ours = {"no control (sag IK)", "#000000", false, std::move(report.uncontrolled)};
   in.ours = {"our schedule (rate, sag IK)", "#0072B2", false, std::move(report.scheduled)};
-  in.notes.push_back(
-      "The seed's controller here is a length-actuator schedule synthesized by this project's "
-      "`length` synthesis along the circle (" + std::to_string(paper->num_samples()) +
-      " samples, massless IK); the seed's own gains are not published.");
   in.timings_s.push_back({"total", Since(start)});
 
   const std::string index = WriteStudyReport(out, in);

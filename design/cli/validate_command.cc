@@ -27,6 +27,7 @@ int RunValidate(const std::vector<std::string>& args) {
                    "robot is named like it, else the schedule's own robot (integrity only)");
   parser.AddOption("between", "P", "evaluation points between neighbouring samples", "4");
   parser.AddOption("duration", "S", "simulated time [s]; 0: the schedule's range (one period)", "0");
+  parser.AddFlag("no-robustness", "skip (c), the robustness variants");
   parser.AddFlag("no-simulation", "skip (d), the nonlinear simulation");
   parser.AddOption("threads", "T", "worker threads; 0: all cores", "0");
   parser.AddFlag("json", "print the result as one JSON object instead of the table");
@@ -46,6 +47,7 @@ int RunValidate(const std::vector<std::string>& args) {
     ValidationOptions options;
     options.points_between_samples = parser.Integer("between", 1);
     options.simulation_duration = parser.Number("duration");
+    options.robustness = !parser.Flag("no-robustness");
     options.simulate = !parser.Flag("no-simulation");
     options.threads = parser.Integer("threads", 0);
     const ValidationReport report = ValidateSchedule(schedule, options);

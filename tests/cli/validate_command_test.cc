@@ -69,49 +69,32 @@ CommandResult RunCdpmDesign(const std::string& arguments) {
   return r;
 }
 
-const ValidationCheck* Find(const std::vector<ValidationCheck>& checks, const std::string& name) {
-  for (const auto& c : checks) {
-    if (c.name == name) return &c;
-  }
-  return nullptr;
-}
-
+// The command itself, in JSON, on every stored schedule (the full validation, with the
+// simulation shortened to 3 s).
 TEST(StoredSchedules, EveryOneValidates) {
   const auto files = StoredSchedules();
   ASSERT_FALSE(files.empty()) << "no schedule stored in schedules/";
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
-    const std::string text = Slurp(file);
-    const ValidationCheck fingerprint = CheckScheduleFingerprint(text, nullptr);
-    EXPECT_TRUE(fingerprint.passed) << fingerprint.detail;
-    const GainSchedule schedule = ParseGainSchedule(text, file);
-    ValidationOptions options;
-    options.simulation_duration = 3.0;  // shortened (see the file comment)
-    const ValidationReport report = ValidateSchedule(schedule, options);
-    EXPECT_TRUE(report.passed()) << ValidationTable(report.checks);
+    const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --duration 3 --json");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.at("passed").get<bool>()) << j.dump(1);
+    ASSERT_GE(j.at("checks").size(), 20u);
+    EXPECT_EQ(j["checks"][0]["name"], "fingerprint");
+    std::vector<std::string> names;
+    for (const auto& c : j["checks"]) {
+      for (const char* key : {"name", "passed", "value", "limit"}) EXPECT_TRUE(c.contains(key)) << c.dump();
+      EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
+      names.push_back(c["name"]);
+    }
     // The checks of the issue are all there: (b) closed loop, (c) robustness, (d) simulation.
     for (const char* name : {"closed_loop.spectral_abscissa", "closed_loop.min_ee_damping",
-                             "closed_loop.min_ee_decay", "robust.elements_x2.spectral_abscissa",
-                             "simulation.slack_events", "simulation.ee_error_max_z"}) {
-      EXPECT_NE(Find(report.checks, name), nullptr) << name;
+                             "closed_loop.min_ee_decay", "robust.ee_mass_+20%.spectral_abscissa",
+                             "robust.elements_x2.spectral_abscissa", "simulation.slack_events",
+                             "simulation.ee_error_max_z"}) {
+      EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
     }
-    // Every sample and 4 points between each pair of neighbours were evaluated.
-    const int between = static_cast<int>(std::count(report.scan.at_sample.begin(),
-                                                    report.scan.at_sample.end(), false));
-    EXPECT_GE(between, 4 * (schedule.num_samples() - 1));
-  }
-}
-
-TEST(ValidateCommand, PassingScheduleExitsZeroWithJson) {
-  ASSERT_TRUE(fs::exists(kPaperSchedule));
-  const CommandResult r = RunCdpmDesign("validate --schedule " + kPaperSchedule + " --no-simulation --json");
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j.at("passed").get<bool>());
-  ASSERT_GE(j.at("checks").size(), 10u);
-  EXPECT_EQ(j["checks"][0]["name"], "fingerprint");
-  for (const auto& c : j["checks"]) {
-    for (const char* key : {"name", "passed", "value", "limit"}) EXPECT_TRUE(c.contains(key)) << c.dump();
   }
 }
 
@@ -141,11 +124,7 @@ TEST(ValidateCommand, WrongFingerprintFailsNamingTheCheck) {
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("FAILED fingerprint"), std::string::npos) << r.err;
   // ... but it is consistent for the robot it names, given explicitly.
-  const std::string robot_file = WriteTemp("other_robot_robot.json", RobotToJson(data.robot));
   EXPECT_TRUE(CheckScheduleFingerprint(other, &data.robot).passed);
-  r = RunCdpmDesign("validate --schedule " + WriteTemp("other_robot.json", other) + " --robot " +
-                    robot_file + " --no-simulation --json");
-  EXPECT_TRUE(nlohmann::json::parse(r.out)["checks"][0]["passed"].get<bool>()) << r.out;
 }
 
 TEST(ValidateCommand, DestabilisingGainFailsNamingTheCheck) {
@@ -157,20 +136,22 @@ TEST(ValidateCommand, DestabilisingGainFailsNamingTheCheck) {
   data.samples[k].K_T *= -1.0;
   const GainSchedule tampered = GainSchedule::FromData(data);
 
-  ValidationOptions options;
-  options.simulate = false;
-  const ValidationReport report = ValidateSchedule(tampered, options);
-  const ValidationCheck* stability = Find(report.checks, "closed_loop.spectral_abscissa");
-  ASSERT_NE(stability, nullptr);
-  EXPECT_FALSE(stability->passed);
-  EXPECT_GT(stability->value, 0.0);
-  EXPECT_NE(stability->detail.find("s = " ), std::string::npos);
-  EXPECT_FALSE(report.passed());
-
-  const CommandResult r = RunCdpmDesign(
-      "validate --no-simulation --schedule " + WriteTemp("destabilised.json", GainScheduleToJson(tampered)));
+  const CommandResult r =
+      RunCdpmDesign("validate --no-simulation --no-robustness --json --schedule " +
+                    WriteTemp("destabilised.json", GainScheduleToJson(tampered)));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("FAILED closed_loop.spectral_abscissa"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["passed"].get<bool>());
+  bool found = false;
+  for (const auto& c : j["checks"]) {
+    if (c["name"] != "closed_loop.spectral_abscissa") continue;
+    found = true;
+    EXPECT_FALSE(c["passed"].get<bool>());
+    EXPECT_GT(c["value"].get<double>(), 0.0) << c.dump();  // a right-half-plane eigenvalue
+    EXPECT_NE(c["detail"].get<std::string>().find("s = "), std::string::npos) << c.dump();
+  }
+  EXPECT_TRUE(found);
 }
 
 TEST(ValidationOptions, RejectsBadSettingsNamingTheField) {

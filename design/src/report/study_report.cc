@@ -113,10 +113,14 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
       VectorRow("seed: max amplitude reduction [%] (from its maxima)", seed_max_red, 1),
       VectorRow("seed: mean amplitude reduction [%]", seed.mean_reduction_percent, 1)};
   auto add_pair = [&](const std::string& setup, const StudyRun& none, const StudyRun& ctrl) {
-    if (none.result.series.time.empty() && none.result.summary.steps == 0) return;
+    if (none.result.summary.steps == 0) return;
     const SimulationSummary& u = none.result.summary;
     const SimulationSummary& c = ctrl.result.summary;
     rows.push_back(VectorRow(setup + ": max |EE error| without control [mm]", u.ee_error_max_mm, 2));
+    if (c.steps == 0) {  // the controlled run is missing (the notes say why)
+      rows.push_back({setup + ": with " + ctrl.label, "n/a", "n/a", "n/a"});
+      return;
+    }
     rows.push_back(VectorRow(setup + ": max |EE error| with " + ctrl.label + " [mm]", c.ee_error_max_mm, 2));
     rows.push_back(VectorRow(setup + ": max amplitude reduction [%]",
                              ReductionPercent(u.ee_error_max_mm, c.ee_error_max_mm), 1));

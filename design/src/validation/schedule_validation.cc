@@ -427,19 +427,19 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
   }
   std::vector<Variant> variants;
   for (double sign : {-1.0, 1.0}) {
-    if (options.ee_mass_variation == 0) break;
+    if (!options.robustness || options.ee_mass_variation == 0) break;
     Variant v{"", data.robot, actuator, false};
     v.robot.ee_mass *= 1 + sign * options.ee_mass_variation;
     v.name = "robust.ee_mass_" + std::string(sign < 0 ? "-" : "+") + Format(100 * options.ee_mass_variation) + "%";
     variants.push_back(v);
   }
-  if (data.actuator == ActuatorKind::kRate) {
+  if (options.robustness && data.actuator == ActuatorKind::kRate) {
     for (double lag : options.winch_lags) {
       Variant v{"robust.winch_lag_" + Format(1000 * lag) + "ms", data.robot, ActuatorModel{data.actuator, lag}, false};
       variants.push_back(v);
     }
   }
-  if (options.element_factor > 1) {
+  if (options.robustness && options.element_factor > 1) {
     Variant v{"robust.elements_x" + std::to_string(options.element_factor), data.robot, actuator, false};
     v.robot.elements_per_cable *= options.element_factor;
     variants.push_back(v);

@@ -39,6 +39,7 @@ struct ValidationOptions {
   // Robustness variants must stay strictly stable and keep at least this fraction of the
   // nominal damping limit on the EE modes (they are model errors the design did not see).
   double robust_damping_fraction = 0.5;
+  bool robustness = true;           // run (c)
   bool simulate = true;             // run (d)
   double simulation_duration = 0.0;  // [s]; 0: the schedule's range (one period)
   int threads = 0;                  // 0: std::thread::hardware_concurrency()
