@@ -53,6 +53,10 @@ int RunValidate(const std::vector<std::string>& args) {
     const ValidationReport report = ValidateSchedule(schedule, options);
     checks.insert(checks.end(), report.checks.begin(), report.checks.end());
     notes = report.context.notes;
+    char timing[160];
+    std::snprintf(timing, sizeof(timing), "wall time: closed loop %.2f s, robustness %.2f s, simulation %.2f s",
+                  report.scan_time_s, report.robustness_time_s, report.simulation_time_s);
+    notes.push_back(timing);
     wall_time = report.wall_time_s;
   } else {
     notes.push_back("the fingerprint check failed: the other checks were not run");

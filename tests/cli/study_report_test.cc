@@ -94,7 +94,7 @@ TEST(StudyReport, PageHasEveryFigureTheSeedsNumbersAndTheAssumptions) {
   EXPECT_NE(html.find("40 x 30 x 10 m"), std::string::npos);
   EXPECT_NE(html.find("10 m below"), std::string::npos);
   // Ours: 10 mm -> 1 mm max is a 90 % reduction.
-  EXPECT_NE(html.find("<td>90.0</td>"), std::string::npos);
+  EXPECT_NE(html.find(">90.0</td>"), std::string::npos);
   // Axis titles with units and every run in the legends.
   EXPECT_NE(html.find("EE error x [mm]"), std::string::npos);
   EXPECT_NE(html.find("EE velocity error z [mm/s]"), std::string::npos);

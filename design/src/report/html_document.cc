@@ -1,11 +1,25 @@
 #include "cdpm/design/html_document.h"
 
 #include <algorithm>
+#include <cctype>
 
 #include "cdpm/design/svg_plot.h"
 #include "cdpm/runtime/demand.h"
 
 namespace cdpm {
+namespace {
+
+// Numbers (with an optional unit) align right, text left; PASS and FAIL are coloured.
+std::string CellClass(const std::string& cell) {
+  if (cell == "PASS") return " class=\"pass\"";
+  if (cell == "FAIL") return " class=\"fail\"";
+  const bool numeric = !cell.empty() && cell.size() < 28 &&
+                       (std::isdigit(static_cast<unsigned char>(cell[0])) || cell[0] == '-' ||
+                        cell[0] == '+' || cell[0] == '.' || cell == "n/a" || cell == "inf");
+  return numeric ? " class=\"num\"" : "";
+}
+
+}  // namespace
 
 HtmlDocument::HtmlDocument(std::string title) : title_(std::move(title)) {}
 
@@ -34,7 +48,7 @@ void HtmlDocument::Table(const std::vector<std::string>& header,
   for (const auto& row : rows) {
     CDPM_DEMAND(row.size() == header.size());
     body_ += "<tr>";
-    for (const auto& cell : row) body_ += "<td>" + XmlEscape(cell) + "</td>";
+    for (const auto& cell : row) body_ += "<td" + CellClass(cell) + ">" + XmlEscape(cell) + "</td>";
     body_ += "</tr>\n";
   }
   body_ += "</tbody>\n</table>\n";
@@ -50,8 +64,8 @@ std::string HtmlDocument::Render() const {
          "figure { margin: 16px 0; } figcaption { font-size: 14px; color: #444; margin-top: 4px; }\n"
          "table { border-collapse: collapse; margin: 12px 0; font-size: 14px; }\n"
          "caption { text-align: left; font-weight: bold; padding-bottom: 4px; }\n"
-         "th, td { border: 1px solid #bbb; padding: 4px 9px; text-align: right; }\n"
-         "th { background: #f0f0f0; } td:first-child, th:first-child { text-align: left; }\n"
+         "th, td { border: 1px solid #bbb; padding: 4px 9px; text-align: left; vertical-align: top; }\n"
+         "th { background: #f0f0f0; } td.num { text-align: right; white-space: nowrap; }\n"
          ".pass { color: #1a7f37; font-weight: bold; } .fail { color: #c62828; font-weight: bold; }\n"
          "code { background: #f4f4f4; padding: 1px 4px; }\n"
          "</style>\n</head>\n<body>\n<h1>" +

@@ -15,6 +15,7 @@ namespace cdpm {
 namespace {
 
 const char* kAxes[] = {"x", "y", "z"};
+constexpr int kPlotWidth = 960;  // [px] the page's text width
 const char* kCableColors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"};
 
 std::string Fixed(double value, int decimals) {
@@ -43,6 +44,7 @@ LinePlot TimePlot(const std::string& title, const std::string& y_label, const st
   plot.x_unit = "s";
   plot.y_label = y_label;
   plot.y_unit = y_unit;
+  plot.width = kPlotWidth;
   return plot;
 }
 
@@ -68,7 +70,7 @@ void AxisFigures(HtmlDocument* doc, const StudyInputs& in, const std::string& wh
       for (std::size_t k = 0; k < s.time.size(); ++k) series.y[k] = value(s, axis, static_cast<Eigen::Index>(k));
       plot.series.push_back(std::move(series));
     }
-    doc->Figure(RenderSvgLinePlot(plot), caption + " (" + axis_names[axis] + ")");
+    doc->Figure(RenderSvgLinePlot(plot), caption + ": " + axis_names[axis] + ".");
   }
 }
 
@@ -186,12 +188,12 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
 
   // Figs 9–11: the runs.
   doc.Heading("EE vibration (the seed's Fig 9)");
-  AxisFigures(&doc, in, "EE error", "mm", kAxes, "Fig 9: EE position minus desired position",
+  AxisFigures(&doc, in, "EE error", "mm", kAxes, "Fig 9: EE position minus desired position, same start at rest",
               [](const SimulationSeries& s, int a, Eigen::Index k) {
                 return 1000.0 * (s.ee_position(a, k) - s.ee_desired(a, k));
               });
   doc.Heading("EE velocity error (the seed's Fig 10)");
-  AxisFigures(&doc, in, "EE velocity error", "mm/s", kAxes, "Fig 10: EE velocity minus desired velocity",
+  AxisFigures(&doc, in, "EE velocity error", "mm/s", kAxes, "Fig 10: EE velocity minus desired velocity (the circle starts at full speed from rest)",
               [](const SimulationSeries& s, int a, Eigen::Index k) {
                 return 1000.0 * (s.ee_velocity(a, k) - s.ee_velocity_desired(a, k));
               });
@@ -220,6 +222,7 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
   if (!in.ours_scan.s.empty()) {
     LinePlot plot;
     plot.title = "Min damping ratio of the EE modes (linearised closed loop)";
+    plot.width = kPlotWidth;
     plot.x_label = "s (time along the trajectory)";
     plot.x_unit = "s";
     plot.y_label = "min EE zeta";

@@ -367,6 +367,13 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
   // (b) the nominal closed loop along s.
   const ActuatorModel actuator{data.actuator, data.winch_lag};
   Variant nominal{"nominal", data.robot, actuator, true};
+  auto phase = std::chrono::steady_clock::now();
+  auto lap = [&phase] {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - phase).count();
+    phase = now;
+    return seconds;
+  };
   const std::vector<PointResult> scan = ScanVariant(schedule, context, nominal, points, threads);
   const Worst w = WorstOf(scan, points);
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -417,6 +424,8 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
   checks.push_back(MakeCheck("closed_loop.recorded_abscissa_reproduced", abscissa_diff, "<=", kReproductionTolerance, "",
                              "max |a recomputed - recorded| / max(1, |a|) at the samples, worst " + AtS(s_abs)));
 
+  report.scan_time_s = lap();
+
   // (c) robustness: model errors the design did not see. The machine runs the schedule's L(s),
   // so each variant is linearised at its equilibrium under L(s), not at a recomputed IK.
   std::vector<double> robust_points;
@@ -459,6 +468,8 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
                                    Where(rw, rw.s_damping)));
   }
 
+  report.robustness_time_s = lap();
+
   // (d) the nonlinear machine along the trajectory, with and without the schedule.
   if (options.simulate) {
     const FeModel model(data.robot);
@@ -486,6 +497,7 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
                                  b.summary.ee_error_mean_mm[i], "mm", "limit: the same run without control"));
     }
   }
+  report.simulation_time_s = lap();
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

@@ -83,6 +83,7 @@ struct ValidationReport {
   // (d) runs (empty series when not simulated): without control and with the schedule.
   SimulationResult uncontrolled, scheduled;
   double wall_time_s = 0.0;
+  double scan_time_s = 0.0, robustness_time_s = 0.0, simulation_time_s = 0.0;  // wall, per part
 
   bool passed() const;
 };
