@@ -8,6 +8,48 @@
 #include "cdpm/runtime/demand.h"
 
 namespace cdpm::detail {
+namespace {
+
+// Diagonal similarity scaling by powers of 2 that equalises row and column norms (the
+// Parlett–Reinsch balancing of LAPACK's dgebal, without permutations): A ← S⁻¹ A S, exactly,
+// so eigenvalues are unchanged but their rounding errors scale with the balanced norm.
+void Balance(Eigen::MatrixXd* a, Eigen::VectorXd* scale) {
+  const int n = static_cast<int>(a->rows());
+  scale->setOnes(n);
+  for (bool converged = false; !converged;) {
+    converged = true;
+    for (int i = 0; i < n; ++i) {
+      const double c = a->col(i).cwiseAbs().sum() - std::abs((*a)(i, i));
+      const double r = a->row(i).cwiseAbs().sum() - std::abs((*a)(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0, cf = c, rf = r;
+      while (cf < rf / 2) {
+        f *= 2;
+        cf *= 2;
+        rf /= 2;
+      }
+      while (cf >= rf * 2) {
+        f /= 2;
+        cf /= 2;
+        rf *= 2;
+      }
+      if (cf + rf < 0.95 * (c + r)) {
+        converged = false;
+        (*scale)(i) *= f;
+        a->row(i) /= f;
+        a->col(i) *= f;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
+                         double winch_norm) {
+  if (displacement.norm() <= 1e-9 * winch_norm) return 0.0;
+  return EeParticipation(model, displacement);
+}
 
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
     : model_(model), plant_(std::move(plant)), actuator_(actuator) {
@@ -20,9 +62,10 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
   K_T_ = K_T;
   if (!AssembleClosedLoop(plant_, actuator_, K_T, K_L, &a_cl_)) return false;
   if (!a_cl_.allFinite()) return false;
+  Balance(&a_cl_, &balance_);
   solver_.compute(a_cl_, /*computeEigenvectors=*/true);
   if (solver_.info() != Eigen::Success) return false;
-  vectors_ = solver_.eigenvectors();
+  vectors_ = balance_.asDiagonal() * solver_.eigenvectors();  // of the unbalanced A_cl
   const Eigen::VectorXcd& lambda = solver_.eigenvalues();
   modes_.clear();
   spectral_abscissa_ = -std::numeric_limits<double>::infinity();
@@ -36,7 +79,11 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
     const Eigen::VectorXcd displacement =
         plant_.displacement * vectors_.col(k).head(plant_.num_states());
-    mode.participation = EeParticipation(model_, displacement);
+    const double winch = actuator_.kind == ActuatorKind::kRate
+                             ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
+                                                                             plant_.num_cables()).norm()
+                             : 0.0;
+    mode.participation = ModeParticipation(model_, displacement, winch);
     mode.column = k;
     modes_.push_back(mode);
   }
