@@ -49,12 +49,15 @@ int RunSimulate(const std::vector<std::string>& args) {
   parser.AddOption("duration", "S", "simulated time [s]; default: the trajectory's duration");
   parser.AddOption("start", "STATE", "rest (static equilibrium at the start) | moving", "rest");
   parser.AddOption("integrator", "NAME", "generalized-alpha | rk4", "generalized-alpha");
-  parser.AddOption("rho-inf", "R", "generalised-alpha spectral radius at infinity, [0, 1]", "0.9");
+  parser.AddOption("rho-inf", "R", "generalised-alpha spectral radius at infinity, [0, 1]", "0.5");
   parser.AddOption("control-rate", "HZ", "controller rate, zero-order hold [Hz]", "1000");
   parser.AddOption("steps-per-period", "K", "implicit steps per control period", "1");
   parser.AddOption("winch-lag", "S", "winch lag tau [s]; default: the schedule's");
   parser.AddOption("elements", "N", "elements per cable (overrides the robot's)");
-  parser.AddOption("paper-samples", "K", "samples of the paper controller's length synthesis", "40");
+  parser.AddOption("paper-samples", "K", "samples of the paper controller's schedule", "40");
+  parser.AddOption("paper-gain", "G",
+                   "paper controller with a hand-set decentralised gain K_T = G I [m/N] instead of "
+                   "the length synthesis");
   parser.AddOption("output-interval", "S", "time-series spacing [s]; default: every control period");
   parser.AddOption("out", "DIR", "output directory (created)");
   parser.AddFlag("json", "print the summary JSON on stdout");
@@ -92,9 +95,17 @@ int RunSimulate(const std::vector<std::string>& args) {
   const Trajectory trajectory =
       parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
   if (kind == "paper" && !schedule) {
-    std::fprintf(stderr, "simulate: designing the paper controller (length synthesis, %s IK)...\n",
-                 IkMethodName(options.ik));
-    schedule = DesignPaperController(robot, trajectory, options.ik, parser.Integer("paper-samples", 2));
+    const int samples = parser.Integer("paper-samples", 2);
+    if (parser.Has("paper-gain")) {
+      const int n = robot.num_cables();
+      schedule = ConstantGainSchedule(robot, trajectory, options.ik, ActuatorKind::kLength, 0.0,
+                                      parser.Number("paper-gain") * Eigen::MatrixXd::Identity(n, n),
+                                      Eigen::VectorXd::Zero(n), samples);
+    } else {
+      std::fprintf(stderr, "simulate: designing the paper controller (length synthesis, %s IK)...\n",
+                   IkMethodName(options.ik));
+      schedule = DesignPaperController(robot, trajectory, options.ik, samples);
+    }
   }
 
   const FeModel model(robot);
