@@ -24,6 +24,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -73,6 +79,10 @@ int RunReport(const std::vector<std::string>& args) {
   parser.AddOption("schedule", "FILE", "our schedule",
                    std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
   parser.AddOption("duration", "S", "simulated time of every run [s]; 0: one period", "0");
+  parser.AddOption("paper-gain", "G",
+                   "the seed's controller: hand-set decentralised length feedback K_T = G I [m/N]", "-1e-5");
+  parser.AddFlag("paper-synthesis",
+                 "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
   if (!parser.Parse(args)) return 0;
   const std::string out = parser.String("out");
   const double duration = parser.Number("duration");
@@ -113,18 +123,33 @@ int RunReport(const std::vector<std::string>& args) {
   //  ours:   our schedule (synthesized if needed), the nominal configuration on the sag IK, and the
   //          validation (its closed-loop scan and its two simulations, with and without control).
   std::optional<GainSchedule> paper;
-  std::string paper_error;
+  std::string paper_error, paper_source;
+  const double paper_gain = parser.Number("paper-gain");
   SimulationResult uncontrolled_seed, paper_run;
+  ScheduleScan paper_scan;
   double seed_lane = 0.0, ours_lane = 0.0;
   ValidationReport report;
   std::vector<std::string> our_failures;
   InParallel(
       [&] {
         const auto lane = Clock::now();
-        try {
-          paper = DesignPaperController(robot, trajectory, IkMethod::kMassless);
-        } catch (const InputError& e) {
-          paper_error = e.what();
+        if (parser.Flag("paper-synthesis")) {
+          try {
+            paper = DesignPaperController(robot, trajectory, IkMethod::kMassless);
+            paper_source = "a length-actuator schedule from this project's `length` synthesis along the "
+                           "circle (massless IK)";
+          } catch (const InputError& e) {
+            paper_error = e.what();
+          }
+        }
+        if (!paper) {
+          const int n = robot.num_cables();
+          paper = ConstantGainSchedule(robot, trajectory, IkMethod::kMassless, ActuatorKind::kLength, 0.0,
+                                       paper_gain * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n));
+          paper_source = "the seed's decentralised static tension feedback with a hand-set gain, "
+                         "dL = -G dT on every cable, G = " + Number(paper_gain) +
+                         " m/N (negative G stiffens the cables: the seed's 'amplitude decreases, frequency "
+                         "increases'; docs/simulate-command.md), nominal lengths from the massless IK";
         }
         std::vector<double> time_massless;
         NominalAlong(model, trajectory, IkMethod::kMassless, 201, &time_massless,
@@ -133,7 +158,13 @@ int RunReport(const std::vector<std::string>& args) {
         seed_setup.duration = duration;
         seed_setup.ik = IkMethod::kMassless;
         uncontrolled_seed = Simulate(model, trajectory, {ControllerKind::kNone, nullptr}, seed_setup);
-        if (paper) paper_run = Simulate(model, trajectory, {ControllerKind::kPaper, &*paper}, seed_setup);
+        paper_run = Simulate(model, trajectory, {ControllerKind::kPaper, &*paper}, seed_setup);
+        // Its closed loop along s, as the validation computes it (the robot's own damping).
+        ValidationOptions scan_only;
+        scan_only.robustness = false;
+        scan_only.simulate = false;
+        scan_only.threads = 1;
+        paper_scan = ValidateSchedule(*paper, scan_only).scan;
         seed_lane = Since(lane);
       },
       [&] {
@@ -162,20 +193,15 @@ int RunReport(const std::vector<std::string>& args) {
   in.ours_scan = report.scan;
   in.damping_target = report.context.targets.min_ee_damping;
   for (const auto& note : report.context.notes) in.notes.push_back("Validation context: " + note + ".");
-  if (paper) {
-    for (const auto& sample : paper->data().samples) {
-      in.paper_damping_s.push_back(sample.s);
-      in.paper_damping.push_back(sample.min_ee_damping);
-    }
-    in.notes.push_back(
-        "The seed's controller here is a length-actuator schedule synthesized by this project's "
-        "`length` synthesis along the circle (" + std::to_string(paper->num_samples()) +
-        " samples, massless IK); the seed's own gains are not published.");
-  } else {
-    const std::string shown = paper_error.size() > 600 ? paper_error.substr(0, 600) + " ..." : paper_error;
-    in.notes.push_back("THE SEED'S CONTROLLER COULD NOT BE DESIGNED, so its run is missing: " + shown);
-    std::fprintf(stderr, "report: the seed's controller could not be designed (its run is left out)\n");
+  in.notes.push_back("The seed's controller here is " + paper_source +
+                     "; the seed's own gains are not published.");
+  if (!paper_error.empty()) {
+    const std::string shown = paper_error.size() > 400 ? paper_error.substr(0, 400) + " ..." : paper_error;
+    in.notes.push_back("The length synthesis was tried first and failed (model.md §5: on the undamped "
+                       "robot this law cannot add damping): " + shown);
   }
+  in.paper_damping_s = paper_scan.s;
+  in.paper_damping = paper_scan.min_ee_damping;
   in.uncontrolled_seed = {"no control (massless IK)", "#999999", true, std::move(uncontrolled_seed)};
   in.paper = {"seed's controller (length, massless IK)", "#D55E00", false, std::move(paper_run)};
   in.uncontrolled_ours = {"no control (sag IK)", "#000000", false, std::move(report.uncontrolled)};

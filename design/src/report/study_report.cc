@@ -230,7 +230,7 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
     plot.series.push_back({in.ours.label + ", interpolated gains", in.ours_scan.s, in.ours_scan.min_ee_damping,
                            in.ours.color, false});
     if (!in.paper_damping_s.empty()) {
-      plot.series.push_back({in.paper.label + ", at its samples", in.paper_damping_s, in.paper_damping,
+      plot.series.push_back({in.paper.label, in.paper_damping_s, in.paper_damping,
                              in.paper.color, true});
     }
     if (in.damping_target > 0 && std::isfinite(in.damping_target)) {

@@ -454,10 +454,17 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
     variants.push_back(v);
   }
   const double robust_damping = options.robust_damping_fraction * context.targets.min_ee_damping;
-  const std::string robust_where = std::to_string(robust_points.size()) + " points (samples + midpoints)";
+  // The refined-mesh variant costs ~(2n)³/n³ = 8 times more per point: it is checked at the
+  // samples only (the interpolation between samples is covered by the nominal scan).
+  std::vector<double> sample_points;
+  for (const auto& sample : data.samples) sample_points.push_back(sample.s);
   for (const Variant& v : variants) {
-    const auto results = ScanVariant(schedule, context, v, robust_points, threads);
-    const Worst rw = WorstOf(results, robust_points);
+    const bool refined = v.robot.elements_per_cable != data.robot.elements_per_cable;
+    const std::vector<double>& where = refined ? sample_points : robust_points;
+    const std::string robust_where =
+        std::to_string(where.size()) + (refined ? " points (the samples)" : " points (samples + midpoints)");
+    const auto results = ScanVariant(schedule, context, v, where, threads);
+    const Worst rw = WorstOf(results, where);
     const std::string model_note = "n = " + std::to_string(v.robot.elements_per_cable) + ", m = " +
                                    Format(v.robot.ee_mass) + " kg, tau = " +
                                    Format(1000 * v.actuator.winch_lag) + " ms; ";

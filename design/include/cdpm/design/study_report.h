@@ -48,7 +48,7 @@ struct StudyInputs {
   StudyRun uncontrolled_ours;  // no control, sag-compensated IK
   StudyRun ours;               // our schedule (rate actuator), sag-compensated IK
 
-  // Closed loop along s: ours from the validation scan, the seed's controller at its samples.
+  // Closed loop along s (validation scans): ours, and the seed's controller.
   ScheduleScan ours_scan;
   std::vector<double> paper_damping_s, paper_damping;
   double damping_target = 0.0;  // the limit the validation used
