@@ -65,7 +65,7 @@ std::string HtmlDocument::Render() const {
          "table { border-collapse: collapse; margin: 12px 0; font-size: 14px; }\n"
          "caption { text-align: left; font-weight: bold; padding-bottom: 4px; }\n"
          "th, td { border: 1px solid #bbb; padding: 4px 9px; text-align: left; vertical-align: top; }\n"
-         "th { background: #f0f0f0; } td.num { text-align: right; white-space: nowrap; }\n"
+         "th { background: #f0f0f0; } td.num { text-align: right; }\n"
          ".pass { color: #1a7f37; font-weight: bold; } .fail { color: #c62828; font-weight: bold; }\n"
          "code { background: #f4f4f4; padding: 1px 4px; }\n"
          "</style>\n</head>\n<body>\n<h1>" +
