@@ -180,7 +180,7 @@ int RunReport(const std::vector<std::string>& args) {
                      &in.tensions_sag);
         ValidationOptions validation;
         validation.simulation_duration = duration;
-        validation.threads = 1;
+        validation.threads = 0;  // both cores: the seed's lane is short
         report = ValidateSchedule(*ours, validation);
         ours_lane = Since(lane);
       });
