@@ -15,7 +15,10 @@ namespace {
 // ζ* = (Ω − ω)/(2ω) at g* = Ω·sqrt(Ω/ω) (exact for this cubic when ω < Ω <= 3ω).
 // Three axes with Ω/ω = 1.5 at different scales: each axis has ζ* = 0.25 at its own g*, so the
 // max-min over the axes is reached only with every axis at its optimum.
-class IffTest : public ::testing::TestWithParam<SolverBackend> {};
+// Param: the backend, and for NLopt whether COBYLA (derivative-free) starts it. The optimum
+// must be found to 1e-6 in ζ (the requirement) — except after a COBYLA start, where
+// SLSQP stops 1.5e-5 short (known limitation, docs/synthesis.md): that path is held to 2e-5.
+class IffTest : public ::testing::TestWithParam<std::pair<SolverBackend, bool>> {};
 
 TEST_P(IffTest, MaxDampingMatchesPreumontClosedForm) {
   const Eigen::Vector3d omega(1.0, 2.0, 3.5);  // ω_a [rad/s]
@@ -23,7 +26,8 @@ TEST_P(IffTest, MaxDampingMatchesPreumontClosedForm) {
   const Eigen::Vector3d big_omega = ratio * omega;
   const LinearModel model = testing::IffModel(big_omega, omega);
   SynthesisOptions options;
-  options.solver = GetParam();
+  options.solver = GetParam().first;
+  options.nlopt_cobyla_start = GetParam().second;
   options.structure = GainStructure::kDiagonal;
   options.leak_min = options.leak_max = 0.0;  // pure IFF
   options.decay_min = 0.0;
@@ -36,18 +40,22 @@ TEST_P(IffTest, MaxDampingMatchesPreumontClosedForm) {
   const SynthesisResult result = SynthesizeGains(model, actuator, options);
   ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
   const double zeta_star = (ratio - 1.0) / 2.0;
-  EXPECT_NEAR(result.figures.min_ee_damping, zeta_star, 1e-6) << result.message;
+  EXPECT_NEAR(result.figures.min_ee_damping, zeta_star, GetParam().second ? 2e-5 : 1e-6)
+      << result.message;
   for (int a = 0; a < 3; ++a) {
     const double g_star = big_omega(a) * std::sqrt(ratio);
     // ζ(g) is flat at its maximum (ζ* − ζ ∝ (g − g*)²), so g is determined to ~sqrt(1e-6).
-    EXPECT_NEAR(-result.gains.K_T(a, a), g_star, 2e-3 * g_star) << "axis " << a;
+    EXPECT_NEAR(-result.gains.K_T(a, a), g_star, (GetParam().second ? 1e-2 : 2e-3) * g_star)
+        << "axis " << a;
     EXPECT_EQ(result.gains.K_L(a), 0.0);
   }
   EXPECT_TRUE(result.figures.stable);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, IffTest,
-                         ::testing::Values(SolverBackend::kIpopt, SolverBackend::kNlopt));
+                         ::testing::Values(std::make_pair(SolverBackend::kIpopt, false),
+                                           std::make_pair(SolverBackend::kNlopt, false),
+                                           std::make_pair(SolverBackend::kNlopt, true)));
 
 // The baseline scan on the same cubic with three identical axes: one common g is optimal.
 TEST(BaselineScanTest, FindsPreumontOptimumOfIdenticalAxes) {
@@ -81,6 +89,7 @@ TEST(BackendComparisonTest, MinEffortAgrees) {
     SynthesisOptions options;
     options.goal = SynthesisGoal::kMinEffort;
     options.damping_target = 0.5;
+    options.modal_cutoff_hz = 0.0;  // same model for both: no reduced-model floor margins
     options.solver = b == 0 ? SolverBackend::kIpopt : SolverBackend::kNlopt;
     const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
     ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
@@ -102,11 +111,30 @@ TEST(SynthesisTest, FiguresAreTheIndependentCheck) {
   EXPECT_EQ(result.figures.spectral_abscissa, check.spectral_abscissa);
   EXPECT_TRUE(check.stable);
   EXPECT_GE(check.min_ee_decay, 0.5 - 1e-6);
-  // Warm-started from its own solution it stays there (one branch of solutions).
-  const SynthesisResult again = SynthesizeGains(model, ActuatorModel{}, SynthesisOptions{}, &result.gains);
+}
+
+// Warm-started from its own solution, min-effort returns to the same optimum value (one branch
+// of solutions). The minimiser itself is only weakly determined along the K_T/K_L trade-off
+// (measured: K_L moves by ~5% for a 1e-5 change of the norm), so the value is compared.
+// (max-damping is degenerate at this robot, see docs/synthesis.md.)
+TEST(SynthesisTest, WarmStartFromTheSolutionStaysThere) {
+  const LinearModel model = SmallPaperModel();
+  SynthesisOptions options;
+  options.goal = SynthesisGoal::kMinEffort;
+  options.damping_target = 0.5;
+  options.modal_cutoff_hz = 0.0;
+  const SynthesisResult result = SynthesizeGains(model, ActuatorModel{}, options);
+  ASSERT_EQ(result.status, SynthesisStatus::kConverged) << result.message;
+  const SynthesisResult again = SynthesizeGains(model, ActuatorModel{}, options, &result.gains);
   ASSERT_EQ(again.status, SynthesisStatus::kConverged) << again.message;
-  EXPECT_LT((again.gains.K_T - result.gains.K_T).norm(), 1e-2 * result.gains.K_T.norm());
-  EXPECT_NEAR(again.figures.min_ee_damping, result.figures.min_ee_damping, 1e-2);
+  const double d_ref = model.feedthrough.cwiseAbs().mean();
+  auto norm = [&](const Gains& g) { return std::hypot((g.K_T * d_ref).norm(), g.K_L.norm()); };
+  // Never worse than the point it starts from; equal to the cold run's convergence accuracy
+  // (SLSQP stops when its steps stall: measured 1.6e-4 relative here).
+  EXPECT_LE(norm(again.gains), norm(result.gains) * (1 + 1e-9));
+  EXPECT_NEAR(norm(again.gains), norm(result.gains), 1e-3 * norm(result.gains));
+  EXPECT_GE(again.figures.min_ee_damping, 0.5 - 1e-6);
+  EXPECT_LT((again.gains.K_T - result.gains.K_T).norm(), 0.02 * result.gains.K_T.norm());
 }
 
 TEST(SynthesisFailureTest, UnreachableDampingTargetIsAResult) {
