@@ -161,15 +161,19 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    "trajectory file (docs/trajectory-format.md); default: the seed's circle");
   parser.AddOption("samples", "K", "samples along the trajectory (periodic: end not repeated)",
                    std::to_string(defaults.samples));
-  parser.AddOption("ik", "METHOD", "inverse kinematics: sag | massless (the seed's)", "sag");
-  parser.AddOption("actuator", "KIND", "actuator: rate (winch rate) | length (the seed's)", "rate");
+  parser.AddOption("ik", "METHOD", "inverse kinematics: sag | massless (the seed's)",
+                   IkMethodName(defaults.ik));
+  parser.AddOption("actuator", "KIND", "actuator: rate (winch rate) | length (the seed's)",
+                   ActuatorKindName(defaults.actuator.kind));
   parser.AddOption("winch-lag", "TAU", "first-order winch lag tau [s] (rate only)", "0");
-  parser.AddOption("goal", "GOAL", "max-damping | max-decay | min-effort", "max-damping");
-  parser.AddOption("structure", "S", "structure of K_T: full | diagonal", "full");
+  parser.AddOption("goal", "GOAL", "max-damping | max-decay | min-effort",
+                   SynthesisGoalName(defaults.synthesis.goal));
+  parser.AddOption("structure", "S", "structure of K_T: full | diagonal",
+                   GainStructureName(defaults.synthesis.structure));
   parser.AddOption("beta", "B",
                    "Rayleigh beta [s] of the structural damping; default: the robot's, or 1e-5 "
                    "when the robot has none and the actuator is rate");
-  parser.AddOption("solver", "NAME", "ipopt | nlopt", "ipopt");
+  parser.AddOption("solver", "NAME", "ipopt | nlopt", SolverBackendName(defaults.synthesis.solver));
   parser.AddOption("decay-min", "SIGMA", "max-damping: decay rate floor on EE modes [1/s]",
                    FormatDefault(defaults.synthesis.decay_min));
   parser.AddOption("damping-target", "ZETA", "max-decay, min-effort: damping floor on EE modes",
@@ -183,7 +187,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    FormatDefault(defaults.synthesis.tie_tolerance));
   parser.AddOption("max-iterations", "N", "per optimiser run",
                    std::to_string(defaults.synthesis.max_iterations));
-  parser.AddOption("interpolation", "KIND", "runtime interpolation: pchip | linear", "pchip");
+  parser.AddOption("interpolation", "KIND", "runtime interpolation: pchip | linear",
+                   InterpolationName(defaults.interpolation));
   parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
                              "(1-D scan) with a fixed leak");
   parser.AddOption("baseline-leak", "KL", "baseline's fixed leak K_L [1/s]",

@@ -58,7 +58,7 @@ TEST(SynthesizeCommand, WritesTheScheduleAndAJsonSummary) {
     }
     EXPECT_LT(s.at("spectral_abscissa").get<double>(), 0.0);
   }
-  EXPECT_EQ(summary.at("solver"), "ipopt");
+  EXPECT_EQ(summary.at("solver"), "nlopt");  // SynthesisOptions' default
   EXPECT_EQ(summary.at("goal"), "max-damping");
   EXPECT_GT(summary.at("wall_time_s").get<double>(), 0.0);
   EXPECT_NE(run.err.find("note: structural damping"), std::string::npos) << run.err;
@@ -75,8 +75,10 @@ TEST(SynthesizeCommand, FailingSamplesExitNonZeroAndWriteNothing) {
   const std::string out = kScratch + ".failed.json";
   const CommandRun run = Synthesize("--out " + out + kQuick + " --goal min-effort --gain-bound 0.001 --max-iterations 30");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("failed: sample 0 (t = 0 s): synthesis infeasible"), std::string::npos)
-      << run.err;
+  // The backend names the outcome (Ipopt: infeasible, NLopt SLSQP: failed); the line names the
+  // sample and the unmet target.
+  EXPECT_NE(run.err.find("failed: sample 0 (t = 0 s): synthesis "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("< damping_target 0.7"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("not written"), std::string::npos) << run.err;
   EXPECT_FALSE(Exists(out));
 }

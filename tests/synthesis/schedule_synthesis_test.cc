@@ -127,7 +127,7 @@ TEST_F(PaperCaseDesign, StatesAndRecordsTheAssumedStructuralDamping) {
   EXPECT_EQ(p.structural_alpha, 0.0);
   EXPECT_EQ(p.elements_per_cable, 5);
   EXPECT_EQ(p.goal, "max-damping");
-  EXPECT_EQ(p.solver, "ipopt");
+  EXPECT_EQ(p.solver, SolverBackendName(SynthesisOptions().solver));
   EXPECT_EQ(p.extras.at("ik"), "sag");
   EXPECT_NE(p.tool_version.find(ToolVersion()), std::string::npos);
   // The embedded robot is the robot itself (its damping is not rewritten).
@@ -147,18 +147,20 @@ TEST(ScheduleSynthesis, LengthActuatorAssumesNoDamping) {
 }
 
 TEST(ScheduleSynthesis, BitIdenticalForAnyThreadCount) {
-  DesignOptions options = SmallDesign(6);
-  options.threads = 1;
-  const std::string one =
-      GainScheduleToJson(GainSchedule::FromData(DesignSchedule(PaperRobot(), PaperCircle(), options).schedule));
-  options.threads = 2;
-  const std::string two =
-      GainScheduleToJson(GainSchedule::FromData(DesignSchedule(PaperRobot(), PaperCircle(), options).schedule));
-  options.threads = 5;
-  const std::string five =
-      GainScheduleToJson(GainSchedule::FromData(DesignSchedule(PaperRobot(), PaperCircle(), options).schedule));
-  EXPECT_EQ(one, two);
-  EXPECT_EQ(one, five);
+  for (SolverBackend solver : {SolverBackend::kNlopt, SolverBackend::kIpopt}) {
+    const bool ipopt = solver == SolverBackend::kIpopt;  // slower: fewer samples and iterations
+    DesignOptions options = SmallDesign(ipopt ? 3 : 6);
+    options.synthesis.solver = solver;
+    if (ipopt) options.synthesis.max_iterations = 40;
+    auto text = [&](int threads) {
+      options.threads = threads;
+      return GainScheduleToJson(
+          GainSchedule::FromData(DesignSchedule(PaperRobot(), PaperCircle(), options).schedule));
+    };
+    const std::string one = text(1);
+    EXPECT_EQ(one, text(2)) << SolverBackendName(solver);
+    EXPECT_EQ(one, text(5)) << SolverBackendName(solver);
+  }
 }
 
 TEST(ScheduleSynthesis, UnreachableTrajectoryNamesTheTimeAndTheCable) {
@@ -193,6 +195,7 @@ TEST(ScheduleSynthesis, UnmetDampingTargetIsAFailureNamingTheSample) {
   EXPECT_FALSE(d.ok());
   ASSERT_EQ(d.failures.size(), 3u);
   EXPECT_EQ(d.failures[0].rfind("sample 0 (t = 0 s): ", 0), 0u) << d.failures[0];
+  EXPECT_NE(d.failures[0].find("damping_target 0.7"), std::string::npos) << d.failures[0];
   for (const SampleDesign& s : d.samples) EXPECT_LT(s.figures.min_ee_damping, 0.7);
 }
 

@@ -338,9 +338,28 @@ class ScheduleDesigner final {
     return any;
   }
 
+  // The samples next to k: both (wrapping) on a periodic trajectory, one at an open end.
+  std::vector<int> Neighbours(int k) const {
+    if (periodic_) return {(k + count_ - 1) % count_, (k + 1) % count_};
+    std::vector<int> n;
+    if (k > 0) n.push_back(k - 1);
+    if (k + 1 < count_) n.push_back(k + 1);
+    return n;
+  }
+
+  // Re-solves the samples of one colour that are rough (warm start: the neighbours' mean) or
+  // whose neighbour reaches a better goal value (warm start: that neighbour's gains, so a better
+  // branch spreads), and keeps a new solution when it is valid and either better by more than
+  // smoothing_max_loss, or no worse by more than that and smoother.
   bool SmoothColour(int colour) {
     std::vector<Eigen::VectorXd> g(count_);
-    for (int k = 0; k < count_; ++k) g[k] = Normalized(k);
+    std::vector<double> goal(count_);
+    for (int k = 0; k < count_; ++k) {
+      g[k] = Normalized(k);
+      goal[k] = Valid(results_[k]) ? Goal(k, results_[k]) : -INFINITY;
+    }
+    const double loss = options_.smoothing_max_loss;
+    auto margin = [&](double value) { return loss * std::fabs(value); };
     // Where sample k "should" be: the neighbours' mean; at the ends of an open trajectory, the
     // linear extrapolation of the next two.
     auto target_of = [&](int k) -> Eigen::VectorXd {
@@ -349,42 +368,48 @@ class ScheduleDesigner final {
       if (k == count_ - 1) return 2.0 * g[count_ - 2] - g[count_ - 3];
       return 0.5 * (g[k - 1] + g[k + 1]);
     };
-    auto start_of = [&](int k) -> Gains {
-      if (periodic_) {
-        return Mean(results_[(k + count_ - 1) % count_].gains, results_[(k + 1) % count_].gains);
-      }
-      if (k == 0) return results_[1].gains;
-      if (k == count_ - 1) return results_[count_ - 2].gains;
-      return Mean(results_[k - 1].gains, results_[k + 1].gains);
+    struct Task {
+      int k;
+      Gains start;
+      SynthesisResult result;
     };
-    std::vector<int> rough;
+    std::vector<Task> tasks;
     std::vector<double> roughness(count_);
     for (int k = 0; k < count_; ++k) {
       if (Colour(k) != colour) continue;
+      const std::vector<int> near = Neighbours(k);
       roughness[k] = RelativeDifference(g[k], target_of(k));
-      if (roughness[k] > options_.smoothing_threshold) rough.push_back(k);
+      if (roughness[k] > options_.smoothing_threshold) {
+        tasks.push_back({k, near.size() == 2 ? Mean(results_[near[0]].gains, results_[near[1]].gains)
+                                             : results_[near[0]].gains, {}});
+      }
+      int best = -1;
+      for (int n : near) {
+        if (goal[n] > goal[k] + margin(goal[k]) && (best < 0 || goal[n] > goal[best])) best = n;
+      }
+      if (best >= 0) tasks.push_back({k, results_[best].gains, {}});
     }
-    if (rough.empty()) return false;
-    std::vector<SynthesisResult> candidates(rough.size());
-    progress_.Start("smoothing", static_cast<int>(rough.size()));
-    detail::ParallelFor(static_cast<int>(rough.size()), options_.threads, [&](int j) {
-      const Gains from = start_of(rough[j]);
-      candidates[j] = SynthesizeGains(Linear(rough[j]), options_.actuator, options_.synthesis, &from);
+    if (tasks.empty()) return false;
+    progress_.Start("smoothing", static_cast<int>(tasks.size()));
+    detail::ParallelFor(static_cast<int>(tasks.size()), options_.threads, [&](int j) {
+      tasks[j].result =
+          SynthesizeGains(Linear(tasks[j].k), options_.actuator, options_.synthesis, &tasks[j].start);
       progress_.Tick();
     });
-    for (std::size_t j = 0; j < rough.size(); ++j) {
-      const int k = rough[j];
-      const SynthesisResult& candidate = candidates[j];
+    for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic
+      const int k = task.k;
+      const SynthesisResult& candidate = task.result;
       if (!Valid(candidate)) continue;
-      const double old_value = Goal(k, results_[k]);
-      const double new_roughness =
-          RelativeDifference(NormalizedGains(Linear(k), candidate.gains), target_of(k));
-      const bool no_worse =
-          Goal(k, candidate) >= old_value - options_.smoothing_max_loss * std::fabs(old_value);
-      if (Valid(results_[k]) && !(no_worse && new_roughness < roughness[k])) continue;
+      const double value = Goal(k, candidate);
+      const double rough = RelativeDifference(NormalizedGains(Linear(k), candidate.gains), target_of(k));
+      const bool better = value > goal[k] + margin(goal[k]);
+      const bool smoother = value >= goal[k] - margin(goal[k]) && rough < roughness[k];
+      if (std::isfinite(goal[k]) && !better && !smoother) continue;
       const int iterations = results_[k].iterations + candidate.iterations;
       results_[k] = candidate;
       results_[k].iterations = iterations;
+      goal[k] = value;
+      roughness[k] = rough;
       smoothed_[k] = true;
     }
     return true;

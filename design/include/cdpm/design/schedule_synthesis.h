@@ -46,7 +46,7 @@ struct DesignOptions {
   // A re-solved sample is accepted if its goal value is no worse than this fraction of the
   // original one (and it is smoother) [-].
   double smoothing_max_loss = 0.01;
-  int smoothing_passes = 2;               // >= 0
+  int smoothing_passes = 4;               // >= 0
   // Neighbouring samples whose normalised gains differ by more than this fraction are reported
   // as a jump (a note; the interpolated gains between them are checked in any case) [-].
   double jump_threshold = 0.25;
