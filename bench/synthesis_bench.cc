@@ -1,11 +1,13 @@
 // The paper case's whole schedule synthesis (issue 4 §6: 40 samples, rate, defaults; target
 // < 10 s wall on 2 cores) and the plain baseline, with the damping they reach as counters:
 //   min_zeta / max_zeta: range over the samples of the min EE damping ratio,
-//   min_sigma: smallest min EE decay rate [1/s], mid_min_zeta: the same between samples.
+//   min_sigma: smallest min EE decay rate [1/s], mid_min_zeta: min EE damping between samples
+//   (interpolated gains), process_cpu_s: CPU time of all threads (std::clock) [s].
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "cdpm/design/schedule_synthesis.h"
 
@@ -33,10 +35,13 @@ void RunDesign(benchmark::State& state, bool baseline) {
   options.threads = static_cast<int>(state.range(0));
   options.baseline = baseline;
   ScheduleDesign design;
+  const std::clock_t cpu_start = std::clock();
   for (auto _ : state) {
     design = DesignSchedule(PaperRobot(), PaperCircle(), options);
     benchmark::DoNotOptimize(design.samples.data());
   }
+  state.counters["process_cpu_s"] =
+      static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC / state.iterations();
   Report(state, design);
 }
 
