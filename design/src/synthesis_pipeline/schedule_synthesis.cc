@@ -273,6 +273,11 @@ class ScheduleDesigner final {
           ShortestDouble(kAssumedStructuralBeta) +
           " s (without it the axial FE modes cannot be strictly stable under rate feedback, "
           "shared/docs/model.md §6); recorded in the schedule's provenance");
+    } else if (design_.structural_alpha == 0.0 && design_.structural_beta == 0.0) {
+      design_.notes.push_back(
+          "structural damping: none (length actuator): the closed-loop eigenvalues then sum to "
+          "zero whatever the gains (shared/docs/model.md §5), so strict stability is impossible; "
+          "state the cables' damping with --beta or in the robot file");
     }
   }
 
@@ -505,11 +510,16 @@ class ScheduleDesigner final {
                                 "% of the gain norm");
       }
     }
+    // Between samples: instability is a failure; a floor missed by the interpolated gains is a
+    // note (the optimiser never saw these points; more samples bring them closer).
     for (const MidpointCheck& mid : design_.midpoints) {
-      if (mid.figures.stable) continue;
-      design_.failures.push_back("between samples at t = " + Time(mid.s) +
-                                 " s: the interpolated gains are not strictly stable (spectral "
-                                 "abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
+      const std::string where = "between samples at t = " + Time(mid.s) + " s: ";
+      if (!mid.figures.stable) {
+        design_.failures.push_back(where + "the interpolated gains are not strictly stable "
+                                   "(spectral abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
+      } else if (const std::string v = ConstraintViolation(synthesis, mid.figures); !v.empty()) {
+        design_.notes.push_back(where + "with the interpolated gains, " + v);
+      }
     }
   }
 
