@@ -5,7 +5,8 @@
 //      inverse kinematics with the EE's d'Alembert force −m·p̈, and the linearisation;
 //   2. gains per sample (gain_synthesis.h), warm-started from the neighbour along a chain plan
 //      fixed by K alone, so the schedule is one continuous branch of solutions;
-//   3. a smoothing pass re-solving the samples whose gains stand out from their neighbours;
+//   3. smoothing passes re-solving the samples whose gains stand out from their neighbours, or
+//      whose neighbour reaches a better goal value;
 //   4. the figures recomputed from scratch (AnalyzeClosedLoop) at every sample, and between
 //      samples with the gains the runtime interpolates there.
 // Work is spread over threads, and the result is the same, bit for bit, for any thread count.
@@ -43,10 +44,11 @@ struct DesignOptions {
   // Smoothing: a sample whose normalised gains differ from the mean of its neighbours by more
   // than this fraction of their norm is re-solved from that mean [-].
   double smoothing_threshold = 0.05;
-  // A re-solved sample is accepted if its goal value is no worse than this fraction of the
-  // original one (and it is smoother) [-].
+  // A re-solved sample is accepted if its goal value is better by more than this fraction, or
+  // no worse by more than it and smoother; a sample whose neighbour's goal value is better by
+  // more than it is also re-solved from that neighbour's gains (a better branch spreads) [-].
   double smoothing_max_loss = 0.01;
-  int smoothing_passes = 4;               // >= 0
+  int smoothing_passes = 4;               // >= 0, each over the two (or three) colours
   // Neighbouring samples whose normalised gains differ by more than this fraction are reported
   // as a jump (a note; the interpolated gains between them are checked in any case) [-].
   double jump_threshold = 0.25;
