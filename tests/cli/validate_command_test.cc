@@ -59,8 +59,11 @@ struct CommandResult {
 CommandResult RunCdpmDesign(const std::string& arguments) {
   const std::string binary = std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design";
   EXPECT_TRUE(fs::exists(binary)) << binary << " is missing: build the cdpm-design target first";
-  const std::string out = testing::TempDir() + "/validate_out.txt";
-  const std::string err = testing::TempDir() + "/validate_err.txt";
+  // ctest runs the TESTs of this file in parallel: every test has its own output files.
+  const std::string stem = testing::TempDir() + "/validate_" +
+                           testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string out = stem + "_out.txt";
+  const std::string err = stem + "_err.txt";
   const int status = std::system((binary + " " + arguments + " > " + out + " 2> " + err).c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
