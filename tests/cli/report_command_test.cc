@@ -1,0 +1,48 @@
+// `cdpm-design report` end to end on the embedded default, shortened to 2 s of the circle (the
+// full 10 s runs in `make demo`): the page and the summary are written and hold every part.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ReportCommand, WritesTheStudyPageAndSummary) {
+  const std::string binary = std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design";
+  ASSERT_TRUE(std::filesystem::exists(binary)) << binary << " is missing: build cdpm-design first";
+  const std::string dir = testing::TempDir() + "/report_command_test";
+  std::filesystem::remove_all(dir);
+  const std::string log = testing::TempDir() + "/report_command_test.log";
+  const int status = std::system((binary + " report --duration 2 --out " + dir + " > " + log + " 2>&1").c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log);
+  EXPECT_NE(Slurp(log).find("report: " + dir + "/index.html"), std::string::npos) << Slurp(log);
+
+  const std::string html = Slurp(dir + "/index.html");
+  for (const char* part : {"Fig 7:", "Fig 8:", "Fig 9:", "Fig 10:", "Fig 11:", "Min EE damping",
+                           "Validation of our schedule", "40 x 30 x 10 m", "36.90", "no control (sag IK)",
+                           "our schedule (rate, sag IK)", "seed&#39;s controller (length, massless IK)"}) {
+    EXPECT_NE(html.find(part), std::string::npos) << part;
+  }
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir + "/summary.json"));
+  for (const char* run : {"uncontrolled_seed_setup", "paper", "uncontrolled_ours", "ours"}) {
+    ASSERT_TRUE(j["runs"].contains(run)) << run;
+    // Every run really ran: a 2 s run of a moving EE has a non-zero error on every axis.
+    for (int a = 0; a < 3; ++a) EXPECT_GT(j["runs"][run]["ee_error_max_mm"][a].get<double>(), 0.0) << run;
+  }
+  EXPECT_TRUE(j["validation"].contains("passed"));
+}
+
+}  // namespace
