@@ -1,26 +1,32 @@
 #!/usr/bin/env bash
 # `make demo`: the main job on the embedded default (paper robot, circle trajectory).
 # Each stage runs only when its command exists in this build, so the demo grows with the tool.
-# A failed validation does not stop the demo (the report shows the table too), but the demo then
-# exits non-zero after printing where the report is.
+# A failed synthesis (then the stored schedule is used) or validation does not stop the demo, but
+# it then exits non-zero after printing where the report is and what failed.
 set -euo pipefail
 cdpm="$1"; out="$2"
 mkdir -p "$out"
 has() { "$cdpm" help 2>/dev/null | grep -q "^  $1 "; }
 schedule_args=()
-validation=0
+failed=()
 if has modes; then
   echo "== modes of the paper case at the circle's centre"
   "$cdpm" modes
 fi
 if has synthesize; then
   echo "== synthesize the gain schedule along the circle"
-  "$cdpm" synthesize --out "$out/paper-circle.json"
-  schedule_args=(--schedule "$out/paper-circle.json")
+  if "$cdpm" synthesize --out "$out/paper-circle.json"; then
+    schedule_args=(--schedule "$out/paper-circle.json")
+  else
+    failed+=("synthesize")
+    stored="$(dirname "$0")/../schedules/paper-circle.json"
+    echo "synthesize FAILED: validating and reporting the stored $stored instead"
+    schedule_args=(--schedule "$stored")
+  fi
 fi
 if has validate && [ ${#schedule_args[@]} -gt 0 ]; then
   echo "== validate it"
-  "$cdpm" validate "${schedule_args[@]}" || validation=$?
+  "$cdpm" validate "${schedule_args[@]}" || failed+=("validate")
 fi
 if has report; then
   echo "== the seed's study, side by side"
@@ -28,7 +34,7 @@ if has report; then
   echo
   echo "report: $out/report/index.html"
 fi
-if [ "$validation" -ne 0 ]; then
-  echo "validation FAILED (see its table above, also in the report)"
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "FAILED: ${failed[*]} (see above; the report shows the validation table too)"
+  exit 1
 fi
-exit "$validation"
