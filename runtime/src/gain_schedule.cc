@@ -1,8 +1,10 @@
 #include "cdpm/runtime/gain_schedule.h"
 
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
@@ -147,6 +149,57 @@ Eigen::MatrixXd PchipSlopes(const std::vector<double>& knots, const Eigen::Matri
   return slopes;
 }
 
+// Slopes of the C2 cubic spline (de Boor, A Practical Guide to Splines, ch. IV): at every knot k,
+//   h_k m_{k−1} + 2 (h_{k−1} + h_k) m_k + h_{k−1} m_{k+1} = 3 (h_k δ_{k−1} + h_{k−1} δ_k),
+// cyclic for a periodic table (its last knot repeats the first), natural ends (f'' = 0) otherwise.
+// One sparse LU for all rows: load time stays linear in the number of samples.
+Eigen::MatrixXd SplineSlopes(const std::vector<double>& knots, const Eigen::MatrixXd& values,
+                             bool periodic) {
+  const Eigen::Index m = static_cast<Eigen::Index>(knots.size());
+  const Eigen::Index unknowns = periodic ? m - 1 : m;
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs(unknowns, values.rows());
+  const auto h = [&](Eigen::Index k) { return knots[k + 1] - knots[k]; };
+  const auto delta = [&](Eigen::Index k) -> Eigen::VectorXd {
+    return (values.col(k + 1) - values.col(k)) / h(k);
+  };
+  for (Eigen::Index k = 0; k < unknowns; ++k) {
+    if (!periodic && (k == 0 || k == m - 1)) {
+      const Eigen::Index interval = k == 0 ? 0 : m - 2, other = k == 0 ? 1 : m - 2;
+      entries.emplace_back(k, k, 2.0);
+      entries.emplace_back(k, other, 1.0);
+      rhs.row(k) = 3.0 * delta(interval).transpose();
+      continue;
+    }
+    const Eigen::Index before = k == 0 ? unknowns - 1 : k - 1;  // interval ending at knot k
+    const Eigen::Index previous = before, next = (k + 1) % unknowns;
+    const double h0 = h(before), h1 = h(k);
+    entries.emplace_back(k, previous, h1);
+    entries.emplace_back(k, k, 2.0 * (h0 + h1));
+    entries.emplace_back(k, next, h0);  // duplicates (two distinct knots) add up, as they should
+    rhs.row(k) = 3.0 * (h1 * delta(before) + h0 * delta(k)).transpose();
+  }
+  Eigen::SparseMatrix<double> system(unknowns, unknowns);
+  system.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(system);
+  CDPM_DEMAND(lu.info() == Eigen::Success);  // strictly diagonally dominant for h > 0
+  const Eigen::MatrixXd solution = lu.solve(rhs);
+  Eigen::MatrixXd slopes(values.rows(), m);
+  slopes.leftCols(unknowns) = solution.transpose();
+  if (periodic) slopes.col(m - 1) = slopes.col(0);
+  return slopes;
+}
+
+// The slopes of the rows [first, first + count) for a cubic method; linear rows keep zeros.
+void FillSlopes(Interpolation method, const ScheduleTables& tables, bool periodic, Eigen::Index first,
+                Eigen::Index count, Eigen::MatrixXd* slopes) {
+  if (method == Interpolation::kLinear || count == 0) return;
+  const Eigen::MatrixXd rows = tables.values.middleRows(first, count);
+  slopes->middleRows(first, count) = method == Interpolation::kPchip
+                                         ? PchipSlopes(tables.knots, rows, periodic)
+                                         : SplineSlopes(tables.knots, rows, periodic);
+}
+
 ScheduleTables BuildTables(const ScheduleData& data) {
   const int n = data.robot.num_cables();
   const std::size_t count = data.samples.size();
@@ -160,8 +213,13 @@ ScheduleTables BuildTables(const ScheduleData& data) {
     Pack(data.samples[k], n, tables.values.col(static_cast<Eigen::Index>(k)));
   }
   if (extra_knot) tables.values.col(static_cast<Eigen::Index>(count)) = tables.values.col(0);
-  if (data.interpolation == Interpolation::kPchip) {
-    tables.slopes = PchipSlopes(tables.knots, tables.values, data.periodic);
+  if (data.interpolation != Interpolation::kLinear ||
+      data.nominal_interpolation != Interpolation::kLinear) {
+    const Eigen::Index gains = GainRows(n);
+    tables.slopes.setZero(tables.values.rows(), tables.values.cols());
+    FillSlopes(data.interpolation, tables, data.periodic, 0, gains, &tables.slopes);
+    FillSlopes(data.nominal_interpolation, tables, data.periodic, gains,
+               tables.values.rows() - gains, &tables.slopes);
   }
   return tables;
 }
@@ -192,7 +250,12 @@ const char* ActuatorKindName(ActuatorKind kind) {
 }
 
 const char* InterpolationName(Interpolation interpolation) {
-  return interpolation == Interpolation::kLinear ? "linear" : "pchip";
+  switch (interpolation) {
+    case Interpolation::kLinear: return "linear";
+    case Interpolation::kPchip: return "pchip";
+    case Interpolation::kSpline: return "spline";
+  }
+  return "unknown";
 }
 
 GainSchedule GainSchedule::FromData(ScheduleData data) {
@@ -274,6 +337,13 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
 
 namespace {
 
+Interpolation ParseInterpolation(const JsonField& field) {
+  const std::string name = field.OneOf({"linear", "pchip", "spline"});
+  return name == "linear" ? Interpolation::kLinear
+                          : name == "pchip" ? Interpolation::kPchip : Interpolation::kSpline;
+}
+
+
 ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
   f.RequireObject();
   ScheduleSample x;
@@ -354,9 +424,9 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
   data.s_min = scheduling["s_min"].Number();
   data.s_max = scheduling["s_max"].Number();
   data.periodic = scheduling["periodic"].Bool();
-  data.interpolation = scheduling["interpolation"].OneOf({"linear", "pchip"}) == "linear"
-                           ? Interpolation::kLinear
-                           : Interpolation::kPchip;
+  data.interpolation = ParseInterpolation(scheduling["interpolation"]);
+  const auto nominal = scheduling.Optional("nominal_interpolation");
+  data.nominal_interpolation = nominal ? ParseInterpolation(*nominal) : data.interpolation;
   data.provenance = ParseProvenance(root["provenance"]);
 
   const JsonField samples = root["samples"];
@@ -451,7 +521,8 @@ std::string GainScheduleToJson(const GainSchedule& schedule) {
         {"s_min", d.s_min},
         {"s_max", d.s_max},
         {"periodic", d.periodic},
-        {"interpolation", InterpolationName(d.interpolation)}}},
+        {"interpolation", InterpolationName(d.interpolation)},
+        {"nominal_interpolation", InterpolationName(d.nominal_interpolation)}}},
       {"provenance",
        {{"goal", p.goal},
         {"solver", p.solver},

@@ -66,6 +66,24 @@ int FindInterval(const std::vector<double>& knots, double s, int hint) {
   return std::clamp(k, 0, last);
 }
 
+// Rows [first, first + count) of the packed column at t in [0, 1] of interval k (width h), written
+// from y0 with differences: exact at t = 0 and on flat stretches, free of cancellation.
+void InterpolateRows(Interpolation method, const ScheduleTables& tables, int k, double t, double h,
+                     Eigen::Index first, Eigen::Index count, Eigen::VectorXd* packed) {
+  const auto y0 = tables.values.col(k).segment(first, count);
+  const auto y1 = tables.values.col(k + 1).segment(first, count);
+  auto v = packed->segment(first, count);
+  if (method == Interpolation::kLinear) {
+    v.noalias() = y0 + t * (y1 - y0);
+    return;
+  }
+  // Cubic Hermite basis on [0, 1] (h00 = 1 − h01) with the knots' slopes (PCHIP or spline).
+  const double t2 = t * t, t3 = t2 * t;
+  const double h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  v.noalias() = y0 + h01 * (y1 - y0) + (h10 * h) * tables.slopes.col(k).segment(first, count) +
+                (h11 * h) * tables.slopes.col(k + 1).segment(first, count);
+}
+
 }  // namespace
 
 void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspace,
@@ -83,20 +101,13 @@ void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspa
 
   const double h = tables.knots[k + 1] - tables.knots[k];
   const double t = std::clamp((out->s_used - tables.knots[k]) / h, 0.0, 1.0);
-  const auto y0 = tables.values.col(k), y1 = tables.values.col(k + 1);
   Eigen::VectorXd& v = workspace->packed;
-  // Written from y0 with differences: exact at t = 0 (every knot but the last, handled apart)
-  // and on flat stretches, and free of cancellation between large values.
   if (out->s_used == tables.knots[k + 1]) {
-    v = y1;
-  } else if (schedule.interpolation() == Interpolation::kLinear) {
-    v.noalias() = y0 + t * (y1 - y0);
+    v = tables.values.col(k + 1);  // the last knot, exactly
   } else {
-    // Cubic Hermite basis on [0, 1] (h00 = 1 − h01).
-    const double t2 = t * t, t3 = t2 * t;
-    const double h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
-    v.noalias() = y0 + h01 * (y1 - y0) + (h10 * h) * tables.slopes.col(k) +
-                  (h11 * h) * tables.slopes.col(k + 1);
+    const Eigen::Index gains = GainRows(n);
+    InterpolateRows(schedule.interpolation(), tables, k, t, h, 0, gains, &v);
+    InterpolateRows(schedule.nominal_interpolation(), tables, k, t, h, gains, v.size() - gains, &v);
   }
   int at = 0;
   Eigen::Map<Eigen::VectorXd>(out->K_T.data(), n * n) = v.segment(at, n * n);

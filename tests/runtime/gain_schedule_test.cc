@@ -45,6 +45,7 @@ void ExpectBitwiseEqual(const ScheduleData& a, const ScheduleData& b) {
   EXPECT_TRUE(SameBits(a.s_max, b.s_max));
   EXPECT_EQ(a.periodic, b.periodic);
   EXPECT_EQ(a.interpolation, b.interpolation);
+  EXPECT_EQ(a.nominal_interpolation, b.nominal_interpolation);
   EXPECT_EQ(a.provenance.goal, b.provenance.goal);
   EXPECT_EQ(a.provenance.solver, b.provenance.solver);
   EXPECT_EQ(a.provenance.tool_version, b.provenance.tool_version);
@@ -341,6 +342,27 @@ TEST(GainSchedule, DeeplyNestedValuesDoNotExhaustTheStack) {
             "schedule.provenance.goal: expected a string, got an array " + cut);
   // An unknown field of the embedded robot, however deep, is ignored.
   EXPECT_EQ(message(with("\"robot\": {", "\"robot\": {\"deep\": " + deep + ",")), "accepted");
+}
+
+// nominal_interpolation is optional in a file: absent, it is the gains' method (files written before
+// the field existed read unchanged); present, it round-trips.
+TEST(GainSchedule, NominalInterpolationDefaultsToTheGainsMethod) {
+  ScheduleData data = AwkwardSchedule(ActuatorKind::kRate);
+  data.interpolation = Interpolation::kLinear;
+  data.nominal_interpolation = Interpolation::kSpline;
+  const GainSchedule schedule = GainSchedule::FromData(data);
+  EXPECT_EQ(ParseGainSchedule(GainScheduleToJson(schedule)).nominal_interpolation(), Interpolation::kSpline);
+  nlohmann::json document = nlohmann::json::parse(GainScheduleToJson(schedule));
+  document["scheduling"].erase("nominal_interpolation");
+  EXPECT_EQ(ParseGainSchedule(document.dump()).nominal_interpolation(), Interpolation::kLinear);
+  document["scheduling"]["nominal_interpolation"] = "akima";
+  try {
+    ParseGainSchedule(document.dump());
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "schedule.scheduling.nominal_interpolation: expected one of \"linear\" | "
+                           "\"pchip\" | \"spline\", got \"akima\"");
+  }
 }
 
 }  // namespace

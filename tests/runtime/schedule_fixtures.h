@@ -24,6 +24,7 @@ inline ScheduleData MakeSchedule(const std::vector<double>& s,
   data.s_max = s_max;
   data.periodic = periodic;
   data.interpolation = interpolation;
+  data.nominal_interpolation = interpolation;
   data.provenance.goal = "test";
   const int n = data.robot.num_cables();
   for (const double sk : s) {
@@ -58,6 +59,7 @@ inline ScheduleData CircleExample(int count, ActuatorKind actuator, Interpolatio
   data.s_max = kPeriod;
   data.periodic = true;
   data.interpolation = interpolation;
+  data.nominal_interpolation = interpolation;
   data.provenance.goal = "example";
   data.provenance.solver = "none";
   data.provenance.tool_version = "cdpm 0.1.0";

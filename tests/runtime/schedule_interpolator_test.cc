@@ -15,7 +15,7 @@ namespace {
 
 using testing::MakeSchedule;
 
-const Interpolation kMethods[] = {Interpolation::kLinear, Interpolation::kPchip};
+const Interpolation kMethods[] = {Interpolation::kLinear, Interpolation::kPchip, Interpolation::kSpline};
 
 // The packed column of an evaluation (ScheduleTables order).
 Eigen::VectorXd Packed(const ScheduleEvaluation& e) {
@@ -152,7 +152,7 @@ TEST(ScheduleInterpolator, PeriodicScheduleIsContinuousAcrossTheSeam) {
       EXPECT_LT(jump_left, 50 * eps) << InterpolationName(method);
       EXPECT_LT(jump_right, 50 * eps) << InterpolationName(method);
     }
-    if (method == Interpolation::kPchip) {
+    if (method != Interpolation::kLinear) {
       // C1 at the seam: one-sided difference quotients agree.
       const double h = 1e-6;
       const Eigen::VectorXd left = (seam - At(schedule, 5.6 - h)) / h;
@@ -213,6 +213,63 @@ TEST(ScheduleInterpolator, IntervalHintNeverChangesTheResult) {
     const double s = trial % 3 == 0 ? any(random) : 0.01 * trial;
     Evaluate(schedule, s, &warm, &out);
     ASSERT_EQ(Packed(out), At(schedule, s)) << s;  // At() starts from a cold workspace
+  }
+}
+
+// The nominal lengths along the circle are sinusoids; the periodic C2 spline interpolates them to
+// O(h^4): |error| <= (5/384) h^4 max|f^(4)| (Hall and Meyer, J. Approx. Theory 16, 1976; de Boor,
+// A Practical Guide to Splines, ch. IV), while PCHIP, which flattens every extremum, errs by O(h^2).
+TEST(ScheduleInterpolator, PeriodicSplineMeetsItsErrorBoundOnASinusoid) {
+  constexpr double kPeriod = 10.0, kAmplitude = 0.75;
+  constexpr int kSamples = 40;
+  const double omega = 2 * M_PI / kPeriod, h = kPeriod / kSamples;
+  const auto sinusoid = [&](int r, double s) { return 27.0 + kAmplitude * std::sin(omega * s + 0.4 * r); };
+  std::vector<double> knots;
+  for (int k = 0; k < kSamples; ++k) knots.push_back(k * h);
+  const double bound = 5.0 / 384.0 * std::pow(h, 4) * kAmplitude * std::pow(omega, 4);
+  double spline_error = 0, pchip_error = 0;
+  for (const Interpolation method : {Interpolation::kSpline, Interpolation::kPchip}) {
+    const GainSchedule schedule = GainSchedule::FromData(MakeSchedule(knots, sinusoid, method, true, kPeriod));
+    double& error = method == Interpolation::kSpline ? spline_error : pchip_error;
+    for (double s = 0; s < kPeriod; s += h / 17) {
+      const Eigen::VectorXd v = At(schedule, s);
+      for (int r = 0; r < v.size(); ++r) error = std::max(error, std::abs(v[r] - sinusoid(r, s)));
+    }
+  }
+  EXPECT_LE(spline_error, bound);
+  EXPECT_GT(pchip_error, 20 * bound) << "PCHIP's extremum error, the reason for the spline";
+}
+
+// C2 at interior knots: one-sided second differences agree (for PCHIP they differ by O(1)).
+TEST(ScheduleInterpolator, SplineIsTwiceContinuouslyDifferentiableAtTheKnots) {
+  for (const bool periodic : {false, true}) {
+    const double s_max = periodic ? 5.6 : 5.0;
+    const GainSchedule schedule =
+        GainSchedule::FromData(MakeSchedule(Knots(), Smooth, Interpolation::kSpline, periodic, s_max));
+    const double d = 1e-4;
+    for (const double knot : {0.4, 1.3, 3.0, 4.2}) {
+      const Eigen::VectorXd left =
+          (At(schedule, knot) - 2 * At(schedule, knot - d) + At(schedule, knot - 2 * d)) / (d * d);
+      const Eigen::VectorXd right =
+          (At(schedule, knot + 2 * d) - 2 * At(schedule, knot + d) + At(schedule, knot)) / (d * d);
+      // Each one-sided difference is off by ~ d·|f'''| from f''(knot), plus rounding ~ eps·10/d².
+      EXPECT_LT((left - right).cwiseAbs().maxCoeff(), 1e-2) << "knot " << knot;
+    }
+  }
+}
+
+// Gains and nominal configuration each follow their own method, row block by row block.
+TEST(ScheduleInterpolator, GainsAndNominalConfigurationUseTheirOwnMethods) {
+  ScheduleData mixed = MakeSchedule(Knots(), Smooth, Interpolation::kPchip, true, 5.6);
+  mixed.nominal_interpolation = Interpolation::kSpline;
+  const GainSchedule both = GainSchedule::FromData(mixed);
+  const GainSchedule pchip = GainSchedule::FromData(MakeSchedule(Knots(), Smooth, Interpolation::kPchip, true, 5.6));
+  const GainSchedule spline = GainSchedule::FromData(MakeSchedule(Knots(), Smooth, Interpolation::kSpline, true, 5.6));
+  const int gains = GainRows(both.num_cables());
+  for (const double s : {0.2, 1.1, 2.9, 5.3}) {
+    const Eigen::VectorXd v = At(both, s);
+    EXPECT_EQ(v.head(gains), At(pchip, s).head(gains));
+    EXPECT_EQ(v.tail(v.size() - gains), At(spline, s).tail(v.size() - gains));
   }
 }
 

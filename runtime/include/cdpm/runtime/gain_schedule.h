@@ -14,10 +14,13 @@ namespace cdpm {
 
 // model.md §5. kRate: u = ΔL̇ [m/s]; kLength: u = ΔL [m] (the seed's).
 enum class ActuatorKind { kRate, kLength };
-enum class Interpolation { kLinear, kPchip };  // PCHIP: Fritsch–Carlson, shape preserving
+// PCHIP: Fritsch–Carlson, shape preserving (no overshoot; C1). Spline: the C2 cubic spline through
+// the samples (periodic for a periodic schedule, natural end conditions otherwise); O(h⁴) accurate on
+// smooth data, which the nominal lengths are (PCHIP flattens them at every extremum).
+enum class Interpolation { kLinear, kPchip, kSpline };
 
 const char* ActuatorKindName(ActuatorKind kind);           // "rate" | "length"
-const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchip"
+const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchip" | "spline"
 
 struct ScheduleSample {
   double s = 0.0;                  // the scheduling variable (time [s] for variable "time")
@@ -50,7 +53,10 @@ struct ScheduleData {
   double s_min = 0.0;      // range of s; non-periodic: s_min = samples.front().s, s_max = back().s
   double s_max = 0.0;      // periodic: period = s_max − s_min (see docs/schedule-format.md)
   bool periodic = false;
-  Interpolation interpolation = Interpolation::kPchip;
+  Interpolation interpolation = Interpolation::kPchip;  // of the gains K_T, K_L
+  // Of the nominal configuration (lengths, tensions_ref, ee_position). In a file, when absent,
+  // the same as `interpolation` (files written before the field existed read unchanged).
+  Interpolation nominal_interpolation = Interpolation::kPchip;
   ScheduleProvenance provenance;
   std::vector<ScheduleSample> samples;  // >= 2, s strictly increasing
 };
@@ -63,10 +69,12 @@ struct ScheduleData {
 struct ScheduleTables {
   std::vector<double> knots;  // strictly increasing
   Eigen::MatrixXd values;     // packed size × knots.size()
-  Eigen::MatrixXd slopes;     // d values / ds at the knots (PCHIP); empty for kLinear
+  Eigen::MatrixXd slopes;     // d values / ds at the knots for cubic rows; empty when all linear
 };
 
 inline int PackedSize(int num_cables) { return num_cables * num_cables + 3 * num_cables + 3; }
+// The leading rows of a packed column that hold the gains (K_T, K_L); the nominal rows follow.
+inline int GainRows(int num_cables) { return num_cables * num_cables + num_cables; }
 
 // An immutable, validated schedule.
 class GainSchedule final {
@@ -83,6 +91,7 @@ class GainSchedule final {
   int num_samples() const { return static_cast<int>(data_.samples.size()); }
   ActuatorKind actuator() const { return data_.actuator; }
   Interpolation interpolation() const { return data_.interpolation; }
+  Interpolation nominal_interpolation() const { return data_.nominal_interpolation; }
   bool periodic() const { return data_.periodic; }
   double s_min() const { return data_.s_min; }
   double s_max() const { return data_.s_max; }

@@ -1,7 +1,7 @@
 #pragma once
 // Evaluation of a gain schedule at s (shared/docs/model.md §7): K_T(s), K_L(s), L(s), T_ref(s) and
-// the nominal EE position, by linear or PCHIP interpolation between the samples, with periodic
-// wrap-around or clamping to the range (always reported). The hot path: noexcept, no heap
+// the nominal EE position, by linear, PCHIP or spline interpolation between the samples (the gains
+// and the nominal configuration each with their own method), with periodic wrap-around or clamping to the range (always reported). The hot path: noexcept, no heap
 // allocation, everything preallocated in a workspace and an output sized from the schedule.
 #include <Eigen/Core>
 
