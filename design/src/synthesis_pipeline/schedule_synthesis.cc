@@ -230,8 +230,15 @@ class ScheduleDesigner final {
         if (!SmoothingPass()) break;
       }
     });
-    FillSchedule();
-    Timed(&design_.wall_time_s.validation, [&] { Check(); });
+    Timed(&design_.wall_time_s.validation, [&] {
+      FillSchedule();
+      Check();
+      for (int round = 0; round < options_.repair_rounds && !options_.baseline; ++round) {
+        if (!RepairIntervals()) break;
+        FillSchedule();
+        Check();
+      }
+    });
     Judge();
     FillProvenance();
     design_.wall_time_s.total = SecondsSince(start);
@@ -422,7 +429,28 @@ class ScheduleDesigner final {
 
   // 4. The schedule data (figures are filled by Check).
   void FillSchedule() {
-    ScheduleData& data = design_.schedule;
+    design_.schedule = BuildScheduleData();
+    design_.samples.resize(count_);
+    for (int k = 0; k < count_; ++k) {
+      const ScheduleSample& sample = design_.schedule.samples[k];
+      SampleDesign& out = design_.samples[k];
+      out.s = sample.s;
+      out.desired = trajectory_.Evaluate(sample.s);
+      out.ee_position = sample.ee_position;
+      out.lengths = sample.lengths;
+      out.tensions_ref = sample.tensions_ref;
+      out.gains = Gains{sample.K_T, sample.K_L};
+      out.gain_norm = NormalizedGainNorm(Linear(k), out.gains);
+      out.status = results_[k].status;
+      out.message = results_[k].message;
+      out.iterations = results_[k].iterations;
+      out.smoothed = smoothed_[k];
+    }
+  }
+
+  // The schedule of the current gains (figures zero until Judge).
+  ScheduleData BuildScheduleData() const {
+    ScheduleData data;
     data.robot = model_.robot();
     data.actuator = options_.actuator.kind;
     data.winch_lag = options_.actuator.winch_lag;
@@ -431,33 +459,20 @@ class ScheduleDesigner final {
     data.s_max = periodic_ ? trajectory_.duration() : times_.back();
     data.periodic = periodic_;
     data.interpolation = options_.interpolation;
-    design_.samples.resize(count_);
     data.samples.resize(count_);
     for (int k = 0; k < count_; ++k) {
       const Equilibrium& eq = nominal_[k].equilibrium;
-      SampleDesign& out = design_.samples[k];
-      out.s = times_[k];
-      out.desired = trajectory_.Evaluate(times_[k]);
-      out.ee_position = eq.ee_position();
-      out.lengths = eq.L;
-      out.tensions_ref = eq.tension_ee_end;
-      out.gains = results_[k].gains;
-      if (options_.actuator.kind == ActuatorKind::kLength) {
-        out.gains.K_L = Eigen::VectorXd::Zero(model_.num_cables());
-      }
-      out.gain_norm = NormalizedGainNorm(Linear(k), out.gains);
-      out.status = results_[k].status;
-      out.message = results_[k].message;
-      out.iterations = results_[k].iterations;
-      out.smoothed = smoothed_[k];
       ScheduleSample& sample = data.samples[k];
-      sample.s = out.s;
-      sample.ee_position = out.ee_position;
-      sample.lengths = out.lengths;
-      sample.tensions_ref = out.tensions_ref;
-      sample.K_T = out.gains.K_T;
-      sample.K_L = out.gains.K_L;
+      sample.s = times_[k];
+      sample.ee_position = eq.ee_position();
+      sample.lengths = eq.L;
+      sample.tensions_ref = eq.tension_ee_end;
+      sample.K_T = results_[k].gains.K_T;
+      sample.K_L = options_.actuator.kind == ActuatorKind::kLength
+                       ? Eigen::VectorXd::Zero(model_.num_cables())
+                       : results_[k].gains.K_L;
     }
+    return data;
   }
 
   // 5. Every figure recomputed from scratch: at the samples, and between them with the gains
@@ -474,16 +489,78 @@ class ScheduleDesigner final {
         out.figures = AnalyzeClosedLoop(Linear(task), options_.actuator, out.gains, participation_min);
       } else {
         const int k = task - count_;
-        ScheduleWorkspace workspace(interpolated);
-        ScheduleEvaluation evaluation(interpolated);
-        Evaluate(interpolated, mid_times_[k], &workspace, &evaluation);
         design_.midpoints[k].s = mid_times_[k];
-        design_.midpoints[k].figures =
-            AnalyzeClosedLoop(mid_nominal_[k].linear, options_.actuator,
-                              Gains{evaluation.K_T, evaluation.K_L}, participation_min);
+        design_.midpoints[k].figures = MidpointFigures(interpolated, k);
       }
       progress_.Tick();
     });
+  }
+
+  // The closed loop at mid time k with the gains `schedule` interpolates there.
+  ClosedLoopFigures MidpointFigures(const GainSchedule& schedule, int k) const {
+    ScheduleWorkspace workspace(schedule);
+    ScheduleEvaluation evaluation(schedule);
+    Evaluate(schedule, mid_times_[k], &workspace, &evaluation);
+    return AnalyzeClosedLoop(mid_nominal_[k].linear, options_.actuator,
+                             Gains{evaluation.K_T, evaluation.K_L},
+                             options_.synthesis.participation_min);
+  }
+
+  // 5b. Repair: an interval whose interpolated gains are not strictly stable gets one of its two
+  // samples re-solved from the other's gains (so the pair lies on one branch). A new solution is
+  // kept if it is valid and every mid-time check it affects (PCHIP: the two intervals on each
+  // side of the sample) is then strictly stable; of the two, the better goal value. Intervals
+  // are visited in order, so the result does not depend on the thread count.
+  bool RepairIntervals() {
+    const int num_midpoints = static_cast<int>(mid_times_.size());
+    struct Task {
+      int interval, sample, from;
+      SynthesisResult result;
+    };
+    std::vector<Task> tasks;
+    for (int k = 0; k < num_midpoints; ++k) {
+      if (design_.midpoints[k].figures.stable) continue;
+      const int next = (k + 1) % count_;
+      tasks.push_back({k, next, k, {}});
+      tasks.push_back({k, k, next, {}});
+    }
+    if (tasks.empty()) return false;
+    progress_.Start("repair", static_cast<int>(tasks.size()));
+    detail::ParallelFor(static_cast<int>(tasks.size()), options_.threads, [&](int j) {
+      tasks[j].result = SynthesizeGains(Linear(tasks[j].sample), options_.actuator,
+                                        options_.synthesis, &results_[tasks[j].from].gains);
+      progress_.Tick();
+    });
+    bool changed = false;
+    for (std::size_t j = 0; j + 1 < tasks.size(); j += 2) {
+      int chosen = -1;
+      double chosen_value = -INFINITY;
+      for (std::size_t c = j; c < j + 2; ++c) {
+        const Task& task = tasks[c];
+        if (!Valid(task.result)) continue;
+        SynthesisResult saved = results_[task.sample];
+        results_[task.sample] = task.result;
+        const GainSchedule trial = GainSchedule::FromData(BuildScheduleData());
+        results_[task.sample] = std::move(saved);
+        bool stable = true;
+        for (int d = -2; d <= 1 && stable; ++d) {
+          const int m = periodic_ ? (task.sample + d + count_) % count_ : task.sample + d;
+          if (m >= 0 && m < num_midpoints) stable = MidpointFigures(trial, m).stable;
+        }
+        const double value = Goal(task.sample, task.result);
+        if (stable && value > chosen_value) {
+          chosen = static_cast<int>(c);
+          chosen_value = value;
+        }
+      }
+      if (chosen < 0) continue;
+      Task& task = tasks[chosen];
+      task.result.iterations += results_[task.sample].iterations;
+      results_[task.sample] = std::move(task.result);
+      smoothed_[task.sample] = true;
+      changed = true;
+    }
+    return changed;
   }
 
   // 6. Failures, notes, and the recomputed figures into the schedule.
@@ -582,6 +659,7 @@ void DesignOptions::Validate() const {
     FailOption("smoothing_max_loss", smoothing_max_loss, "must be in [0, 1)");
   }
   if (smoothing_passes < 0) FailOption("smoothing_passes", smoothing_passes, "must be >= 0");
+  if (repair_rounds < 0) FailOption("repair_rounds", repair_rounds, "must be >= 0");
   if (!(jump_threshold > 0.0)) FailOption("jump_threshold", jump_threshold, "must be > 0");
   if (baseline && actuator.kind == ActuatorKind::kRate &&
       !(std::isfinite(baseline_leak) && baseline_leak > 0.0)) {

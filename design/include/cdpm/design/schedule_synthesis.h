@@ -8,7 +8,8 @@
 //   3. smoothing passes re-solving the samples whose gains stand out from their neighbours, or
 //      whose neighbour reaches a better goal value;
 //   4. the figures recomputed from scratch (AnalyzeClosedLoop) at every sample, and between
-//      samples with the gains the runtime interpolates there.
+//      samples with the gains the runtime interpolates there; an interval found unstable there
+//      gets one of its samples re-solved from the other (repair rounds).
 // Work is spread over threads, and the result is the same, bit for bit, for any thread count.
 #include <functional>
 #include <optional>
@@ -49,6 +50,9 @@ struct DesignOptions {
   // more than it is also re-solved from that neighbour's gains (a better branch spreads) [-].
   double smoothing_max_loss = 0.01;
   int smoothing_passes = 4;               // >= 0, each over the two (or three) colours
+  // Rounds of repair of the intervals whose interpolated gains are not strictly stable: one of
+  // the two samples is re-solved from the other's gains, kept if the checks it affects pass.
+  int repair_rounds = 3;                  // >= 0
   // Neighbouring samples whose normalised gains differ by more than this fraction are reported
   // as a jump (a note; the interpolated gains between them are checked in any case) [-].
   double jump_threshold = 0.25;
@@ -65,7 +69,7 @@ struct DesignOptions {
 // Progress of a design run, reported after each task (from the calling thread or a worker,
 // never concurrently).
 struct DesignProgress {
-  const char* phase;  // "nominal", "synthesis", "smoothing", "validation"
+  const char* phase;  // "nominal", "synthesis", "smoothing", "validation", "repair"
   int done = 0;
   int total = 0;
 };
