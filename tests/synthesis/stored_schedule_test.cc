@@ -4,6 +4,7 @@
 // the closed loop analysed by AnalyzeClosedLoop).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/schedule_interpolator.h"
 
 namespace cdpm {
 namespace {
@@ -57,6 +59,37 @@ TEST(StoredSchedule, StillMeetsItsRecordedFigures) {
         << k;
     EXPECT_GE(f.min_ee_decay, decay_min * (1 - 1e-6)) << k;
   }
+}
+
+// Between samples, the gains the runtime interpolates keep every mode strictly stable and the
+// EE modes above the decay floor (recomputed at the mid times from a fresh linearisation).
+TEST(StoredSchedule, InterpolatedGainsAreStableBetweenSamples) {
+  const GainSchedule schedule = LoadGainSchedule(kStored);
+  const ScheduleData& data = schedule.data();
+  const ScheduleProvenance& prov = data.provenance;
+  const Trajectory trajectory = ParseTrajectoryJson(prov.extras.at("trajectory_json"));
+  const IkMethod ik = prov.extras.at("ik") == "sag" ? IkMethod::kSag : IkMethod::kMassless;
+  ActuatorModel actuator;
+  actuator.kind = data.actuator;
+  actuator.winch_lag = data.winch_lag;
+  const FeModel model(data.robot);
+  ScheduleWorkspace workspace(schedule);
+  ScheduleEvaluation evaluation(schedule);
+  double min_damping = 1.0;
+  for (int k = 0; k < schedule.num_samples(); ++k) {
+    const double next = k + 1 < schedule.num_samples() ? data.samples[k + 1].s : data.s_max;
+    const double s = 0.5 * (data.samples[k].s + next);
+    Evaluate(schedule, s, &workspace, &evaluation);
+    const NominalPoint fresh = ComputeNominalPoint(model, trajectory.Evaluate(s), ik,
+                                                   prov.structural_alpha, prov.structural_beta, "mid");
+    const ClosedLoopFigures f = AnalyzeClosedLoop(
+        fresh.linear, actuator, Gains{evaluation.K_T, evaluation.K_L},
+        std::stod(prov.extras.at("participation_min")));
+    EXPECT_TRUE(f.stable) << "s = " << s << ": spectral abscissa " << f.spectral_abscissa;
+    EXPECT_GE(f.min_ee_decay, std::stod(prov.extras.at("decay_min"))) << "s = " << s;
+    min_damping = std::min(min_damping, f.min_ee_damping);
+  }
+  EXPECT_NEAR(min_damping, std::stod(prov.extras.at("between_samples_min_ee_damping")), 1e-6);
 }
 
 }  // namespace
