@@ -1,0 +1,219 @@
+// cdpm-design report: the seed's study end to end on the embedded default, side by side with
+// ours, as a self-contained HTML page (docs/report-command.md).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <thread>
+
+#include "arg_parser.h"
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/design/schedule_validation.h"
+#include "cdpm/design/simulation.h"
+#include "cdpm/design/study_report.h"
+#include "cdpm/design/trajectory.h"
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
+#include "command.h"
+
+namespace cdpm::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Runs a and b at the same time (the machine has two cores).
+void InParallel(const std::function<void()>& a, const std::function<void()>& b) {
+  std::exception_ptr error;
+  std::thread worker([&] {
+    try {
+      a();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  b();
+  worker.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// Nominal lengths and EE-end tensions along the trajectory (the seed's Figs 7–8), `count` points.
+void NominalAlong(const FeModel& model, const Trajectory& trajectory, IkMethod ik, int count,
+                  std::vector<double>* time, Eigen::MatrixXd* lengths, Eigen::MatrixXd* tensions) {
+  const int N = model.num_cables();
+  time->resize(count);
+  lengths->resize(N, count);
+  tensions->resize(N, count);
+  Equilibrium previous;
+  for (int k = 0; k < count; ++k) {
+    const double t = trajectory.duration() * k / (count - 1);
+    const TrajectoryPoint p = trajectory.Evaluate(t);
+    previous = SolveInverseKinematics(model, p.position, p.acceleration, ik, k > 0 ? &previous : nullptr);
+    (*time)[k] = t;
+    lengths->col(k) = previous.L;
+    tensions->col(k) = previous.tension_ee_end;
+  }
+}
+
+int RunReport(const std::vector<std::string>& args) {
+  ArgParser parser(
+      "report",
+      "Runs the seed's study on the embedded default (paper robot, circle): nominal lengths and\n"
+      "tensions, simulations without control, with the seed's controller and with our schedule,\n"
+      "the damping along the trajectory and the validation, and writes DIR/index.html (self-\n"
+      "contained, inline SVG) and DIR/summary.json. Our schedule is schedules/paper-circle.json\n"
+      "when its fingerprint matches the embedded robot, else it is synthesized with the defaults.");
+  parser.AddOption("out", "DIR", "output directory");
+  parser.AddOption("schedule", "FILE", "our schedule",
+                   std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
+  parser.AddOption("duration", "S", "simulated time of every run [s]; 0: one period", "0");
+  parser.AddOption("paper-gain", "G",
+                   "the seed's controller: hand-set decentralised length feedback K_T = G I [m/N]", "-1e-5");
+  parser.AddFlag("paper-synthesis",
+                 "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
+  if (!parser.Parse(args)) return 0;
+  const std::string out = parser.String("out");
+  const double duration = parser.Number("duration");
+  const auto start = Clock::now();
+
+  const RobotDescription robot = PaperRobot();
+  const Trajectory trajectory = PaperCircle();
+  const FeModel model(robot);
+  StudyInputs in;
+  in.robot = robot;
+  in.trajectory_description =
+      "the seed's horizontal circle p(t) = (R cos wt, R sin wt, 0), R = 1 m, T = 10 s, centred "
+      "(0, 0, 0), 10 m below the anchors' plane";
+
+  // Our schedule: the stored one if it is this robot's, else synthesized now.
+  const std::string schedule_path = parser.String("schedule");
+  std::optional<GainSchedule> ours;
+  if (std::filesystem::exists(schedule_path)) {
+    const std::string text = ReadScheduleFile(schedule_path);
+    const ValidationCheck fingerprint = CheckScheduleFingerprint(text, &robot);
+    if (fingerprint.passed) {
+      ours = ParseGainSchedule(text, schedule_path);
+      in.schedule_source = schedule_path + " (its fingerprint matches the embedded paper robot: " +
+                           fingerprint.detail + ")";
+    } else {
+      in.schedule_source = "synthesized now with the defaults, because " + schedule_path +
+                           " does not match the embedded robot (" + fingerprint.detail + ")";
+    }
+  } else {
+    in.schedule_source = "synthesized now with the defaults (" + schedule_path + " does not exist)";
+  }
+  std::fprintf(stderr, "report: our schedule: %s\n", in.schedule_source.c_str());
+
+  // Two lanes at once (the machine has two cores):
+  //  seed's: its controller (simulation.h: the `length` synthesis along the circle on the seed's
+  //          massless IK), the nominal configuration on the massless IK, the runs without control
+  //          and with its controller;
+  //  ours:   our schedule (synthesized if needed), the nominal configuration on the sag IK, and the
+  //          validation (its closed-loop scan and its two simulations, with and without control).
+  std::optional<GainSchedule> paper;
+  std::string paper_error, paper_source;
+  const double paper_gain = parser.Number("paper-gain");
+  SimulationResult uncontrolled_seed, paper_run;
+  ScheduleScan paper_scan;
+  double seed_lane = 0.0, ours_lane = 0.0;
+  ValidationReport report;
+  std::vector<std::string> our_failures;
+  InParallel(
+      [&] {
+        const auto lane = Clock::now();
+        if (parser.Flag("paper-synthesis")) {
+          try {
+            paper = DesignPaperController(robot, trajectory, IkMethod::kMassless);
+            paper_source = "a length-actuator schedule from this project's `length` synthesis along the "
+                           "circle (massless IK)";
+          } catch (const InputError& e) {
+            paper_error = e.what();
+          }
+        }
+        if (!paper) {
+          const int n = robot.num_cables();
+          paper = ConstantGainSchedule(robot, trajectory, IkMethod::kMassless, ActuatorKind::kLength, 0.0,
+                                       paper_gain * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n));
+          paper_source = "the seed's decentralised static tension feedback with a hand-set gain, "
+                         "dL = -G dT on every cable, G = " + Number(paper_gain) +
+                         " m/N (negative G stiffens the cables: the seed's 'amplitude decreases, frequency "
+                         "increases'; docs/simulate-command.md), nominal lengths from the massless IK";
+        }
+        std::vector<double> time_massless;
+        NominalAlong(model, trajectory, IkMethod::kMassless, 201, &time_massless,
+                     &in.lengths_massless, &in.tensions_massless);
+        SimulationOptions seed_setup;
+        seed_setup.duration = duration;
+        seed_setup.ik = IkMethod::kMassless;
+        uncontrolled_seed = Simulate(model, trajectory, {ControllerKind::kNone, nullptr}, seed_setup);
+        paper_run = Simulate(model, trajectory, {ControllerKind::kPaper, &*paper}, seed_setup);
+        // Its closed loop along s, as the validation computes it (the robot's own damping).
+        ValidationOptions scan_only;
+        scan_only.robustness = false;
+        scan_only.simulate = false;
+        scan_only.threads = 1;
+        paper_scan = ValidateSchedule(*paper, scan_only).scan;
+        seed_lane = Since(lane);
+      },
+      [&] {
+        const auto lane = Clock::now();
+        if (!ours) {
+          DesignOptions options;
+          options.threads = 1;
+          ScheduleDesign design = DesignSchedule(robot, trajectory, options);
+          our_failures = design.failures;
+          ours = GainSchedule::FromData(std::move(design.schedule));
+        }
+        NominalAlong(model, trajectory, IkMethod::kSag, 201, &in.nominal_time, &in.lengths_sag,
+                     &in.tensions_sag);
+        ValidationOptions validation;
+        validation.simulation_duration = duration;
+        validation.threads = 0;  // both cores: the seed's lane is short
+        report = ValidateSchedule(*ours, validation);
+        ours_lane = Since(lane);
+      });
+  in.timings_s.push_back({"seed's lane: its controller designed, nominal (massless IK), 2 runs", seed_lane});
+  in.timings_s.push_back({"our lane: schedule loaded or synthesized, nominal (sag IK), validation with 2 runs",
+                          ours_lane});
+
+  for (const auto& f : our_failures) in.notes.push_back("Our synthesis reported: " + f);
+  in.validation = report.checks;
+  in.ours_scan = report.scan;
+  in.damping_target = report.context.targets.min_ee_damping;
+  for (const auto& note : report.context.notes) in.notes.push_back("Validation context: " + note + ".");
+  in.notes.push_back("The seed's controller here is " + paper_source +
+                     "; the seed's own gains are not published.");
+  if (!paper_error.empty()) {
+    const std::string shown = paper_error.size() > 400 ? paper_error.substr(0, 400) + " ..." : paper_error;
+    in.notes.push_back("The length synthesis was tried first and failed (model.md §5: on the undamped "
+                       "robot this law cannot add damping): " + shown);
+  }
+  in.paper_damping_s = paper_scan.s;
+  in.paper_damping = paper_scan.min_ee_damping;
+  in.uncontrolled_seed = {"no control (massless IK)", "#999999", true, std::move(uncontrolled_seed)};
+  in.paper = {"seed's controller (length, massless IK)", "#D55E00", false, std::move(paper_run)};
+  in.uncontrolled_ours = {"no control (sag IK)", "#000000", false, std::move(report.uncontrolled)};
+  in.ours = {"our schedule (rate, sag IK)", "#0072B2", false, std::move(report.scheduled)};
+  in.timings_s.push_back({"total", Since(start)});
+
+  const std::string index = WriteStudyReport(out, in);
+  std::printf("report: %s (%.1f s)\n", index.c_str(), Since(start));
+  return 0;
+}
+
+const Registration kReport{{"report", "the seed's study side by side with ours, as an HTML report", &RunReport}};
+
+}  // namespace
+}  // namespace cdpm::cli
