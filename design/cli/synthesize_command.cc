@@ -187,8 +187,11 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    FormatDefault(defaults.synthesis.tie_tolerance));
   parser.AddOption("max-iterations", "N", "per optimiser run",
                    std::to_string(defaults.synthesis.max_iterations));
-  parser.AddOption("interpolation", "KIND", "runtime interpolation: pchip | linear",
+  parser.AddOption("interpolation", "KIND", "runtime interpolation of the gains: pchip | spline | linear",
                    InterpolationName(defaults.interpolation));
+  parser.AddOption("nominal-interpolation", "KIND",
+                   "runtime interpolation of lengths, tensions, EE position: spline | pchip | linear",
+                   InterpolationName(defaults.nominal_interpolation));
   parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
                              "(1-D scan) with a fixed leak");
   parser.AddOption("baseline-leak", "KL", "baseline's fixed leak K_L [1/s]",
@@ -225,9 +228,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.tie_tolerance = parser.Number("tie-tolerance");
   synthesis.max_iterations = parser.Integer("max-iterations", 1);
   if (parser.Has("beta")) options.structural_beta = parser.Number("beta");
-  options.interpolation = parser.Choice("interpolation", {"pchip", "linear"}) == "pchip"
-                              ? Interpolation::kPchip
-                              : Interpolation::kLinear;
+  InterpolationFromName(parser.Choice("interpolation", {"pchip", "spline", "linear"}),
+                        &options.interpolation);
+  InterpolationFromName(parser.Choice("nominal-interpolation", {"spline", "pchip", "linear"}),
+                        &options.nominal_interpolation);
   options.baseline = parser.Flag("baseline");
   options.baseline_leak = parser.Number("baseline-leak");
   options.threads = parser.Integer("threads", 1);

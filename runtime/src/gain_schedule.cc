@@ -258,6 +258,16 @@ const char* InterpolationName(Interpolation interpolation) {
   return "unknown";
 }
 
+bool InterpolationFromName(const std::string& name, Interpolation* out) {
+  for (const Interpolation method : {Interpolation::kLinear, Interpolation::kPchip, Interpolation::kSpline}) {
+    if (name == InterpolationName(method)) {
+      *out = method;
+      return true;
+    }
+  }
+  return false;
+}
+
 GainSchedule GainSchedule::FromData(ScheduleData data) {
   const std::string root = kRoot;
   ValidateRobot(data.robot, root + ".robot");
@@ -338,9 +348,9 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
 namespace {
 
 Interpolation ParseInterpolation(const JsonField& field) {
-  const std::string name = field.OneOf({"linear", "pchip", "spline"});
-  return name == "linear" ? Interpolation::kLinear
-                          : name == "pchip" ? Interpolation::kPchip : Interpolation::kSpline;
+  Interpolation interpolation = Interpolation::kPchip;
+  InterpolationFromName(field.OneOf({"linear", "pchip", "spline"}), &interpolation);
+  return interpolation;
 }
 
 

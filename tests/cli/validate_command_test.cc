@@ -95,7 +95,7 @@ TEST(StoredSchedules, EveryOneValidates) {
     for (const char* name : {"closed_loop.spectral_abscissa", "closed_loop.min_ee_damping",
                              "closed_loop.min_ee_decay", "robust.ee_mass_+20%.spectral_abscissa",
                              "robust.elements_x2.spectral_abscissa", "simulation.slack_events",
-                             "simulation.ee_error_max_z"}) {
+                             "simulation.residual_vibration_rms_y"}) {
       EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
     }
   }

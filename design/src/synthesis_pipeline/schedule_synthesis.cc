@@ -459,6 +459,7 @@ class ScheduleDesigner final {
     data.s_max = periodic_ ? trajectory_.duration() : times_.back();
     data.periodic = periodic_;
     data.interpolation = options_.interpolation;
+    data.nominal_interpolation = options_.nominal_interpolation;
     data.samples.resize(count_);
     for (int k = 0; k < count_; ++k) {
       const Equilibrium& eq = nominal_[k].equilibrium;

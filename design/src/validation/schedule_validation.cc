@@ -33,6 +33,20 @@ constexpr double kReproductionTolerance = 1e-4;
 // samples [m]: a length error moves the EE by about as much.
 constexpr double kLengthInterpolationLimit = 1e-3;
 
+// RMS over t >= from of the EE position error per axis [mm] (NaN when no point is there).
+Eigen::Vector3d ResidualRmsMm(const SimulationSeries& series, double from) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (std::size_t k = 0; k < series.time.size(); ++k) {
+    if (series.time[k] < from) continue;
+    const Eigen::Index j = static_cast<Eigen::Index>(k);
+    sum += (series.ee_position.col(j) - series.ee_desired.col(j)).cwiseAbs2();
+    ++count;
+  }
+  if (count == 0) return Eigen::Vector3d::Constant(std::nan(""));
+  return 1e3 * (sum / count).cwiseSqrt();
+}
+
 ValidationCheck MakeCheck(std::string name, double value, const std::string& relation, double limit,
                           std::string unit, std::string detail = "") {
   ValidationCheck c{std::move(name), false, value, limit, relation, std::move(unit), std::move(detail)};
@@ -194,6 +208,12 @@ void ValidationOptions::Validate() const {
   if (element_factor < 1) fail("element_factor", element_factor, "must be >= 1");
   if (!(robust_damping_fraction >= 0 && robust_damping_fraction <= 1)) {
     fail("robust_damping_fraction", robust_damping_fraction, "must be in [0, 1]");
+  }
+  if (!(lag_damping_floor >= 0 && lag_damping_floor <= 1)) {
+    fail("lag_damping_floor", lag_damping_floor, "must be in [0, 1]");
+  }
+  if (!(residual_from_fraction >= 0 && residual_from_fraction < 1)) {
+    fail("residual_from_fraction", residual_from_fraction, "must be in [0, 1)");
   }
   if (!(simulation_duration >= 0 && std::isfinite(simulation_duration))) {
     fail("simulation_duration", simulation_duration, "must be >= 0");
@@ -470,9 +490,12 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
                                    Format(1000 * v.actuator.winch_lag) + " ms; ";
     checks.push_back(MakeCheck(v.name + ".spectral_abscissa", rw.abscissa, "<", 0.0, "1/s",
                                model_note + robust_where + ", worst " + Where(rw, rw.s_abscissa)));
-    checks.push_back(MakeCheck(v.name + ".min_ee_damping", rw.damping, ">=", robust_damping, "",
-                               Format(options.robust_damping_fraction) + " x the nominal limit, worst " +
-                                   Where(rw, rw.s_damping)));
+    const bool lag = v.actuator.winch_lag > 0;
+    checks.push_back(MakeCheck(v.name + ".min_ee_damping", rw.damping, ">=",
+                               lag ? options.lag_damping_floor : robust_damping, "",
+                               (lag ? std::string("floor for a lag inside the loop bandwidth")
+                                    : Format(options.robust_damping_fraction) + " x the nominal limit") +
+                                   ", worst " + Where(rw, rw.s_damping)));
   }
 
   report.robustness_time_s = lap();
@@ -495,13 +518,21 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
     checks.push_back(MakeCheck("simulation.slack_events", a.summary.slack_events, "==", 0, "",
                                "min tension " + Format(a.summary.min_tension_n) + " N"));
     const char* axes[] = {"x", "y", "z"};
+    const double from = options.residual_from_fraction * so.duration;
+    const Eigen::Vector3d residual_scheduled = ResidualRmsMm(a.series, from);
+    const Eigen::Vector3d residual_uncontrolled = ResidualRmsMm(b.series, from);
     for (int i = 0; i < 3; ++i) {
-      checks.push_back(MakeCheck(std::string("simulation.ee_error_max_") + axes[i], a.summary.ee_error_max_mm[i], "<",
-                                 b.summary.ee_error_max_mm[i], "mm", "limit: the same run without control"));
+      checks.push_back(MakeCheck(std::string("simulation.residual_vibration_rms_") + axes[i],
+                                 residual_scheduled[i], "<", residual_uncontrolled[i], "mm",
+                                 "RMS of the EE error from t = " + Format(from) +
+                                     " s; limit: the same run without control"));
     }
     for (int i = 0; i < 3; ++i) {
-      checks.push_back(MakeCheck(std::string("simulation.ee_error_mean_") + axes[i], a.summary.ee_error_mean_mm[i], "<",
-                                 b.summary.ee_error_mean_mm[i], "mm", "limit: the same run without control"));
+      report.context.notes.push_back(
+          std::string("simulation from rest, axis ") + axes[i] + ": max |e| " +
+          Format(a.summary.ee_error_max_mm[i]) + " mm (no control " + Format(b.summary.ee_error_max_mm[i]) +
+          "), mean |e| " + Format(a.summary.ee_error_mean_mm[i]) + " mm (no control " +
+          Format(b.summary.ee_error_mean_mm[i]) + ")");
     }
   }
   report.simulation_time_s = lap();

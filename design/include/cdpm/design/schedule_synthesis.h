@@ -40,7 +40,10 @@ struct DesignOptions {
   // Rayleigh β of C_d = α M + β K [s]. Unset: the robot's α and β, except that when both are
   // zero and the actuator is rate, β = kAssumedStructuralBeta (stated in notes and provenance).
   std::optional<double> structural_beta;
-  Interpolation interpolation = Interpolation::kPchip;  // how the runtime interpolates (written)
+  Interpolation interpolation = Interpolation::kPchip;  // how the runtime interpolates the gains
+  // How it interpolates the nominal lengths, tensions and EE position: the C2 spline follows the
+  // smooth nominal lengths to O(h⁴); PCHIP flattens their extrema (≈ 1 mm on the paper circle).
+  Interpolation nominal_interpolation = Interpolation::kSpline;
   int threads = 2;                        // worker threads >= 1 (results do not depend on it)
   // Smoothing: a sample whose normalised gains differ from the mean of its neighbours by more
   // than this fraction of their norm is re-solved from that mean [-].

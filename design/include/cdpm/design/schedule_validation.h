@@ -39,9 +39,20 @@ struct ValidationOptions {
   // Robustness variants must stay strictly stable and keep at least this fraction of the
   // nominal damping limit on the EE modes (they are model errors the design did not see).
   double robust_damping_fraction = 0.5;
+  // The winch-lag variants are held to this absolute floor instead: a lag inside the loop's
+  // bandwidth caps what any static gain can do. On the paper circle, gains designed FOR τ = 20 ms
+  // reach at best min EE ζ ≈ 0.22 (`synthesize --winch-lag 0.02`), and for τ = 10 ms ≈ 0.41, so
+  // half of a 0.7 target is unattainable there whatever the design; 0.1 still means 30–100 times
+  // the structure's own damping.
+  double lag_damping_floor = 0.1;
   bool robustness = true;           // run (c)
   bool simulate = true;             // run (d)
   double simulation_duration = 0.0;  // [s]; 0: the schedule's range (one period)
+  // (d) compares the residual vibration, RMS of the EE error over the last part of the run, from
+  // this fraction of the duration on, with and without control. The start (from rest onto a
+  // trajectory that starts moving) is a velocity step that no feedback removes; the max and mean
+  // errors over the whole run are reported as notes.
+  double residual_from_fraction = 0.5;
   int threads = 0;                  // 0: std::thread::hardware_concurrency()
 
   void Validate() const;  // throws InputError naming the field

@@ -21,6 +21,8 @@ enum class Interpolation { kLinear, kPchip, kSpline };
 
 const char* ActuatorKindName(ActuatorKind kind);           // "rate" | "length"
 const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchip" | "spline"
+// The inverse of InterpolationName; false (and *out untouched) for any other name.
+bool InterpolationFromName(const std::string& name, Interpolation* out);
 
 struct ScheduleSample {
   double s = 0.0;                  // the scheduling variable (time [s] for variable "time")
