@@ -11,33 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/run_cdpm_design.h"
+
 namespace {
 
-struct ToolRun {
-  int exit_code;
-  std::string out;  // stdout (stderr goes to a file, returned in err)
-  std::string err;
-};
+using ToolRun = cdpm::testing::CommandRun;
+using cdpm::testing::RunCdpmDesign;
 
-ToolRun RunTool(const std::string& arguments) {
-  // ctest runs the TESTs of this file in parallel processes: one stderr file per process and call.
-  static int call = 0;
-  const std::string err_path = std::string(CDPM_BINARY_DIR) + "/tests/modes_command_test." +
-                               std::to_string(getpid()) + "." + std::to_string(call++) + ".stderr";
-  const std::string command =
-      std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design " + arguments + " 2>" + err_path;
-  ToolRun run{-1, "", ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) run.out += buffer.data();
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  run.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::remove(err_path.c_str());
-  return run;
-}
+ToolRun RunTool(const std::string& arguments) { return RunCdpmDesign(arguments); }
 
 TEST(ModesCommand, JsonHasTheDocumentedKeys) {
   const ToolRun run = RunTool("modes --json");

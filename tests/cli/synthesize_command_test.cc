@@ -12,33 +12,17 @@
 #include <string>
 
 #include "cdpm/runtime/gain_schedule.h"
+#include "cli/run_cdpm_design.h"
 
 namespace {
 
 const std::string kScratch = std::string(CDPM_BINARY_DIR) + "/tests/synthesize_command_test." +
                              std::to_string(getpid());
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
+using cdpm::testing::CommandRun;
 
 CommandRun Synthesize(const std::string& arguments) {
-  static int call = 0;
-  const std::string err_path = kScratch + "." + std::to_string(call++) + ".stderr";
-  const std::string command = std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design synthesize " +
-                              arguments + " 2>" + err_path;
-  CommandRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) run.out += buffer.data();
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  run.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::remove(err_path.c_str());
-  return run;
+  return cdpm::testing::RunCdpmDesign("synthesize " + arguments);
 }
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }

@@ -5,6 +5,8 @@
 #include "cdpm/design/schedule_validation.h"
 
 #include <gtest/gtest.h>
+
+#include "cli/run_cdpm_design.h"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -38,39 +40,16 @@ std::vector<std::string> StoredSchedules() {
   return files;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+std::string Slurp(const std::string& path) { return cdpm::testing::ReadWhole(path); }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CommandResult RunCdpmDesign(const std::string& arguments) {
-  const std::string binary = std::string(CDPM_BINARY_DIR) + "/bin/cdpm-design";
-  EXPECT_TRUE(fs::exists(binary)) << binary << " is missing: build the cdpm-design target first";
-  // ctest runs the TESTs of this file in parallel: every test has its own output files.
-  const std::string stem = testing::TempDir() + "/validate_" +
-                           testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::string out = stem + "_out.txt";
-  const std::string err = stem + "_err.txt";
-  const int status = std::system((binary + " " + arguments + " > " + out + " 2> " + err).c_str());
-  CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  return r;
-}
+using CommandResult = cdpm::testing::CommandRun;
+using cdpm::testing::RunCdpmDesign;
 
 // The command itself, in JSON, on every stored schedule (the full validation, with the
 // simulation shortened to 3 s).

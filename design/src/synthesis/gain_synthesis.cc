@@ -27,14 +27,6 @@ void Require(bool ok, const char* field, double value, const char* rule) {
   throw InputError(out.str());
 }
 
-const char* GoalName(SynthesisGoal goal) {
-  switch (goal) {
-    case SynthesisGoal::kMaxDamping: return "max-damping";
-    case SynthesisGoal::kMaxDecay: return "max-decay";
-    case SynthesisGoal::kMinEffort: return "min-effort";
-  }
-  return "?";
-}
 
 }  // namespace
 
@@ -281,7 +273,7 @@ SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
   result.iterations = run.iterations;
   result.evaluations = evaluations;
   const std::string violation = Violation(setup.options, result.figures);
-  std::string head = std::string(GoalName(setup.options.goal)) + " (" + what + "): ";
+  std::string head = std::string(SynthesisGoalName(setup.options.goal)) + " (" + what + "): ";
   switch (run.outcome.code) {
     case NlpCode::kConverged:
       result.status = violation.empty() ? SynthesisStatus::kConverged : SynthesisStatus::kInfeasible;
@@ -477,6 +469,23 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
                 setup.layout.leak_fixed);
   run.outcome.message = text;
   return Finish(setup, run, scan.evaluations, "scan");
+}
+
+const char* SynthesisGoalName(SynthesisGoal goal) {
+  switch (goal) {
+    case SynthesisGoal::kMaxDamping: return "max-damping";
+    case SynthesisGoal::kMaxDecay: return "max-decay";
+    case SynthesisGoal::kMinEffort: return "min-effort";
+  }
+  return "?";
+}
+
+const char* SolverBackendName(SolverBackend solver) {
+  return solver == SolverBackend::kIpopt ? "ipopt" : "nlopt";
+}
+
+const char* GainStructureName(GainStructure structure) {
+  return structure == GainStructure::kFull ? "full" : "diagonal";
 }
 
 }  // namespace cdpm

@@ -720,21 +720,4 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   return ScheduleDesigner(robot, trajectory, options, progress).Run();
 }
 
-const char* SynthesisGoalName(SynthesisGoal goal) {
-  switch (goal) {
-    case SynthesisGoal::kMaxDamping: return "max-damping";
-    case SynthesisGoal::kMaxDecay: return "max-decay";
-    case SynthesisGoal::kMinEffort: return "min-effort";
-  }
-  return "?";
-}
-
-const char* SolverBackendName(SolverBackend solver) {
-  return solver == SolverBackend::kIpopt ? "ipopt" : "nlopt";
-}
-
-const char* GainStructureName(GainStructure structure) {
-  return structure == GainStructure::kFull ? "full" : "diagonal";
-}
-
 }  // namespace cdpm

@@ -53,6 +53,10 @@ struct SynthesisOptions {
   void Validate() const;
 };
 
+const char* SynthesisGoalName(SynthesisGoal goal);        // "max-damping" | "max-decay" | "min-effort"
+const char* SolverBackendName(SolverBackend solver);      // "ipopt" | "nlopt"
+const char* GainStructureName(GainStructure structure);   // "full" | "diagonal"
+
 enum class SynthesisStatus {
   kConverged,      // the optimiser converged and the independent check meets the constraints
   kMaxIterations,  // iteration limit reached; gains are the best feasible point found (if any)

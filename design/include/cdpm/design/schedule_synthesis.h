@@ -145,8 +145,4 @@ NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& po
 // ‖[K_T·d_ref, K_L]‖_F with d_ref = mean_i |D_ii| of `model` (gain_synthesis.h's normalisation).
 double NormalizedGainNorm(const LinearModel& model, const Gains& gains);
 
-const char* SynthesisGoalName(SynthesisGoal goal);        // "max-damping" | "max-decay" | "min-effort"
-const char* SolverBackendName(SolverBackend solver);      // "ipopt" | "nlopt"
-const char* GainStructureName(GainStructure structure);   // "full" | "diagonal"
-
 }  // namespace cdpm
