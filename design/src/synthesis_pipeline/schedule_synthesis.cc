@@ -230,8 +230,15 @@ class ScheduleDesigner final {
         if (!SmoothingPass()) break;
       }
     });
-    FillSchedule();
-    Timed(&design_.wall_time_s.validation, [&] { Check(); });
+    Timed(&design_.wall_time_s.validation, [&] {
+      FillSchedule();
+      Check();
+      for (int round = 0; round < options_.repair_rounds && !options_.baseline; ++round) {
+        if (!RepairIntervals()) break;
+        FillSchedule();
+        Check();
+      }
+    });
     Judge();
     FillProvenance();
     design_.wall_time_s.total = SecondsSince(start);
@@ -273,6 +280,11 @@ class ScheduleDesigner final {
           ShortestDouble(kAssumedStructuralBeta) +
           " s (without it the axial FE modes cannot be strictly stable under rate feedback, "
           "shared/docs/model.md §6); recorded in the schedule's provenance");
+    } else if (design_.structural_alpha == 0.0 && design_.structural_beta == 0.0) {
+      design_.notes.push_back(
+          "structural damping: none (length actuator): the closed-loop eigenvalues then sum to "
+          "zero whatever the gains (shared/docs/model.md §5), so strict stability is impossible; "
+          "state the cables' damping with --beta or in the robot file");
     }
   }
 
@@ -338,9 +350,28 @@ class ScheduleDesigner final {
     return any;
   }
 
+  // The samples next to k: both (wrapping) on a periodic trajectory, one at an open end.
+  std::vector<int> Neighbours(int k) const {
+    if (periodic_) return {(k + count_ - 1) % count_, (k + 1) % count_};
+    std::vector<int> n;
+    if (k > 0) n.push_back(k - 1);
+    if (k + 1 < count_) n.push_back(k + 1);
+    return n;
+  }
+
+  // Re-solves the samples of one colour that are rough (warm start: the neighbours' mean) or
+  // whose neighbour reaches a better goal value (warm start: that neighbour's gains, so a better
+  // branch spreads), and keeps a new solution when it is valid and either better by more than
+  // smoothing_max_loss, or no worse by more than that and smoother.
   bool SmoothColour(int colour) {
     std::vector<Eigen::VectorXd> g(count_);
-    for (int k = 0; k < count_; ++k) g[k] = Normalized(k);
+    std::vector<double> goal(count_);
+    for (int k = 0; k < count_; ++k) {
+      g[k] = Normalized(k);
+      goal[k] = Valid(results_[k]) ? Goal(k, results_[k]) : -INFINITY;
+    }
+    const double loss = options_.smoothing_max_loss;
+    auto margin = [&](double value) { return loss * std::fabs(value); };
     // Where sample k "should" be: the neighbours' mean; at the ends of an open trajectory, the
     // linear extrapolation of the next two.
     auto target_of = [&](int k) -> Eigen::VectorXd {
@@ -349,42 +380,48 @@ class ScheduleDesigner final {
       if (k == count_ - 1) return 2.0 * g[count_ - 2] - g[count_ - 3];
       return 0.5 * (g[k - 1] + g[k + 1]);
     };
-    auto start_of = [&](int k) -> Gains {
-      if (periodic_) {
-        return Mean(results_[(k + count_ - 1) % count_].gains, results_[(k + 1) % count_].gains);
-      }
-      if (k == 0) return results_[1].gains;
-      if (k == count_ - 1) return results_[count_ - 2].gains;
-      return Mean(results_[k - 1].gains, results_[k + 1].gains);
+    struct Task {
+      int k;
+      Gains start;
+      SynthesisResult result;
     };
-    std::vector<int> rough;
+    std::vector<Task> tasks;
     std::vector<double> roughness(count_);
     for (int k = 0; k < count_; ++k) {
       if (Colour(k) != colour) continue;
+      const std::vector<int> near = Neighbours(k);
       roughness[k] = RelativeDifference(g[k], target_of(k));
-      if (roughness[k] > options_.smoothing_threshold) rough.push_back(k);
+      if (roughness[k] > options_.smoothing_threshold) {
+        tasks.push_back({k, near.size() == 2 ? Mean(results_[near[0]].gains, results_[near[1]].gains)
+                                             : results_[near[0]].gains, {}});
+      }
+      int best = -1;
+      for (int n : near) {
+        if (goal[n] > goal[k] + margin(goal[k]) && (best < 0 || goal[n] > goal[best])) best = n;
+      }
+      if (best >= 0) tasks.push_back({k, results_[best].gains, {}});
     }
-    if (rough.empty()) return false;
-    std::vector<SynthesisResult> candidates(rough.size());
-    progress_.Start("smoothing", static_cast<int>(rough.size()));
-    detail::ParallelFor(static_cast<int>(rough.size()), options_.threads, [&](int j) {
-      const Gains from = start_of(rough[j]);
-      candidates[j] = SynthesizeGains(Linear(rough[j]), options_.actuator, options_.synthesis, &from);
+    if (tasks.empty()) return false;
+    progress_.Start("smoothing", static_cast<int>(tasks.size()));
+    detail::ParallelFor(static_cast<int>(tasks.size()), options_.threads, [&](int j) {
+      tasks[j].result =
+          SynthesizeGains(Linear(tasks[j].k), options_.actuator, options_.synthesis, &tasks[j].start);
       progress_.Tick();
     });
-    for (std::size_t j = 0; j < rough.size(); ++j) {
-      const int k = rough[j];
-      const SynthesisResult& candidate = candidates[j];
+    for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic
+      const int k = task.k;
+      const SynthesisResult& candidate = task.result;
       if (!Valid(candidate)) continue;
-      const double old_value = Goal(k, results_[k]);
-      const double new_roughness =
-          RelativeDifference(NormalizedGains(Linear(k), candidate.gains), target_of(k));
-      const bool no_worse =
-          Goal(k, candidate) >= old_value - options_.smoothing_max_loss * std::fabs(old_value);
-      if (Valid(results_[k]) && !(no_worse && new_roughness < roughness[k])) continue;
+      const double value = Goal(k, candidate);
+      const double rough = RelativeDifference(NormalizedGains(Linear(k), candidate.gains), target_of(k));
+      const bool better = value > goal[k] + margin(goal[k]);
+      const bool smoother = value >= goal[k] - margin(goal[k]) && rough < roughness[k];
+      if (std::isfinite(goal[k]) && !better && !smoother) continue;
       const int iterations = results_[k].iterations + candidate.iterations;
       results_[k] = candidate;
       results_[k].iterations = iterations;
+      goal[k] = value;
+      roughness[k] = rough;
       smoothed_[k] = true;
     }
     return true;
@@ -392,7 +429,28 @@ class ScheduleDesigner final {
 
   // 4. The schedule data (figures are filled by Check).
   void FillSchedule() {
-    ScheduleData& data = design_.schedule;
+    design_.schedule = BuildScheduleData();
+    design_.samples.resize(count_);
+    for (int k = 0; k < count_; ++k) {
+      const ScheduleSample& sample = design_.schedule.samples[k];
+      SampleDesign& out = design_.samples[k];
+      out.s = sample.s;
+      out.desired = trajectory_.Evaluate(sample.s);
+      out.ee_position = sample.ee_position;
+      out.lengths = sample.lengths;
+      out.tensions_ref = sample.tensions_ref;
+      out.gains = Gains{sample.K_T, sample.K_L};
+      out.gain_norm = NormalizedGainNorm(Linear(k), out.gains);
+      out.status = results_[k].status;
+      out.message = results_[k].message;
+      out.iterations = results_[k].iterations;
+      out.smoothed = smoothed_[k];
+    }
+  }
+
+  // The schedule of the current gains (figures zero until Judge).
+  ScheduleData BuildScheduleData() const {
+    ScheduleData data;
     data.robot = model_.robot();
     data.actuator = options_.actuator.kind;
     data.winch_lag = options_.actuator.winch_lag;
@@ -401,33 +459,21 @@ class ScheduleDesigner final {
     data.s_max = periodic_ ? trajectory_.duration() : times_.back();
     data.periodic = periodic_;
     data.interpolation = options_.interpolation;
-    design_.samples.resize(count_);
+    data.nominal_interpolation = options_.nominal_interpolation;
     data.samples.resize(count_);
     for (int k = 0; k < count_; ++k) {
       const Equilibrium& eq = nominal_[k].equilibrium;
-      SampleDesign& out = design_.samples[k];
-      out.s = times_[k];
-      out.desired = trajectory_.Evaluate(times_[k]);
-      out.ee_position = eq.ee_position();
-      out.lengths = eq.L;
-      out.tensions_ref = eq.tension_ee_end;
-      out.gains = results_[k].gains;
-      if (options_.actuator.kind == ActuatorKind::kLength) {
-        out.gains.K_L = Eigen::VectorXd::Zero(model_.num_cables());
-      }
-      out.gain_norm = NormalizedGainNorm(Linear(k), out.gains);
-      out.status = results_[k].status;
-      out.message = results_[k].message;
-      out.iterations = results_[k].iterations;
-      out.smoothed = smoothed_[k];
       ScheduleSample& sample = data.samples[k];
-      sample.s = out.s;
-      sample.ee_position = out.ee_position;
-      sample.lengths = out.lengths;
-      sample.tensions_ref = out.tensions_ref;
-      sample.K_T = out.gains.K_T;
-      sample.K_L = out.gains.K_L;
+      sample.s = times_[k];
+      sample.ee_position = eq.ee_position();
+      sample.lengths = eq.L;
+      sample.tensions_ref = eq.tension_ee_end;
+      sample.K_T = results_[k].gains.K_T;
+      sample.K_L = options_.actuator.kind == ActuatorKind::kLength
+                       ? Eigen::VectorXd::Zero(model_.num_cables())
+                       : results_[k].gains.K_L;
     }
+    return data;
   }
 
   // 5. Every figure recomputed from scratch: at the samples, and between them with the gains
@@ -444,16 +490,78 @@ class ScheduleDesigner final {
         out.figures = AnalyzeClosedLoop(Linear(task), options_.actuator, out.gains, participation_min);
       } else {
         const int k = task - count_;
-        ScheduleWorkspace workspace(interpolated);
-        ScheduleEvaluation evaluation(interpolated);
-        Evaluate(interpolated, mid_times_[k], &workspace, &evaluation);
         design_.midpoints[k].s = mid_times_[k];
-        design_.midpoints[k].figures =
-            AnalyzeClosedLoop(mid_nominal_[k].linear, options_.actuator,
-                              Gains{evaluation.K_T, evaluation.K_L}, participation_min);
+        design_.midpoints[k].figures = MidpointFigures(interpolated, k);
       }
       progress_.Tick();
     });
+  }
+
+  // The closed loop at mid time k with the gains `schedule` interpolates there.
+  ClosedLoopFigures MidpointFigures(const GainSchedule& schedule, int k) const {
+    ScheduleWorkspace workspace(schedule);
+    ScheduleEvaluation evaluation(schedule);
+    Evaluate(schedule, mid_times_[k], &workspace, &evaluation);
+    return AnalyzeClosedLoop(mid_nominal_[k].linear, options_.actuator,
+                             Gains{evaluation.K_T, evaluation.K_L},
+                             options_.synthesis.participation_min);
+  }
+
+  // 5b. Repair: an interval whose interpolated gains are not strictly stable gets one of its two
+  // samples re-solved from the other's gains (so the pair lies on one branch). A new solution is
+  // kept if it is valid and every mid-time check it affects (PCHIP: the two intervals on each
+  // side of the sample) is then strictly stable; of the two, the better goal value. Intervals
+  // are visited in order, so the result does not depend on the thread count.
+  bool RepairIntervals() {
+    const int num_midpoints = static_cast<int>(mid_times_.size());
+    struct Task {
+      int interval, sample, from;
+      SynthesisResult result;
+    };
+    std::vector<Task> tasks;
+    for (int k = 0; k < num_midpoints; ++k) {
+      if (design_.midpoints[k].figures.stable) continue;
+      const int next = (k + 1) % count_;
+      tasks.push_back({k, next, k, {}});
+      tasks.push_back({k, k, next, {}});
+    }
+    if (tasks.empty()) return false;
+    progress_.Start("repair", static_cast<int>(tasks.size()));
+    detail::ParallelFor(static_cast<int>(tasks.size()), options_.threads, [&](int j) {
+      tasks[j].result = SynthesizeGains(Linear(tasks[j].sample), options_.actuator,
+                                        options_.synthesis, &results_[tasks[j].from].gains);
+      progress_.Tick();
+    });
+    bool changed = false;
+    for (std::size_t j = 0; j + 1 < tasks.size(); j += 2) {
+      int chosen = -1;
+      double chosen_value = -INFINITY;
+      for (std::size_t c = j; c < j + 2; ++c) {
+        const Task& task = tasks[c];
+        if (!Valid(task.result)) continue;
+        SynthesisResult saved = results_[task.sample];
+        results_[task.sample] = task.result;
+        const GainSchedule trial = GainSchedule::FromData(BuildScheduleData());
+        results_[task.sample] = std::move(saved);
+        bool stable = true;
+        for (int d = -2; d <= 1 && stable; ++d) {
+          const int m = periodic_ ? (task.sample + d + count_) % count_ : task.sample + d;
+          if (m >= 0 && m < num_midpoints) stable = MidpointFigures(trial, m).stable;
+        }
+        const double value = Goal(task.sample, task.result);
+        if (stable && value > chosen_value) {
+          chosen = static_cast<int>(c);
+          chosen_value = value;
+        }
+      }
+      if (chosen < 0) continue;
+      Task& task = tasks[chosen];
+      task.result.iterations += results_[task.sample].iterations;
+      results_[task.sample] = std::move(task.result);
+      smoothed_[task.sample] = true;
+      changed = true;
+    }
+    return changed;
   }
 
   // 6. Failures, notes, and the recomputed figures into the schedule.
@@ -480,11 +588,16 @@ class ScheduleDesigner final {
                                 "% of the gain norm");
       }
     }
+    // Between samples: instability is a failure; a floor missed by the interpolated gains is a
+    // note (the optimiser never saw these points; more samples bring them closer).
     for (const MidpointCheck& mid : design_.midpoints) {
-      if (mid.figures.stable) continue;
-      design_.failures.push_back("between samples at t = " + Time(mid.s) +
-                                 " s: the interpolated gains are not strictly stable (spectral "
-                                 "abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
+      const std::string where = "between samples at t = " + Time(mid.s) + " s: ";
+      if (!mid.figures.stable) {
+        design_.failures.push_back(where + "the interpolated gains are not strictly stable "
+                                   "(spectral abscissa " + Sci(mid.figures.spectral_abscissa) + " 1/s)");
+      } else if (const std::string v = ConstraintViolation(synthesis, mid.figures); !v.empty()) {
+        design_.notes.push_back(where + "with the interpolated gains, " + v);
+      }
     }
   }
 
@@ -547,6 +660,7 @@ void DesignOptions::Validate() const {
     FailOption("smoothing_max_loss", smoothing_max_loss, "must be in [0, 1)");
   }
   if (smoothing_passes < 0) FailOption("smoothing_passes", smoothing_passes, "must be >= 0");
+  if (repair_rounds < 0) FailOption("repair_rounds", repair_rounds, "must be >= 0");
   if (!(jump_threshold > 0.0)) FailOption("jump_threshold", jump_threshold, "must be > 0");
   if (baseline && actuator.kind == ActuatorKind::kRate &&
       !(std::isfinite(baseline_leak) && baseline_leak > 0.0)) {
@@ -604,23 +718,6 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   // Concurrent Ipopt runs need MUMPS serialised (mumps_serialization.h).
   CDPM_DEMAND(detail::SerializeMumpsCalls());
   return ScheduleDesigner(robot, trajectory, options, progress).Run();
-}
-
-const char* SynthesisGoalName(SynthesisGoal goal) {
-  switch (goal) {
-    case SynthesisGoal::kMaxDamping: return "max-damping";
-    case SynthesisGoal::kMaxDecay: return "max-decay";
-    case SynthesisGoal::kMinEffort: return "min-effort";
-  }
-  return "?";
-}
-
-const char* SolverBackendName(SolverBackend solver) {
-  return solver == SolverBackend::kIpopt ? "ipopt" : "nlopt";
-}
-
-const char* GainStructureName(GainStructure structure) {
-  return structure == GainStructure::kFull ? "full" : "diagonal";
 }
 
 }  // namespace cdpm

@@ -5,9 +5,11 @@
 //      inverse kinematics with the EE's d'Alembert force −m·p̈, and the linearisation;
 //   2. gains per sample (gain_synthesis.h), warm-started from the neighbour along a chain plan
 //      fixed by K alone, so the schedule is one continuous branch of solutions;
-//   3. a smoothing pass re-solving the samples whose gains stand out from their neighbours;
+//   3. smoothing passes re-solving the samples whose gains stand out from their neighbours, or
+//      whose neighbour reaches a better goal value;
 //   4. the figures recomputed from scratch (AnalyzeClosedLoop) at every sample, and between
-//      samples with the gains the runtime interpolates there.
+//      samples with the gains the runtime interpolates there; an interval found unstable there
+//      gets one of its samples re-solved from the other (repair rounds).
 // Work is spread over threads, and the result is the same, bit for bit, for any thread count.
 #include <functional>
 #include <optional>
@@ -38,15 +40,22 @@ struct DesignOptions {
   // Rayleigh β of C_d = α M + β K [s]. Unset: the robot's α and β, except that when both are
   // zero and the actuator is rate, β = kAssumedStructuralBeta (stated in notes and provenance).
   std::optional<double> structural_beta;
-  Interpolation interpolation = Interpolation::kPchip;  // how the runtime interpolates (written)
+  Interpolation interpolation = Interpolation::kPchip;  // how the runtime interpolates the gains
+  // How it interpolates the nominal lengths, tensions and EE position: the C2 spline follows the
+  // smooth nominal lengths to O(h⁴); PCHIP flattens their extrema (≈ 1 mm on the paper circle).
+  Interpolation nominal_interpolation = Interpolation::kSpline;
   int threads = 2;                        // worker threads >= 1 (results do not depend on it)
   // Smoothing: a sample whose normalised gains differ from the mean of its neighbours by more
   // than this fraction of their norm is re-solved from that mean [-].
   double smoothing_threshold = 0.05;
-  // A re-solved sample is accepted if its goal value is no worse than this fraction of the
-  // original one (and it is smoother) [-].
+  // A re-solved sample is accepted if its goal value is better by more than this fraction, or
+  // no worse by more than it and smoother; a sample whose neighbour's goal value is better by
+  // more than it is also re-solved from that neighbour's gains (a better branch spreads) [-].
   double smoothing_max_loss = 0.01;
-  int smoothing_passes = 2;               // >= 0
+  int smoothing_passes = 4;               // >= 0, each over the two (or three) colours
+  // Rounds of repair of the intervals whose interpolated gains are not strictly stable: one of
+  // the two samples is re-solved from the other's gains, kept if the checks it affects pass.
+  int repair_rounds = 3;                  // >= 0
   // Neighbouring samples whose normalised gains differ by more than this fraction are reported
   // as a jump (a note; the interpolated gains between them are checked in any case) [-].
   double jump_threshold = 0.25;
@@ -63,7 +72,7 @@ struct DesignOptions {
 // Progress of a design run, reported after each task (from the calling thread or a worker,
 // never concurrently).
 struct DesignProgress {
-  const char* phase;  // "nominal", "synthesis", "smoothing", "validation"
+  const char* phase;  // "nominal", "synthesis", "smoothing", "validation", "repair"
   int done = 0;
   int total = 0;
 };
@@ -135,9 +144,5 @@ NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& po
 
 // ‖[K_T·d_ref, K_L]‖_F with d_ref = mean_i |D_ii| of `model` (gain_synthesis.h's normalisation).
 double NormalizedGainNorm(const LinearModel& model, const Gains& gains);
-
-const char* SynthesisGoalName(SynthesisGoal goal);        // "max-damping" | "max-decay" | "min-effort"
-const char* SolverBackendName(SolverBackend solver);      // "ipopt" | "nlopt"
-const char* GainStructureName(GainStructure structure);   // "full" | "diagonal"
 
 }  // namespace cdpm
