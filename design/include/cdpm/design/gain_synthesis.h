@@ -35,9 +35,10 @@ struct SynthesisOptions {
   double damping_target = 0.7;      // ζ_target on EE modes (kMaxDecay, kMinEffort)
   double stability_margin = 1e-6;   // optimiser's constraint Re λ <= −margin [1/s], every mode
   double gain_bound = 100.0;        // |k̂_T,ij| <= bound (normalised units, see above)
-  // K_L,i in [leak_min, leak_max] [1/s] (rate); equal: fixed. A higher leak_min softens the EE less
-  // below the leak rate (docs/synthesis.md, "Nonlinear attenuation: choice of the default").
-  double leak_min = 0.05;
+  // K_L,i in [leak_min, leak_max] [1/s] (rate); equal: fixed. leak_min = 7 1/s: the tension feedback
+  // softens the EE less below the leak rate (docs/synthesis.md, "Nonlinear attenuation: choice of
+  // the default").
+  double leak_min = 7.0;
   double leak_max = 20.0;
   // kMaxDamping second phase: minimise ‖K‖ keeping min ζ >= ζ* − tie_tolerance (0: skip it).
   double tie_tolerance = 1e-4;
