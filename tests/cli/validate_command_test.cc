@@ -52,13 +52,13 @@ using CommandResult = cdpm::testing::CommandRun;
 using cdpm::testing::RunCdpmDesign;
 
 // The command itself, in JSON, on every stored schedule (the full validation, with the
-// simulation shortened to 3 s).
+// nonlinear run over the whole period: 10 s of simulation cost ~0.3 s).
 TEST(StoredSchedules, EveryOneValidates) {
   const auto files = StoredSchedules();
   ASSERT_FALSE(files.empty()) << "no schedule stored in schedules/";
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
-    const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --duration 3 --json");
+    const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j.at("passed").get<bool>()) << j.dump(1);
