@@ -17,17 +17,7 @@ using test::MatricesNear;
 
 class ForcesOnLayout : public ::testing::TestWithParam<int> {
  protected:
-  RobotDescription Robot() const {
-    switch (GetParam()) {
-      case 0: {
-        RobotDescription r = PaperRobot();
-        r.elements_per_cable = 4;
-        return r;
-      }
-      case 1: return test::ThreeCableRobot();
-      default: return test::FiveCableRobot();
-    }
-  }
+  RobotDescription Robot() const { return test::TestLayout(GetParam()); }
 };
 
 // K = −∂F/∂x against central differences of F at a generic non-symmetric configuration.

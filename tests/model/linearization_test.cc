@@ -15,24 +15,12 @@ namespace {
 using test::CentralDifferences;
 using test::MatricesNear;
 
-RobotDescription Layout(int which) {
-  switch (which) {
-    case 0: {
-      RobotDescription r = PaperRobot();
-      r.elements_per_cable = 4;
-      return r;
-    }
-    case 1: return test::ThreeCableRobot();
-    default: return test::FiveCableRobot();
-  }
-}
-
 // Every derivative of model.md §4 against central differences of the nonlinear model at a
 // generic, non-symmetric equilibrium (p = (3.1, −2.4, 0.7), sag-compensated lengths).
 class LinearizationOnLayout : public ::testing::TestWithParam<int> {
  protected:
   void SetUp() override {
-    RobotDescription robot = Layout(GetParam());
+    RobotDescription robot = test::TestLayout(GetParam());
     robot.rayleigh_alpha = 0.03;
     robot.rayleigh_beta = 2e-4;
     model_ = std::make_unique<FeModel>(robot);

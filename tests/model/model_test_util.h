@@ -93,4 +93,17 @@ inline void GenericConfiguration(const FeModel& model, const Eigen::Vector3d& p,
   }
 }
 
+// The layouts the derivative tests run on: 0 the paper case with n = 4, 1 three cables, 2 five.
+inline RobotDescription TestLayout(int which) {
+  switch (which) {
+    case 0: {
+      RobotDescription r = PaperRobot();
+      r.elements_per_cable = 4;
+      return r;
+    }
+    case 1: return ThreeCableRobot();
+    default: return FiveCableRobot();
+  }
+}
+
 }  // namespace cdpm::test
