@@ -14,10 +14,13 @@ namespace {
 
 const std::string kExample = std::string(CDPM_SOURCE_DIR) + "/examples/schedules/example-rate.json";
 
-// The example (N = 4, 64 samples, periodic) with the interpolation asked for.
+// The example (N = 4, 64 samples, periodic) with the interpolation asked for: the gains' method
+// (the nominal configuration follows it) or, for kSpline, what the designer writes (PCHIP gains,
+// spline nominal configuration).
 GainSchedule Example(Interpolation interpolation) {
   ScheduleData data = LoadGainSchedule(kExample).data();
-  data.interpolation = interpolation;
+  data.interpolation = interpolation == Interpolation::kSpline ? Interpolation::kPchip : interpolation;
+  data.nominal_interpolation = interpolation;
   return GainSchedule::FromData(data);
 }
 
@@ -34,10 +37,13 @@ void BM_ControllerStep(benchmark::State& state) {
     benchmark::DoNotOptimize(command.data());
     s += 1e-3;
   }
-  state.SetLabel(InterpolationName(static_cast<Interpolation>(state.range(0))));
+  const auto interpolation = static_cast<Interpolation>(state.range(0));
+  state.SetLabel(interpolation == Interpolation::kSpline ? "pchip gains, spline nominal (designer's)"
+                                                         : InterpolationName(interpolation));
 }
 BENCHMARK(BM_ControllerStep)->Arg(static_cast<int>(Interpolation::kLinear))
-                            ->Arg(static_cast<int>(Interpolation::kPchip));
+                            ->Arg(static_cast<int>(Interpolation::kPchip))
+                            ->Arg(static_cast<int>(Interpolation::kSpline));
 
 // Random access (the interval hint misses): s jumps around the period.
 void BM_EvaluateRandomS(benchmark::State& state) {
