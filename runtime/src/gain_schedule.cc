@@ -171,10 +171,10 @@ Eigen::MatrixXd SplineSlopes(const std::vector<double>& knots, const Eigen::Matr
       rhs.row(k) = 3.0 * delta(interval).transpose();
       continue;
     }
-    const Eigen::Index before = k == 0 ? unknowns - 1 : k - 1;  // interval ending at knot k
-    const Eigen::Index previous = before, next = (k + 1) % unknowns;
+    // The interval ending at knot k starts at the previous knot (cyclically for a periodic table).
+    const Eigen::Index before = k == 0 ? unknowns - 1 : k - 1, next = (k + 1) % unknowns;
     const double h0 = h(before), h1 = h(k);
-    entries.emplace_back(k, previous, h1);
+    entries.emplace_back(k, before, h1);
     entries.emplace_back(k, k, 2.0 * (h0 + h1));
     entries.emplace_back(k, next, h0);  // duplicates (two distinct knots) add up, as they should
     rhs.row(k) = 3.0 * (h1 * delta(before) + h0 * delta(k)).transpose();
