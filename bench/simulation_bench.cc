@@ -17,6 +17,7 @@
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
 
 namespace cdpm {

@@ -1,19 +1,44 @@
-# cdpm::design — the offline FE model, synthesis and simulation, and the cdpm-design command.
+# The offline design tools, one static library per layer (docs/architecture.md). Each layer has
+# its public headers in <layer>/include/cdpm/design/ and its private code in <layer>/src/, and
+# links only the layers below it, so a model file cannot include a synthesis header: the compiler
+# would not find it. Data flows
+#   support, trajectory, model -> synthesis -> pipeline -> simulation -> validation -> report -> cli
+# and Ipopt/NLopt are linked by the synthesis layer only.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(NLopt REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-file(GLOB_RECURSE CDPM_DESIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-add_library(cdpm_design STATIC ${CDPM_DESIGN_SOURCES})
+# cdpm_add_layer(<layer> [DEPS <targets...>] [PRIVATE_DEPS <targets...>]): library cdpm_<layer>,
+# alias cdpm::<layer>, from <layer>/src/*.cc.
+function(cdpm_add_layer layer)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/src/*.cc)
+  add_library(cdpm_${layer} STATIC ${sources})
+  add_library(cdpm::${layer} ALIAS cdpm_${layer})
+  target_include_directories(cdpm_${layer} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/src)
+  target_link_libraries(cdpm_${layer} PUBLIC ${ARG_DEPS}
+                                      PRIVATE ${ARG_PRIVATE_DEPS} cdpm_warnings)
+endfunction()
+
+cdpm_add_layer(support DEPS Threads::Threads)
+target_compile_definitions(cdpm_support PUBLIC CDPM_VERSION="${PROJECT_VERSION}"
+                                               CDPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cdpm_add_layer(trajectory DEPS cdpm::runtime Eigen3::Eigen PRIVATE_DEPS cdpm::json_internal)
+cdpm_add_layer(model DEPS cdpm::runtime Eigen3::Eigen)
+cdpm_add_layer(synthesis DEPS cdpm::model PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Threads::Threads)
+cdpm_add_layer(pipeline DEPS cdpm::synthesis cdpm::trajectory cdpm::support
+                        PRIVATE_DEPS cdpm::json_internal)
+cdpm_add_layer(simulation DEPS cdpm::model cdpm::trajectory PRIVATE_DEPS cdpm::json_internal)
+cdpm_add_layer(validation DEPS cdpm::simulation cdpm::synthesis cdpm::support
+                          PRIVATE_DEPS cdpm::json_internal)
+cdpm_add_layer(report DEPS cdpm::validation PRIVATE_DEPS cdpm::json_internal)
+
+# Everything, for the command and the end-to-end tests.
+add_library(cdpm_design INTERFACE)
 add_library(cdpm::design ALIAS cdpm_design)
-target_include_directories(cdpm_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/runtime/src)
-target_compile_definitions(cdpm_design PUBLIC CDPM_VERSION="${PROJECT_VERSION}"
-                                              CDPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(cdpm_design PUBLIC cdpm::runtime Eigen3::Eigen nlohmann_json::nlohmann_json
-                                          PkgConfig::IPOPT NLopt::nlopt Threads::Threads
-                                  PRIVATE cdpm_warnings)
+target_link_libraries(cdpm_design INTERFACE cdpm::report cdpm::pipeline)
 
 # The command: every subcommand is one file in cli/ that registers itself.
 file(GLOB CDPM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)

@@ -4,8 +4,19 @@ if(CDPM_FUZZ)
   # The fuzz build (make fuzz, its own build dir): coverage and sanitizers in the library too.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
 endif()
-file(GLOB CDPM_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc
-                                              ${CMAKE_CURRENT_SOURCE_DIR}/src/json/*.cc)
+# cdpm::json_internal — the project's JSON reader with errors that name the path, the value and
+# the rule (internal/json/json_field.h). The runtime's loaders use it, and so do design/'s readers
+# of trajectory and context files; its header is never installed nor included by a public header.
+add_library(cdpm_json_internal STATIC ${CMAKE_CURRENT_SOURCE_DIR}/internal/json/json_field.cc)
+add_library(cdpm::json_internal ALIAS cdpm_json_internal)
+set_target_properties(cdpm_json_internal PROPERTIES EXPORT_NAME json_internal)
+target_compile_features(cdpm_json_internal PUBLIC cxx_std_17)
+target_include_directories(cdpm_json_internal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/internal>
+                                                     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(cdpm_json_internal PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                         PRIVATE $<BUILD_INTERFACE:cdpm_warnings>)
+
+file(GLOB CDPM_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(cdpm_runtime STATIC ${CDPM_RUNTIME_SOURCES})
 add_library(cdpm::runtime ALIAS cdpm_runtime)
 set_target_properties(cdpm_runtime PROPERTIES OUTPUT_NAME cdpm_runtime EXPORT_NAME runtime)
@@ -14,19 +25,19 @@ target_include_directories(cdpm_runtime PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cdpm_runtime PUBLIC cxx_std_17)
 target_compile_definitions(cdpm_runtime PRIVATE CDPM_RUNTIME_VERSION="${PROJECT_VERSION}")
-# nlohmann_json is header-only and used only in src/, so an installed cdpm::runtime needs nothing
-# of it; the warnings target exists only in this build. Hence both are build-interface only.
+# nlohmann_json is header-only and used only in src/ and internal/, so an installed cdpm::runtime
+# needs nothing of it; the warnings target exists only in this build. The static JSON helper is
+# installed beside the runtime (a link-only dependency of a static library).
 target_link_libraries(cdpm_runtime PUBLIC Eigen3::Eigen
-                                   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                   PRIVATE cdpm_json_internal
+                                           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                                            $<BUILD_INTERFACE:cdpm_warnings>)
-# src/json/json_field.h is the project's internal JSON reader (also used by design/, privately).
-target_include_directories(cdpm_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # Install: find_package(cdpm) in another project gives cdpm::runtime (and finds Eigen3).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(CDPM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cdpm)
-install(TARGETS cdpm_runtime EXPORT cdpmTargets
+install(TARGETS cdpm_runtime cdpm_json_internal EXPORT cdpmTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,11 +1,11 @@
 find_package(GTest REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/CdpmTest.cmake)
 
-# Each part owns its folder and its CMakeLists.txt there.
-foreach(part runtime model synthesis simulation cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    if(part STREQUAL "runtime" OR CDPM_BUILD_DESIGN)
-      add_subdirectory(${part})
-    endif()
-  endif()
-endforeach()
+# tests/<layer>/ mirrors the code; each folder's tests link that layer (and what it needs below),
+# so a model test binary does not link Ipopt or NLopt.
+add_subdirectory(runtime)
+if(CDPM_BUILD_DESIGN)
+  foreach(layer trajectory model synthesis pipeline simulation report cli)
+    add_subdirectory(${layer})
+  endforeach()
+endif()

@@ -12,6 +12,7 @@
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/schedule_validation.h"
+#include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/study_report.h"
 #include "cdpm/design/trajectory.h"

@@ -4,6 +4,7 @@
 
 #include "arg_parser.h"
 #include "cdpm/design/fe_model.h"
+#include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"

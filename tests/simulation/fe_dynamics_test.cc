@@ -1,6 +1,6 @@
 // The FE model in time (design/src/simulation/fe_dynamics.h) against the model's own functions,
 // and the energy of the free machine.
-#include "simulation/fe_dynamics.h"
+#include "fe_dynamics.h"
 
 #include <gtest/gtest.h>
 

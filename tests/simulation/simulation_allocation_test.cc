@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
 
 namespace {

@@ -1,14 +1,14 @@
 // Finite-difference checks of the synthesis problem's derivatives (objective and constraint
 // slots, from eigenvalue sensitivities dλ = u dA v) for every actuator model and goal form.
-#include "synthesis/synthesis_problem.h"
+#include "synthesis_problem.h"
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "synthesis/first_order_plant.h"
-#include "synthesis/spectrum.h"
+#include "first_order_plant.h"
+#include "spectrum.h"
 #include "synthesis/synthesis_test_models.h"
 
 namespace cdpm::detail {

@@ -1,0 +1,179 @@
+#include "fe_dynamics.h"
+
+#include <cmath>
+
+#include "cdpm/design/cable_element.h"
+#include "cdpm/design/fe_forces.h"
+#include "cdpm/runtime/demand.h"
+
+namespace cdpm::detail {
+namespace {
+
+// Position of entry (row, col) in the values of a compressed column-major matrix; −1 if absent.
+int ValueIndex(const Eigen::SparseMatrix<double>& m, int row, int col) {
+  for (int e = m.outerIndexPtr()[col]; e < m.outerIndexPtr()[col + 1]; ++e) {
+    if (m.innerIndexPtr()[e] == row) return e;
+  }
+  return -1;
+}
+
+// The values of a dense matrix at the pattern's positions; every nonzero must be in the pattern.
+Eigen::VectorXd ValuesOnPattern(const Eigen::MatrixXd& dense, const Eigen::SparseMatrix<double>& p) {
+  Eigen::VectorXd values(p.nonZeros());
+  double covered = 0.0;
+  for (int col = 0; col < p.outerSize(); ++col) {
+    for (int e = p.outerIndexPtr()[col]; e < p.outerIndexPtr()[col + 1]; ++e) {
+      values[e] = dense(p.innerIndexPtr()[e], col);
+      covered += std::abs(values[e]);
+    }
+  }
+  CDPM_DEMAND(std::abs(covered - dense.cwiseAbs().sum()) <= 1e-12 * (1.0 + covered));
+  return values;
+}
+
+}  // namespace
+
+FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
+    : model_(model),
+      lengths_(lengths),
+      alpha_(model.robot().rayleigh_alpha),
+      beta_(model.robot().rayleigh_beta) {
+  CDPM_DEMAND(lengths_ != nullptr);
+  const int ndof = model.num_dofs(), num_cables = model.num_cables();
+  const int n = model.elements_per_cable();
+  // The pattern: ComputeForcesSparse's at straight chords (it depends on the model only).
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(num_cables);
+  Eigen::VectorXd x0(ndof);
+  for (int i = 0; i < num_cables; ++i) {
+    for (int k = 1; k < n; ++k) {
+      x0.segment<3>(model.NodeDof(i, k)) = model.anchor(i) * (1.0 - double(k) / n);
+    }
+  }
+  x0.tail<3>().setZero();
+  ComputeForcesSparse(model, x0, ones, nullptr, &pattern_);
+  pattern_.makeCompressed();
+  pattern_.coeffs().setZero();
+  scatter_.resize(num_cables * n);
+  for (int i = 0; i < num_cables; ++i) {
+    for (int k = 1; k <= n; ++k) {
+      const int a = model.NodeDof(i, k - 1), b = model.NodeDof(i, k);
+      std::array<int, 36>& s = scatter_[i * n + k - 1];
+      const int rows[4] = {b, a, a, b}, cols[4] = {b, a, b, a};
+      for (int blk = 0; blk < 4; ++blk) {
+        for (int q = 0; q < 3; ++q) {
+          for (int p = 0; p < 3; ++p) {
+            const bool present = rows[blk] >= 0 && cols[blk] >= 0;
+            s[9 * blk + 3 * q + p] = present ? ValueIndex(pattern_, rows[blk] + p, cols[blk] + q) : -1;
+            CDPM_DEMAND(!present || s[9 * blk + 3 * q + p] >= 0);
+          }
+        }
+      }
+    }
+  }
+  // Affine decompositions of M(L) and of the gravity forces (exact: both are linear in each l_i).
+  mass_base_ = ValuesOnPattern(MassMatrix(model, ones), pattern_);
+  gravity_base_ = GravityForces(model, ones);
+  mass_per_length_.resize(pattern_.nonZeros(), num_cables);
+  gravity_per_length_.resize(ndof, num_cables);
+  for (int i = 0; i < num_cables; ++i) {
+    Eigen::VectorXd twice = ones;
+    twice[i] = 2.0;
+    mass_per_length_.col(i) = ValuesOnPattern(MassMatrix(model, twice), pattern_) - mass_base_;
+    gravity_per_length_.col(i) = GravityForces(model, twice) - gravity_base_;
+  }
+  mass_base_ -= mass_per_length_.rowwise().sum();
+  gravity_base_ -= gravity_per_length_.rowwise().sum();
+  L_ = ones;
+  stiffness_ = pattern_;
+  mass_ = pattern_;
+  product_.setZero(ndof);
+  element_tension_.setZero(num_cables, n);
+}
+
+bool FeDynamics::mass_is_diagonal() const {
+  return model_.robot().mass_model == MassModel::kLumped;
+}
+
+void FeDynamics::AssembleMass(const Eigen::VectorXd& L, Eigen::SparseMatrix<double>* mass) const {
+  CDPM_DEMAND(mass->nonZeros() == pattern_.nonZeros());
+  Eigen::Map<Eigen::VectorXd> values(mass->valuePtr(), mass->nonZeros());
+  values = mass_base_;
+  values.noalias() += mass_per_length_ * L;
+}
+
+void FeDynamics::Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L,
+                          Eigen::VectorXd* force, Eigen::SparseMatrix<double>* stiffness) {
+  const int n = model_.elements_per_cable();
+  if (force) {
+    *force = gravity_base_;
+    force->noalias() += gravity_per_length_ * L;
+  }
+  double* kv = nullptr;
+  if (stiffness) {
+    CDPM_DEMAND(stiffness->nonZeros() == pattern_.nonZeros());
+    stiffness->coeffs().setZero();
+    kv = stiffness->valuePtr();
+  }
+  for (int i = 0; i < model_.num_cables(); ++i) {
+    const double l = model_.ElementLength(L, i), ea = model_.axial_stiffness(i);
+    for (int k = 1; k <= n; ++k) {
+      const int a = model_.NodeDof(i, k - 1), b = model_.NodeDof(i, k);
+      const CableElementState s = EvaluateCableElement(model_.NodePosition(x, i, k - 1),
+                                                       model_.NodePosition(x, i, k), l, ea);
+      element_tension_(i, k - 1) = s.tension;
+      if (s.slack) continue;  // zero force, zero stiffness (the pattern keeps its zeros)
+      if (force) {
+        const Eigen::Vector3d f = s.tension * s.direction;
+        if (a >= 0) force->segment<3>(a) += f;
+        force->segment<3>(b) -= f;
+      }
+      if (kv) {
+        const std::array<int, 36>& map = scatter_[i * n + k - 1];
+        for (int e = 0; e < 9; ++e) {
+          const double value = s.stiffness.data()[e];
+          kv[map[e]] += value;  // bb
+          if (map[9 + e] >= 0) {
+            kv[map[9 + e]] += value;   // aa
+            kv[map[18 + e]] -= value;  // ab
+            kv[map[27 + e]] -= value;  // ba
+          }
+        }
+      }
+    }
+  }
+}
+
+void FeDynamics::Evaluate(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                          Eigen::VectorXd* f, Eigen::SparseMatrix<double>* stiffness,
+                          Eigen::SparseMatrix<double>* damping) {
+  lengths_->Lengths(t, &L_);
+  const bool damped = has_damping();
+  Eigen::SparseMatrix<double>* k = stiffness ? stiffness : (beta_ > 0 ? &stiffness_ : nullptr);
+  Assemble(x, L_, f, k);
+  if (!damped) {
+    if (damping) damping->coeffs().setZero();
+    return;
+  }
+  AssembleMass(L_, &mass_);
+  // f −= (α M + β K) v.
+  if (alpha_ > 0) {
+    product_.noalias() = mass_ * v;
+    *f -= alpha_ * product_;
+  }
+  if (beta_ > 0) {
+    product_.noalias() = *k * v;
+    *f -= beta_ * product_;
+  }
+  if (damping) {
+    Eigen::Map<Eigen::VectorXd> c(damping->valuePtr(), damping->nonZeros());
+    c = alpha_ * Eigen::Map<const Eigen::VectorXd>(mass_.valuePtr(), mass_.nonZeros());
+    if (beta_ > 0) c += beta_ * Eigen::Map<const Eigen::VectorXd>(k->valuePtr(), k->nonZeros());
+  }
+}
+
+void FeDynamics::Mass(double t, Eigen::SparseMatrix<double>* mass) {
+  lengths_->Lengths(t, &L_);
+  AssembleMass(L_, mass);
+}
+
+}  // namespace cdpm::detail

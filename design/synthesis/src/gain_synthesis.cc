@@ -1,0 +1,491 @@
+#include "cdpm/design/gain_synthesis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "cdpm/runtime/demand.h"
+#include "cdpm/runtime/input_error.h"
+#include "first_order_plant.h"
+#include "nlp.h"
+#include "spectrum.h"
+#include "synthesis_problem.h"
+
+namespace cdpm {
+
+namespace {
+
+// Independent-check tolerance on the floors (the optimiser meets them to 1e-8 on its model;
+// this absorbs the modal truncation's error before the full model is used).
+constexpr double kCheckTolerance = 1e-6;
+
+void Require(bool ok, const char* field, double value, const char* rule) {
+  if (ok) return;
+  std::ostringstream out;
+  out << "synthesis." << field << " = " << value << ": " << rule;
+  throw InputError(out.str());
+}
+
+
+}  // namespace
+
+void SynthesisOptions::Validate() const {
+  auto finite = [](double x) { return std::isfinite(x); };
+  Require(finite(participation_min) && participation_min > 0.0 && participation_min <= 1.0,
+          "participation_min", participation_min, "must be in (0, 1]");
+  Require(finite(decay_min) && decay_min >= 0.0, "decay_min", decay_min, "must be >= 0 [1/s]");
+  Require(finite(damping_target) && damping_target > 0.0 && damping_target <= 1.0,
+          "damping_target", damping_target, "must be in (0, 1]");
+  Require(finite(stability_margin) && stability_margin >= 0.0, "stability_margin",
+          stability_margin, "must be >= 0 [1/s]");
+  Require(finite(gain_bound) && gain_bound > 0.0, "gain_bound", gain_bound, "must be > 0");
+  Require(finite(leak_min) && leak_min >= 0.0, "leak_min", leak_min, "must be >= 0 [1/s]");
+  Require(finite(leak_max) && leak_max >= leak_min, "leak_max", leak_max,
+          "must be finite and >= leak_min");
+  Require(finite(tie_tolerance) && tie_tolerance >= 0.0, "tie_tolerance", tie_tolerance,
+          "must be >= 0");
+  Require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  Require(finite(tolerance) && tolerance > 0.0 && tolerance < 1.0, "tolerance", tolerance,
+          "must be in (0, 1)");
+  Require(finite(modal_cutoff_hz) && modal_cutoff_hz >= 0.0, "modal_cutoff_hz", modal_cutoff_hz,
+          "must be >= 0 [Hz] (0: full model)");
+  Require(finite(modal_coupling_min) && modal_coupling_min >= 0.0, "modal_coupling_min",
+          modal_coupling_min, "must be >= 0");
+}
+
+const char* ToString(SynthesisStatus status) {
+  switch (status) {
+    case SynthesisStatus::kConverged: return "converged";
+    case SynthesisStatus::kMaxIterations: return "max-iterations";
+    case SynthesisStatus::kInfeasible: return "infeasible";
+    case SynthesisStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+using detail::GainLayout;
+using detail::NlpCode;
+using detail::NlpOutcome;
+using detail::ProblemSpec;
+using detail::Spectrum;
+using detail::SynthesisProblem;
+
+// Everything a run needs about the configuration, in the plant's normalised units
+// (k̂_T = K_T · d_ref, see gain_synthesis.h).
+struct Setup {
+  const LinearModel& model;
+  ActuatorModel actuator;
+  SynthesisOptions options;
+  double d_ref = 1.0;
+  GainLayout layout;
+};
+
+Setup MakeSetup(const LinearModel& model, const ActuatorModel& actuator,
+                const SynthesisOptions& options) {
+  options.Validate();
+  actuator.Validate();
+  Setup setup{model, actuator, options, 1.0, GainLayout{}};
+  CDPM_DEMAND(model.num_cables() > 0 && model.feedthrough.size() == model.num_cables());
+  setup.d_ref = model.feedthrough.cwiseAbs().mean();
+  CDPM_DEMAND(setup.d_ref > 0.0);
+  const bool rate = actuator.kind == ActuatorKind::kRate;
+  setup.layout.num_cables = model.num_cables();
+  setup.layout.structure = options.structure;
+  setup.layout.leak_free = rate && options.leak_min < options.leak_max;
+  setup.layout.leak_fixed = rate ? options.leak_min : 0.0;
+  return setup;
+}
+
+Gains ToPhysical(const Setup& setup, const Eigen::VectorXd& k) {
+  Gains gains;
+  setup.layout.Unpack(k, &gains.K_T, &gains.K_L);
+  gains.K_T /= setup.d_ref;
+  return gains;
+}
+
+NlpOutcome Solve(const Setup& setup, detail::Nlp& nlp, const Eigen::VectorXd& x0) {
+  detail::NlpSettings settings;
+  settings.max_iterations = setup.options.max_iterations;
+  settings.tolerance = setup.options.tolerance;
+  settings.cobyla_start = setup.options.nlopt_cobyla_start;
+  return setup.options.solver == SolverBackend::kIpopt ? detail::SolveWithIpopt(nlp, x0, settings)
+                                                       : detail::SolveWithNlopt(nlp, x0, settings);
+}
+
+ProblemSpec BaseSpec(const Setup& setup) {
+  ProblemSpec spec;
+  spec.stability_margin = setup.options.stability_margin;
+  spec.participation_min = setup.options.participation_min;
+  spec.gain_bound = setup.options.gain_bound;
+  spec.leak_min = setup.options.leak_min;
+  spec.leak_max = setup.options.leak_max;
+  return spec;
+}
+
+struct GoalRun {
+  Eigen::VectorXd k;
+  NlpOutcome outcome;  // of the run that produced k
+  int iterations = 0;
+  int evaluations = 0;
+};
+
+// Runs one epigraph problem (maximise t) from k0.
+GoalRun RunEpigraph(const Setup& setup, Spectrum* spectrum, const ProblemSpec& spec,
+                    const Eigen::VectorXd& k0) {
+  SynthesisProblem problem(spectrum, setup.layout, spec);
+  double t0 = 0.0;
+  if (!problem.EpigraphStart(k0, &t0)) t0 = 0.0;
+  Eigen::VectorXd x0(k0.size() + 1);
+  x0 << k0, t0;
+  GoalRun run;
+  run.outcome = Solve(setup, problem, x0);
+  run.k = run.outcome.x.head(k0.size());
+  run.iterations = run.outcome.iterations;
+  return run;
+}
+
+GoalRun RunNorm(const Setup& setup, Spectrum* spectrum, ProblemSpec spec,
+                const Eigen::VectorXd& k0) {
+  spec.minimise_norm = true;
+  spec.norm_scale = std::max(k0.norm(), 1.0);
+  SynthesisProblem problem(spectrum, setup.layout, spec);
+  GoalRun run;
+  run.outcome = Solve(setup, problem, k0);
+  run.k = run.outcome.x;
+  run.iterations = run.outcome.iterations;
+  return run;
+}
+
+// min ζ, min σ over the EE modes and the spectral abscissa of the spectrum at k.
+struct Minima {
+  double damping = 1.0;
+  double decay = std::numeric_limits<double>::infinity();
+  double abscissa = 0.0;
+};
+bool MinimaAt(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k, Minima* out) {
+  Eigen::MatrixXd K_T;
+  Eigen::VectorXd K_L;
+  setup.layout.Unpack(k, &K_T, &K_L);
+  if (!spectrum->Decompose(K_T, K_L)) return false;
+  *out = Minima{};
+  out->abscissa = spectrum->spectral_abscissa();
+  for (const detail::SpectrumMode& mode : spectrum->modes()) {
+    if (mode.participation < setup.options.participation_min) continue;
+    out->damping = std::min(out->damping, mode.damping);
+    out->decay = std::min(out->decay, mode.decay);
+  }
+  return true;
+}
+
+// Extra margins on the floors while optimising on a reduced model, so that its truncation
+// error (measured ~1e-3 on σ and ζ at the paper case) does not fail the full-model check and
+// force the (~20x more expensive) full-model continuation.
+struct FloorMargins {
+  double damping = 0.0;
+  double decay = 0.0;  // [1/s]
+};
+constexpr FloorMargins kReducedMargins{2e-3, 1e-2};
+
+GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0,
+                FloorMargins margins) {
+  SynthesisOptions o = setup.options;
+  o.decay_min += margins.decay;
+  o.damping_target += margins.damping;
+  ProblemSpec spec = BaseSpec(setup);
+  GoalRun run;
+  switch (o.goal) {
+    case SynthesisGoal::kMaxDamping: {
+      spec.epigraph = ProblemSpec::Epigraph::kDamping;
+      spec.decay_floor = o.decay_min;
+      run = RunEpigraph(setup, spectrum, spec, k0);
+      Minima at;
+      if (o.tie_tolerance <= 0.0 || run.outcome.code != NlpCode::kConverged ||
+          !MinimaAt(setup, spectrum, run.k, &at)) {
+        break;
+      }
+      // Phase 2: the smallest gain norm keeping min ζ >= ζ* − tie_tolerance.
+      ProblemSpec tie = BaseSpec(setup);
+      tie.damping_floor = at.damping - o.tie_tolerance;
+      tie.decay_floor = o.decay_min;
+      GoalRun second = RunNorm(setup, spectrum, tie, run.k);
+      if (second.outcome.code == NlpCode::kConverged) {
+        second.iterations += run.iterations;
+        run = second;
+      } else {
+        run.iterations += second.iterations;
+      }
+      break;
+    }
+    case SynthesisGoal::kMaxDecay:
+      spec.epigraph = ProblemSpec::Epigraph::kDecay;
+      spec.damping_floor = o.damping_target;
+      run = RunEpigraph(setup, spectrum, spec, k0);
+      break;
+    case SynthesisGoal::kMinEffort:
+      spec.damping_floor = o.damping_target;
+      run = RunNorm(setup, spectrum, spec, k0);
+      break;
+  }
+  return run;
+}
+
+// The constraints of the goal, checked on the independent full-model figures: every violated
+// one, "; "-separated; empty if all are met.
+std::string Violation(const SynthesisOptions& o, const ClosedLoopFigures& f) {
+  std::ostringstream out;
+  const char* separator = "";
+  if (!f.stable) {
+    out << "unstable: spectral abscissa " << f.spectral_abscissa << " 1/s >= 0";
+    separator = "; ";
+  }
+  if (o.goal == SynthesisGoal::kMaxDamping && f.num_ee_modes > 0 &&
+      f.min_ee_decay < o.decay_min - kCheckTolerance) {
+    out << separator << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min
+        << " 1/s";
+  }
+  if (o.goal != SynthesisGoal::kMaxDamping &&
+      f.min_ee_damping < o.damping_target - kCheckTolerance) {
+    out << separator << "min EE damping " << f.min_ee_damping << " < damping_target "
+        << o.damping_target;
+  }
+  return out.str();
+}
+
+std::string Figures(const ClosedLoopFigures& f) {
+  char text[200];
+  std::snprintf(text, sizeof(text),
+                "min EE damping %.6g, min EE decay %.6g 1/s, spectral abscissa %.6g 1/s, "
+                "%d EE modes",
+                f.min_ee_damping, f.min_ee_decay, f.spectral_abscissa, f.num_ee_modes);
+  return text;
+}
+
+SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
+                       const char* what) {
+  SynthesisResult result;
+  result.gains = ToPhysical(setup, run.k);
+  result.figures = AnalyzeClosedLoop(setup.model, setup.actuator, result.gains,
+                                     setup.options.participation_min);
+  result.native_code = run.outcome.native_code;
+  result.iterations = run.iterations;
+  result.evaluations = evaluations;
+  const std::string violation = Violation(setup.options, result.figures);
+  std::string head = std::string(SynthesisGoalName(setup.options.goal)) + " (" + what + "): ";
+  switch (run.outcome.code) {
+    case NlpCode::kConverged:
+      result.status = violation.empty() ? SynthesisStatus::kConverged : SynthesisStatus::kInfeasible;
+      break;
+    case NlpCode::kMaxIterations: result.status = SynthesisStatus::kMaxIterations; break;
+    case NlpCode::kInfeasible: result.status = SynthesisStatus::kInfeasible; break;
+    case NlpCode::kFailed: result.status = SynthesisStatus::kFailed; break;
+  }
+  if (result.status == SynthesisStatus::kInfeasible) {
+    head += "no gains within the bounds meet the constraints (" +
+            (violation.empty() ? std::string("see the figures") : violation) + "); ";
+  } else if (!violation.empty()) {
+    head += violation + "; ";
+  }
+  result.message = head + Figures(result.figures) + "; " + run.outcome.message;
+  return result;
+}
+
+// The baseline's 1-D search: K_T = g·I (plant units), K_L = leak·1 fixed. Merit: the goal's
+// figure where the constraints hold, minus the violation (shifted below any feasible merit).
+struct ScanOutcome {
+  double g = 0.0;
+  double merit = -std::numeric_limits<double>::infinity();
+  bool feasible = false;
+  int evaluations = 0;
+};
+
+ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, double leak) {
+  const SynthesisOptions& o = setup.options;
+  const int N = setup.model.num_cables();
+  const Eigen::VectorXd K_L = Eigen::VectorXd::Constant(
+      N, setup.actuator.kind == ActuatorKind::kRate ? leak : 0.0);
+  ScanOutcome best;
+  int evaluations = 0;
+  auto merit = [&](double g, bool* feasible) {
+    ++evaluations;
+    *feasible = false;
+    if (!spectrum->Decompose(g * Eigen::MatrixXd::Identity(N, N), K_L)) {
+      return -std::numeric_limits<double>::infinity();
+    }
+    double damping = 1.0, decay = 1e4;
+    for (const detail::SpectrumMode& mode : spectrum->modes()) {
+      if (mode.participation < o.participation_min) continue;
+      damping = std::min(damping, mode.damping);
+      decay = std::min(decay, mode.decay);
+    }
+    double violation = std::max(0.0, spectrum->spectral_abscissa() + o.stability_margin);
+    if (o.goal == SynthesisGoal::kMaxDamping) {
+      violation += std::max(0.0, o.decay_min - decay);
+    } else {
+      violation += std::max(0.0, o.damping_target - damping);
+    }
+    *feasible = violation == 0.0;
+    switch (o.goal) {
+      case SynthesisGoal::kMaxDamping: return *feasible ? damping : -1.0 - violation;
+      case SynthesisGoal::kMaxDecay: return *feasible ? decay : -1e4 - violation;
+      case SynthesisGoal::kMinEffort: return *feasible ? -std::abs(g) : -1e6 - violation;
+    }
+    return 0.0;
+  };
+  // Log-spaced grid over both signs, |g| in [1e-3, 1] · gain_bound.
+  constexpr int kGrid = 24;
+  auto grid = [&](int sign, int i) {
+    return sign * o.gain_bound * std::pow(10.0, -3.0 + 3.0 * i / (kGrid - 1));
+  };
+  int best_sign = -1, best_i = 0;
+  for (int sign : {-1, 1}) {
+    for (int i = 0; i < kGrid; ++i) {
+      bool feasible = false;
+      const double m = merit(grid(sign, i), &feasible);
+      if (m > best.merit) {
+        best = {grid(sign, i), m, feasible, 0};
+        best_sign = sign;
+        best_i = i;
+      }
+    }
+  }
+  // Refine in log|g| between the best point's neighbours.
+  double lo = std::log(std::abs(grid(best_sign, std::max(best_i - 1, 0))));
+  double hi = std::log(std::abs(grid(best_sign, std::min(best_i + 1, kGrid - 1))));
+  auto at = [&](double log_g, bool* feasible) { return merit(best_sign * std::exp(log_g), feasible); };
+  auto keep = [&](double log_g, double m, bool feasible) {
+    if (m > best.merit) best = {best_sign * std::exp(log_g), m, feasible, 0};
+  };
+  if (o.goal == SynthesisGoal::kMinEffort && best.feasible) {
+    // Bisection on the feasibility boundary: the smallest |g| that meets ζ_target.
+    hi = std::log(std::abs(best.g));
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      bool feasible = false;
+      const double m = at(mid, &feasible);
+      if (feasible) {
+        keep(mid, m, feasible);
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+  } else {
+    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+    double a = hi - r * (hi - lo), b = lo + r * (hi - lo);
+    bool fa = false, fb = false;
+    double ma = at(a, &fa), mb = at(b, &fb);
+    for (int it = 0; it < 40; ++it) {
+      if (ma >= mb) {
+        keep(a, ma, fa);
+        hi = b; b = a; mb = ma; fb = fa;
+        a = hi - r * (hi - lo);
+        ma = at(a, &fa);
+      } else {
+        keep(b, mb, fb);
+        lo = a; a = b; ma = mb; fa = fb;
+        b = lo + r * (hi - lo);
+        mb = at(b, &fb);
+      }
+    }
+    keep(a, ma, fa);
+    keep(b, mb, fb);
+  }
+  best.evaluations = evaluations;
+  return best;
+}
+
+}  // namespace
+
+SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& actuator,
+                                const SynthesisOptions& options, const Gains* warm_start) {
+  Setup setup = MakeSetup(model, actuator, options);
+  const int N = model.num_cables();
+  const double unit = 1.0 / setup.d_ref;
+  Spectrum reduced(model,
+                   detail::ModalPlant(model,
+                                      {options.modal_cutoff_hz,
+                                       options.modal_cutoff_hz > 0 ? options.modal_coupling_min : 0.0},
+                                      unit),
+                   actuator);
+  const bool is_reduced = reduced.plant().num_states() < 2 * model.num_dofs();
+
+  Eigen::VectorXd k0;
+  if (warm_start != nullptr) {
+    warm_start->Validate(N, "warm_start");
+    k0 = setup.layout.Pack(warm_start->K_T * setup.d_ref, warm_start->K_L);
+  } else {
+    const double leak = std::clamp(2.0 * options.decay_min, options.leak_min, options.leak_max);
+    const double g = ScanGain(setup, &reduced, leak).g;
+    k0 = setup.layout.Pack(g * Eigen::MatrixXd::Identity(N, N), Eigen::VectorXd::Constant(N, leak));
+  }
+  {  // clamp into the bounds
+    SynthesisProblem bounds(&reduced, setup.layout, [&] {
+      ProblemSpec s = BaseSpec(setup);
+      s.minimise_norm = true;
+      return s;
+    }());
+    k0 = k0.cwiseMax(bounds.lower()).cwiseMin(bounds.upper());
+  }
+  // Reduced-model evaluations are cheap (0.06 ms vs 3.5 ms at the paper case): 3x the budget.
+  Setup reduced_setup = setup;
+  if (is_reduced) reduced_setup.options.max_iterations *= 3;
+  GoalRun run = RunGoal(reduced_setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
+  SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
+  if (is_reduced && (!Violation(options, result.figures).empty() ||
+                     result.status != SynthesisStatus::kConverged)) {
+    // The truncated model missed something: continue on the full model from here.
+    Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
+    GoalRun polish = RunGoal(setup, &full, run.k, FloorMargins{});
+    polish.iterations += run.iterations;
+    result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
+                    "reduced, then full model");
+  }
+  return result;
+}
+
+}  // namespace cdpm
+
+namespace cdpm {
+
+SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorModel& actuator,
+                                      const SynthesisOptions& options, double leak) {
+  Setup setup = MakeSetup(model, actuator, options);
+  Require(std::isfinite(leak) && leak >= 0.0, "leak", leak, "must be >= 0 [1/s]");
+  setup.layout.structure = GainStructure::kDiagonal;
+  setup.layout.leak_free = false;
+  setup.layout.leak_fixed = actuator.kind == ActuatorKind::kRate ? leak : 0.0;
+  Spectrum full(model, detail::ModalPlant(model, {}, 1.0 / setup.d_ref), actuator);
+  const ScanOutcome scan = ScanGain(setup, &full, leak);
+  GoalRun run;
+  run.k = Eigen::VectorXd::Constant(model.num_cables(), scan.g);
+  run.iterations = scan.evaluations;
+  run.outcome.code = scan.feasible ? NlpCode::kConverged : NlpCode::kInfeasible;
+  char text[160];
+  std::snprintf(text, sizeof(text), "decentralised scan: K_T = g·I with g = %.6g m/(s·N)%s, leak %.6g 1/s",
+                scan.g / setup.d_ref, actuator.kind == ActuatorKind::kRate ? "" : " (m/N)",
+                setup.layout.leak_fixed);
+  run.outcome.message = text;
+  return Finish(setup, run, scan.evaluations, "scan");
+}
+
+const char* SynthesisGoalName(SynthesisGoal goal) {
+  switch (goal) {
+    case SynthesisGoal::kMaxDamping: return "max-damping";
+    case SynthesisGoal::kMaxDecay: return "max-decay";
+    case SynthesisGoal::kMinEffort: return "min-effort";
+  }
+  return "?";
+}
+
+const char* SolverBackendName(SolverBackend solver) {
+  return solver == SolverBackend::kIpopt ? "ipopt" : "nlopt";
+}
+
+const char* GainStructureName(GainStructure structure) {
+  return structure == GainStructure::kFull ? "full" : "diagonal";
+}
+
+}  // namespace cdpm

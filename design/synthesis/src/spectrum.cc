@@ -1,0 +1,132 @@
+#include "spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cdpm/design/ee_participation.h"
+#include "cdpm/runtime/demand.h"
+
+namespace cdpm::detail {
+namespace {
+
+// Diagonal similarity scaling by powers of 2 that equalises row and column norms (the
+// Parlett–Reinsch balancing of LAPACK's dgebal, without permutations): A ← S⁻¹ A S, exactly,
+// so eigenvalues are unchanged but their rounding errors scale with the balanced norm.
+void Balance(Eigen::MatrixXd* a, Eigen::VectorXd* scale) {
+  const int n = static_cast<int>(a->rows());
+  scale->setOnes(n);
+  for (bool converged = false; !converged;) {
+    converged = true;
+    for (int i = 0; i < n; ++i) {
+      const double c = a->col(i).cwiseAbs().sum() - std::abs((*a)(i, i));
+      const double r = a->row(i).cwiseAbs().sum() - std::abs((*a)(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0, cf = c, rf = r;
+      while (cf < rf / 2) {
+        f *= 2;
+        cf *= 2;
+        rf /= 2;
+      }
+      while (cf >= rf * 2) {
+        f /= 2;
+        cf /= 2;
+        rf *= 2;
+      }
+      if (cf + rf < 0.95 * (c + r)) {
+        converged = false;
+        (*scale)(i) *= f;
+        a->row(i) /= f;
+        a->col(i) *= f;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
+                         double winch_norm) {
+  if (displacement.norm() <= 1e-9 * winch_norm) return 0.0;
+  return EeParticipation(model, displacement);
+}
+
+Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
+    : model_(model), plant_(std::move(plant)), actuator_(actuator) {
+  rows_ = CommandRowsOf(plant_, actuator_);
+  num_states_ = ClosedLoopStateCount(0, plant_.num_cables(), actuator_) + plant_.num_states();
+}
+
+bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L) {
+  ++decompositions_;
+  K_T_ = K_T;
+  if (!AssembleClosedLoop(plant_, actuator_, K_T, K_L, &a_cl_)) return false;
+  if (!a_cl_.allFinite()) return false;
+  Balance(&a_cl_, &balance_);
+  solver_.compute(a_cl_, /*computeEigenvectors=*/true);
+  if (solver_.info() != Eigen::Success) return false;
+  vectors_ = balance_.asDiagonal() * solver_.eigenvectors();  // of the unbalanced A_cl
+  const Eigen::VectorXcd& lambda = solver_.eigenvalues();
+  modes_.clear();
+  spectral_abscissa_ = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < lambda.size(); ++k) {
+    spectral_abscissa_ = std::max(spectral_abscissa_, lambda(k).real());
+    if (lambda(k).imag() < 0.0) continue;
+    SpectrumMode mode;
+    mode.eigenvalue = lambda(k);
+    mode.decay = -lambda(k).real();
+    const double magnitude = std::abs(lambda(k));
+    mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
+    const Eigen::VectorXcd displacement =
+        plant_.displacement * vectors_.col(k).head(plant_.num_states());
+    const double winch = actuator_.kind == ActuatorKind::kRate
+                             ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
+                                                                             plant_.num_cables()).norm()
+                             : 0.0;
+    mode.participation = ModeParticipation(model_, displacement, winch);
+    mode.column = k;
+    modes_.push_back(mode);
+  }
+  return true;
+}
+
+void Spectrum::Sensitivities(const std::vector<int>& which,
+                             std::vector<EigenvalueSensitivity>* out) {
+  const int N = plant_.num_cables();
+  const int np = plant_.num_states();
+  out->resize(which.size());
+  if (which.empty()) return;
+  // Rows u_k of V⁻¹ for the requested columns k: solve Vᵀ y = e_k.
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(vectors_);
+  Eigen::MatrixXcd unit = Eigen::MatrixXcd::Zero(vectors_.rows(), which.size());
+  for (size_t i = 0; i < which.size(); ++i) unit(modes_[which[i]].column, i) = 1.0;
+  const Eigen::MatrixXcd left = lu.transpose().solve(unit);  // column i = u_kᵀ
+
+  Eigen::MatrixXcd i_gd, i_dg;  // (I + G D)⁻¹, (I + D G)⁻¹ (length; N × N)
+  if (actuator_.kind == ActuatorKind::kLength) {
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
+    i_gd = (I + K_T_ * plant_.D).inverse().cast<std::complex<double>>();
+    i_dg = (I + plant_.D * K_T_).inverse().cast<std::complex<double>>();
+  }
+  for (size_t i = 0; i < which.size(); ++i) {
+    const Eigen::VectorXcd v = vectors_.col(modes_[which[i]].column);
+    const Eigen::VectorXcd u = left.col(i);
+    EigenvalueSensitivity& s = (*out)[i];
+    if (actuator_.kind == ActuatorKind::kLength) {
+      // A = A_p − B H C, H = (I + G D)⁻¹ G: dH = (I + G D)⁻¹ dG (I + D G)⁻¹.
+      const Eigen::VectorXcd alpha = i_gd.transpose() * (plant_.B.transpose() * u);
+      const Eigen::VectorXcd beta = i_dg * (plant_.C * v);
+      s.dK_T = -alpha * beta.transpose();
+      s.dK_L = Eigen::VectorXcd::Zero(N);
+    } else {
+      // Only the command rows depend on K: row i = −c (K_T [C, D] + [0, K_L])_i.
+      const Eigen::VectorXcd v_l = v.segment(rows_.length_state, N);
+      const Eigen::VectorXcd tension = plant_.C * v.head(np) + plant_.D * v_l;  // ΔT of the mode
+      const Eigen::VectorXcd u_cmd = -rows_.factor * u.segment(rows_.first_row, N);
+      s.dK_T = u_cmd * tension.transpose();
+      s.dK_L = u_cmd.cwiseProduct(v_l);
+    }
+  }
+}
+
+}  // namespace cdpm::detail

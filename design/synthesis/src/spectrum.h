@@ -1,0 +1,77 @@
+#pragma once
+// The optimiser's view of the closed-loop spectrum: decomposes A_cl(K) of a FirstOrderPlant,
+// classifies the modes (EE participation) and gives first-order eigenvalue sensitivities
+//   dλ_k = u_k dA v_k,  u_k = e_kᵀ V⁻¹ (the left eigenvector with u_k v_k = 1),
+// exploiting that dA/dK only touches the command rows (rate) or is a rank-one product (length).
+#include <complex>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "cdpm/design/actuator_model.h"
+#include "cdpm/design/linear_model.h"
+#include "first_order_plant.h"
+
+namespace cdpm::detail {
+
+struct SpectrumMode {
+  std::complex<double> eigenvalue;  // λ, Im λ >= 0 (conjugate pairs once)
+  double damping = 0.0;             // ζ = −Re λ / |λ|
+  double decay = 0.0;               // σ = −Re λ
+  double participation = 0.0;       // EE participation π of the displacement part
+  int column = 0;                   // column of the eigenvector in the decomposition
+};
+
+// dλ/dK for one mode, in the plant's units: dK_T N × N, dK_L N (zero for length).
+struct EigenvalueSensitivity {
+  Eigen::MatrixXcd dK_T;
+  Eigen::VectorXcd dK_L;
+};
+
+// EE participation (model.md §6) of a closed-loop mode with physical displacement part Δx and
+// winch part ΔL (both [m]; empty for length). A mode that does not move the structure
+// (‖Δx‖ <= 1e-9 ‖ΔL‖, e.g. the prestress mode ΔL ∈ ker B) has π = 0: its displacement part is
+// rounding noise, whose π would be meaningless (1 for a model made of the EE alone).
+double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
+                         double winch_norm);
+
+class Spectrum final {
+ public:
+  // model: only its participation weights and ee_dof are read; it must outlive *this.
+  Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator);
+
+  // Assembles and decomposes A_cl for K_T (N × N), K_L (N) in the plant's units.
+  // Cost: one dense real eigen-decomposition with eigenvectors of the closed-loop size.
+  // Returns false if the closed loop does not exist (length: I + K_T D singular) or the
+  // decomposition failed.
+  bool Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L);
+
+  const std::vector<SpectrumMode>& modes() const { return modes_; }
+  double spectral_abscissa() const { return spectral_abscissa_; }
+  const FirstOrderPlant& plant() const { return plant_; }
+  int num_states() const { return num_states_; }
+  int decompositions() const { return decompositions_; }  // calls of Decompose so far
+
+  // Sensitivities of the modes modes()[which[i]] at the last decomposition.
+  // Cost: one complex LU of the eigenvector matrix, then O(n²) per mode.
+  void Sensitivities(const std::vector<int>& which, std::vector<EigenvalueSensitivity>* out);
+
+ private:
+  const LinearModel& model_;
+  FirstOrderPlant plant_;
+  ActuatorModel actuator_;
+  CommandRows rows_;
+  int num_states_ = 0;
+  Eigen::MatrixXd a_cl_;
+  Eigen::VectorXd balance_;  // A_cl = S A_b S⁻¹, S = diag(balance_)
+  Eigen::MatrixXd K_T_;
+  Eigen::EigenSolver<Eigen::MatrixXd> solver_;
+  Eigen::MatrixXcd vectors_;
+  std::vector<SpectrumMode> modes_;
+  double spectral_abscissa_ = 0.0;
+  int decompositions_ = 0;
+};
+
+}  // namespace cdpm::detail
