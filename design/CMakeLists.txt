@@ -22,11 +22,11 @@ function(cdpm_add_layer layer)
                                       PRIVATE ${ARG_PRIVATE_DEPS} cdpm_warnings)
 endfunction()
 
-cdpm_add_layer(support DEPS Threads::Threads)
+cdpm_add_layer(support DEPS Eigen3::Eigen Threads::Threads)
 target_compile_definitions(cdpm_support PUBLIC CDPM_VERSION="${PROJECT_VERSION}"
                                                CDPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cdpm_add_layer(trajectory DEPS cdpm::runtime Eigen3::Eigen PRIVATE_DEPS cdpm::json_internal)
-cdpm_add_layer(model DEPS cdpm::runtime Eigen3::Eigen)
+cdpm_add_layer(model DEPS cdpm::runtime cdpm::support Eigen3::Eigen)
 cdpm_add_layer(synthesis DEPS cdpm::model PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Threads::Threads)
 cdpm_add_layer(pipeline DEPS cdpm::synthesis cdpm::trajectory cdpm::support
                         PRIVATE_DEPS cdpm::json_internal)

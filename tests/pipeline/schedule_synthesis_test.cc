@@ -95,9 +95,10 @@ TEST_F(PaperCaseDesign, FiguresAreRecomputedFromAFreshLinearisation) {
   const GainSchedule schedule = GainSchedule::FromData(d.schedule);
   for (int k = 0; k < schedule.num_samples(); ++k) {
     const ScheduleSample& stored = schedule.data().samples[k];
-    const NominalPoint fresh = ComputeNominalPoint(
-        model, PaperCircle().Evaluate(stored.s), IkMethod::kSag, d.structural_alpha,
-        d.structural_beta, "test");
+    const TrajectoryPoint point = PaperCircle().Evaluate(stored.s);
+    const NominalPoint fresh =
+        ComputeNominalPoint(model, point.position, point.acceleration, IkMethod::kSag,
+                            StructuralDamping{d.structural_alpha, d.structural_beta}, "test");
     EXPECT_LT((fresh.equilibrium.ee_position() - PaperCircle().Evaluate(stored.s).position).norm(),
               1e-8);
     EXPECT_LT((fresh.equilibrium.L - stored.lengths).norm(), 1e-12);

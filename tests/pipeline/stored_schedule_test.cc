@@ -46,8 +46,10 @@ TEST(StoredSchedule, StillMeetsItsRecordedFigures) {
   for (int k = 0; k < schedule.num_samples(); ++k) {
     const ScheduleSample& sample = data.samples[k];
     const NominalPoint fresh =
-        ComputeNominalPoint(model, trajectory.Evaluate(sample.s), ik, prov.structural_alpha,
-                            prov.structural_beta, "sample " + std::to_string(k));
+        ComputeNominalPoint(model, trajectory.Evaluate(sample.s).position,
+                            trajectory.Evaluate(sample.s).acceleration, ik,
+                            StructuralDamping{prov.structural_alpha, prov.structural_beta},
+                            "sample " + std::to_string(k));
     EXPECT_LT((fresh.equilibrium.L - sample.lengths).norm(), 1e-9) << k;
     EXPECT_LT((fresh.equilibrium.tension_ee_end - sample.tensions_ref).norm(), 1e-6) << k;
     const ClosedLoopFigures f = AnalyzeClosedLoop(fresh.linear, actuator,
@@ -80,8 +82,10 @@ TEST(StoredSchedule, InterpolatedGainsAreStableBetweenSamples) {
     const double next = k + 1 < schedule.num_samples() ? data.samples[k + 1].s : data.s_max;
     const double s = 0.5 * (data.samples[k].s + next);
     Evaluate(schedule, s, &workspace, &evaluation);
-    const NominalPoint fresh = ComputeNominalPoint(model, trajectory.Evaluate(s), ik,
-                                                   prov.structural_alpha, prov.structural_beta, "mid");
+    const TrajectoryPoint point = trajectory.Evaluate(s);
+    const NominalPoint fresh = ComputeNominalPoint(
+        model, point.position, point.acceleration, ik,
+        StructuralDamping{prov.structural_alpha, prov.structural_beta}, "mid");
     const ClosedLoopFigures f = AnalyzeClosedLoop(
         fresh.linear, actuator, Gains{evaluation.K_T, evaluation.K_L},
         std::stod(prov.extras.at("participation_min")));

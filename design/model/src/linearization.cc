@@ -2,6 +2,7 @@
 
 #include "cdpm/design/cable_element.h"
 #include "cdpm/design/fe_forces.h"
+#include "cdpm/design/nominal_point.h"
 #include "cdpm/runtime/demand.h"
 
 namespace cdpm {
@@ -16,7 +17,7 @@ LinearModel Linearize(const FeModel& model, const Equilibrium& equilibrium) {
   LinearModel lm;
   ComputeForces(model, x, L, nullptr, &lm.stiffness);
   lm.mass = MassMatrix(model, L);
-  lm.damping = model.robot().rayleigh_alpha * lm.mass + model.robot().rayleigh_beta * lm.stiffness;
+  ApplyStructuralDamping(RobotDamping(model.robot()), &lm);
   lm.participation_weight = MassMatrixDiagonal(model, L);
   lm.ee_dof = model.ee_dof();
   lm.input.setZero(ndof, N);

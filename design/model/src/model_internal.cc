@@ -1,6 +1,6 @@
 #include "model_internal.h"
 
-#include <cstdio>
+#include "cdpm/design/number_format.h"
 
 #include "cdpm/runtime/demand.h"
 
@@ -30,14 +30,8 @@ double EeNodeWeight(const FeModel& model, const Eigen::VectorXd& L) {
   return mass * model.gravity();
 }
 
-std::string FormatNumber(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
-}
+std::string FormatNumber(double v) { return FormatSignificant(v, 6); }
 
-std::string FormatVector(const Eigen::Vector3d& v) {
-  return "(" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + ")";
-}
+std::string FormatVector(const Eigen::Vector3d& v) { return FormatVector3(v, 6); }
 
 }  // namespace cdpm::detail

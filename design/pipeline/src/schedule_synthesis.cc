@@ -261,6 +261,12 @@ class ScheduleDesigner final {
     return GoalValue(options_.synthesis, r.figures, NormalizedGainNorm(Linear(k), r.gains));
   }
 
+  NominalPoint NominalAt(const TrajectoryPoint& point, const std::string& label) const {
+    return ComputeNominalPoint(model_, point.position, point.acceleration, options_.ik,
+                               StructuralDamping{design_.structural_alpha, design_.structural_beta},
+                               label);
+  }
+
   void ChooseStructuralDamping() {
     const RobotDescription& robot = model_.robot();
     design_.structural_alpha = robot.rayleigh_alpha;
@@ -302,8 +308,7 @@ class ScheduleDesigner final {
                     " and " + std::to_string((k + 1) % count_) + ")"
               : SampleLabel(k, t);
       (mid ? mid_nominal_[k] : nominal_[k]) =
-          ComputeNominalPoint(model_, trajectory_.Evaluate(t), options_.ik,
-                              design_.structural_alpha, design_.structural_beta, label);
+          NominalAt(trajectory_.Evaluate(t), label);
       progress_.Tick();
     });
   }
@@ -680,34 +685,6 @@ std::vector<double> SampleTimes(const Trajectory& trajectory, int samples) {
 
 double NormalizedGainNorm(const LinearModel& model, const Gains& gains) {
   return NormalizedGains(model, gains).norm();
-}
-
-NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& point, IkMethod ik,
-                                 double structural_alpha, double structural_beta,
-                                 const std::string& label) {
-  NominalPoint nominal;
-  try {
-    nominal.equilibrium = SolveInverseKinematics(model, point.position, point.acceleration, ik);
-  } catch (const InputError& e) {
-    throw InputError(label + ": " + e.what());
-  }
-  const RobotDescription& robot = model.robot();
-  const Equilibrium& eq = nominal.equilibrium;
-  for (int i = 0; i < model.num_cables(); ++i) {
-    for (const auto& [tension, end] : {std::pair{eq.tension_ee_end[i], "EE"},
-                                       std::pair{eq.tension_anchor_end[i], "anchor"}}) {
-      if (tension < robot.tension_min || tension > robot.tension_max) {
-        throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
-                         "-end tension of " + Fixed(tension, 3) + " N, outside the limits [" +
-                         ShortestDouble(robot.tension_min) + ", " +
-                         ShortestDouble(robot.tension_max) + "] N");
-      }
-    }
-  }
-  nominal.linear = Linearize(model, eq);
-  nominal.linear.damping = structural_alpha * nominal.linear.mass +
-                           structural_beta * nominal.linear.stiffness;
-  return nominal;
 }
 
 ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& trajectory,

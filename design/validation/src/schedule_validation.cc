@@ -14,6 +14,7 @@
 #include "cdpm/design/closed_loop.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/linearization.h"
+#include "cdpm/design/nominal_point.h"
 #include "cdpm/design/static_equilibrium.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
@@ -140,7 +141,7 @@ std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const Schedul
         previous = eq;
         have_previous = true;
         LinearModel linear = Linearize(model, eq);
-        linear.damping = context.structural_alpha * linear.mass + context.structural_beta * linear.stiffness;
+        ApplyStructuralDamping(StructuralDamping{context.structural_alpha, context.structural_beta}, &linear);
         r.length_error = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
         r.figures = AnalyzeClosedLoop(linear, variant.actuator, Gains{evaluation.K_T, evaluation.K_L},
                                       context.targets.participation_min);

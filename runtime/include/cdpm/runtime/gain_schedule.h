@@ -5,6 +5,7 @@
 // ScheduleData and writes it through GainScheduleToJson; controllers load it with LoadGainSchedule.
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,26 @@ struct ScheduleProvenance {
   std::map<std::string, std::string> extras;  // free-form key/value pairs, kept verbatim
 };
 
+// What the schedule was designed for and how (docs/schedule-format.md, "design"): written by
+// `cdpm-design synthesize`, read back by validate, simulate and report so that none of them has to
+// guess. Absent in files written before the record existed (ScheduleData::design is then empty).
+struct ScheduleDesignRecord {
+  // The trajectory the samples lie on, as the trajectory file's JSON object (docs/trajectory-
+  // format.md) in compact text; the runtime keeps it verbatim and the design tools parse it.
+  std::string trajectory_json;
+  std::string ik;         // the nominal configuration's inverse kinematics: "massless" | "sag"
+  std::string goal;       // the synthesis goal, e.g. "max-damping", "baseline", "constant-gain"
+  std::string structure;  // K_T's structure: "full" | "diagonal"
+  int samples = 0;        // design samples along the trajectory, >= 2
+  double damping_target = 0.0;     // ζ target (or floor) of the EE modes [-], in [0, 1]
+  double decay_min = 0.0;          // σ floor of the EE modes [1/s], >= 0
+  double participation_min = 0.0;  // π_min: a mode is an EE mode when π >= π_min [-], in [0, 1]
+  double gain_bound = 0.0;         // bound on every normalised gain entry [-], > 0
+  // Where the provenance's structural_alpha/beta came from: "robot" (its Rayleigh coefficients),
+  // "given" (--beta), "assumed" (the robot states none; β assumed), "none".
+  std::string structural_damping;
+};
+
 struct ScheduleData {
   RobotDescription robot;  // embedded in full; its fingerprint is derived on write, checked on load
   ActuatorKind actuator = ActuatorKind::kRate;
@@ -60,6 +81,7 @@ struct ScheduleData {
   // the same as `interpolation` (files written before the field existed read unchanged).
   Interpolation nominal_interpolation = Interpolation::kPchip;
   ScheduleProvenance provenance;
+  std::optional<ScheduleDesignRecord> design;  // absent in files written before it existed
   std::vector<ScheduleSample> samples;  // >= 2, s strictly increasing
 };
 

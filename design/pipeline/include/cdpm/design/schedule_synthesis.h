@@ -21,6 +21,7 @@
 #include "cdpm/design/gain_synthesis.h"
 #include "cdpm/design/gains.h"
 #include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/nominal_point.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"
 
@@ -131,16 +132,6 @@ std::vector<double> SampleTimes(const Trajectory& trajectory, int samples);
 ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& trajectory,
                               const DesignOptions& options,
                               const DesignProgressCallback& progress = {});
-
-// The linearisation at one point of a trajectory: IK with the d'Alembert force, Linearize, and
-// C_d = α M + β K with the given coefficients. Throws InputError as DesignSchedule does, its
-// message starting with `label` (e.g. "trajectory at t = 2.5 s (sample 10)").
-struct NominalPoint {
-  Equilibrium equilibrium;
-  LinearModel linear;
-};
-NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& point, IkMethod ik, double structural_alpha, double structural_beta,
-                                 const std::string& label);
 
 // ‖[K_T·d_ref, K_L]‖_F with d_ref = mean_i |D_ii| of `model` (gain_synthesis.h's normalisation).
 double NormalizedGainNorm(const LinearModel& model, const Gains& gains);

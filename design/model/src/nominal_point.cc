@@ -1,0 +1,50 @@
+#include "cdpm/design/nominal_point.h"
+
+#include <utility>
+
+#include "cdpm/design/linearization.h"
+#include "cdpm/design/number_format.h"
+#include "cdpm/runtime/input_error.h"
+
+namespace cdpm {
+
+StructuralDamping RobotDamping(const RobotDescription& robot) {
+  return StructuralDamping{robot.rayleigh_alpha, robot.rayleigh_beta};
+}
+
+void ApplyStructuralDamping(const StructuralDamping& damping, LinearModel* linear) {
+  linear->damping = damping.alpha * linear->mass + damping.beta * linear->stiffness;
+}
+
+void CheckTensionLimits(const FeModel& model, const Equilibrium& eq, const std::string& label) {
+  const RobotDescription& robot = model.robot();
+  for (int i = 0; i < model.num_cables(); ++i) {
+    for (const auto& [tension, end] : {std::pair{eq.tension_ee_end[i], "EE"},
+                                       std::pair{eq.tension_anchor_end[i], "anchor"}}) {
+      if (tension < robot.tension_min || tension > robot.tension_max) {
+        throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
+                         "-end tension of " + FormatFixed(tension, 3) + " N, outside the limits [" +
+                         FormatShortest(robot.tension_min) + ", " +
+                         FormatShortest(robot.tension_max) + "] N");
+      }
+    }
+  }
+}
+
+NominalPoint ComputeNominalPoint(const FeModel& model, const Eigen::Vector3d& position,
+                                 const Eigen::Vector3d& acceleration, IkMethod ik,
+                                 const StructuralDamping& damping, const std::string& label,
+                                 const Equilibrium* warm_start) {
+  NominalPoint nominal;
+  try {
+    nominal.equilibrium = SolveInverseKinematics(model, position, acceleration, ik, warm_start);
+  } catch (const InputError& e) {
+    throw InputError(label + ": " + e.what());
+  }
+  CheckTensionLimits(model, nominal.equilibrium, label);
+  nominal.linear = Linearize(model, nominal.equilibrium);
+  ApplyStructuralDamping(damping, &nominal.linear);
+  return nominal;
+}
+
+}  // namespace cdpm
