@@ -31,7 +31,9 @@ void PrintSummary(const SimulationSummary& s, std::FILE* out) {
   row("cable-1 midpoint range", s.cable1_midpoint_range_mm, "mm");
   std::fprintf(out, "  min tension %.4g N, slack events %d, peak winch offset %.4g mm, rate %.4g mm/s\n",
                s.min_tension_n, s.slack_events, 1e3 * s.winch_offset_peak_m, 1e3 * s.winch_rate_peak_m_s);
-  if (s.status != "completed") std::fprintf(out, "  status: %s: %s\n", s.status.c_str(), s.message.c_str());
+  if (s.status != SimulationStatus::kCompleted) {
+    std::fprintf(out, "  status: %s: %s\n", SimulationStatusName(s.status), s.message.c_str());
+  }
 }
 
 int RunSimulate(const std::vector<std::string>& args) {

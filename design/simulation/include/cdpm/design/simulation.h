@@ -97,6 +97,18 @@ struct SimulationSeries {
   Eigen::MatrixXd command;                  // N × K, held controller output [m/s] rate, [m] length
 };
 
+enum class SimulationStatus {
+  kCompleted,
+  kNewtonFailure,
+  kNonFinite,
+  kDiverged,  // an element tension beyond kDivergedTensionFactor · tension_max (numerical blow-up)
+};
+// A tension this many times the robot's T_max ends the run as kDiverged.
+constexpr double kDivergedTensionFactor = 100.0;
+const char* SimulationStatusName(SimulationStatus status);  // "completed", "newton-failure", ...
+// The inverse of SimulationStatusName; throws InputError for an unknown name.
+SimulationStatus SimulationStatusFromName(const std::string& name);
+
 struct SimulationSummary {
   // EE position error e = x_EE − p(t) per axis x, y, z: max |e|, mean |e|, RMS [mm].
   Eigen::Vector3d ee_error_max_mm = Eigen::Vector3d::Zero();
@@ -124,7 +136,8 @@ struct SimulationSummary {
   // Run.
   std::string controller, integrator, start, ik;  // names (ControllerKindName, ...)
   std::string actuator;                           // "rate" | "length" | "" (no controller)
-  std::string status = "completed", message;     // SimulationStatusName and the failure
+  SimulationStatus status = SimulationStatus::kCompleted;  // as SimulationStatusName in JSON
+  std::string message;                                     // the failure (empty: completed)
   double rho_inf = 0.0, control_rate_hz = 0.0;
   int elements_per_cable = 0;
   double duration_s = 0.0, time_step_s = 0.0, winch_lag_s = 0.0;
@@ -137,16 +150,6 @@ struct SimulationSummary {
   double setup_time_s = 0.0;      // IK table, initial equilibrium, factorisation analysis
   double real_time_factor = 0.0;  // duration_s / wall_time_s
 };
-
-enum class SimulationStatus {
-  kCompleted,
-  kNewtonFailure,
-  kNonFinite,
-  kDiverged,  // an element tension beyond kDivergedTensionFactor · tension_max (numerical blow-up)
-};
-// A tension this many times the robot's T_max ends the run as kDiverged.
-constexpr double kDivergedTensionFactor = 100.0;
-const char* SimulationStatusName(SimulationStatus status);  // "completed", "newton-failure", ...
 
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::kCompleted;

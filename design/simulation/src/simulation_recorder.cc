@@ -1,0 +1,147 @@
+#include "simulation_recorder.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace cdpm::detail {
+
+void AxisStats::Add(const Eigen::Vector3d& e) {
+  max_abs = max_abs.cwiseMax(e.cwiseAbs());
+  sum_abs += e.cwiseAbs();
+  sum_sq += e.cwiseAbs2();
+  min = min.cwiseMin(e);
+  max = max.cwiseMax(e);
+  ++count;
+}
+Eigen::Vector3d AxisStats::mean_abs() const {
+  return count ? Eigen::Vector3d(sum_abs / count) : Eigen::Vector3d::Zero();
+}
+Eigen::Vector3d AxisStats::rms() const {
+  return count ? Eigen::Vector3d((sum_sq / count).cwiseSqrt()) : Eigen::Vector3d::Zero();
+}
+
+Eigen::Vector3d Cable1Midpoint(const FeModel& model, const Eigen::VectorXd& x) {
+  const int n = model.elements_per_cable();
+  const Eigen::Vector3d mid =
+      n % 2 == 0 ? model.NodePosition(x, 0, n / 2)
+                 : Eigen::Vector3d(0.5 * (model.NodePosition(x, 0, (n - 1) / 2) +
+                                          model.NodePosition(x, 0, (n + 1) / 2)));
+  const Eigen::Vector3d a = model.anchor(0), e = x.tail<3>();
+  const Eigen::Vector3d axial = (e - a).normalized();
+  Eigen::Vector3d lateral = Eigen::Vector3d::UnitZ().cross(axial);
+  if (lateral.norm() < 1e-9) lateral = Eigen::Vector3d::UnitX();
+  lateral.normalize();
+  const Eigen::Vector3d normal = axial.cross(lateral);
+  const Eigen::Vector3d d = mid - 0.5 * (a + e);
+  return {d.dot(axial), d.dot(lateral), d.dot(normal)};
+}
+
+SimulationRecorder::SimulationRecorder(const FeModel& model, const Trajectory& trajectory,
+                                       LengthProgram* nominal, const SimulationOptions& options,
+                                       long num_periods, SimulationResult* result)
+    : model_(model), trajectory_(trajectory), nominal_(nominal), options_(options), result_(result),
+      diverged_tension_(kDivergedTensionFactor * model.robot().tension_max),
+      slack_(model.num_cables(), model.elements_per_cable()), nominal_now_(model.num_cables()) {
+  const int num_cables = model.num_cables();
+  SimulationSummary& summary = result->summary;
+  summary.tension_min_n = Eigen::VectorXd::Constant(num_cables, INFINITY);
+  summary.tension_max_n = Eigen::VectorXd::Constant(num_cables, -INFINITY);
+  summary.slack_events_per_cable.assign(num_cables, 0);
+
+  stride_ = options.output_interval > 0
+                ? std::max(1, static_cast<int>(std::lround(options.output_interval * options.control_rate)))
+                : 1;
+  num_samples_ = options.record_series ? num_periods / stride_ + 1 : 0;
+  if (!options.record_series) return;
+  SimulationSeries& series = result->series;
+  series.time.reserve(num_samples_);
+  for (Eigen::Matrix3Xd* m : {&series.ee_position, &series.ee_desired, &series.ee_velocity,
+                              &series.ee_velocity_desired, &series.cable1_midpoint})
+    m->resize(3, num_samples_);
+  for (Eigen::MatrixXd* m : {&series.tension_ee_end, &series.tension_min, &series.length_nominal,
+                             &series.delta_length, &series.winch_rate, &series.command})
+    m->resize(num_cables, num_samples_);
+}
+
+bool SimulationRecorder::TrackTensions(const Eigen::MatrixXd& te, bool first) {
+  if (!(te.maxCoeff() <= diverged_tension_)) return false;
+  SimulationSummary& summary = result_->summary;
+  for (int i = 0; i < te.rows(); ++i) {
+    summary.tension_min_n[i] = std::min(summary.tension_min_n[i], te.row(i).minCoeff());
+    summary.tension_max_n[i] = std::max(summary.tension_max_n[i], te.row(i).maxCoeff());
+    for (int k = 0; k < te.cols(); ++k) {
+      const bool now = te(i, k) <= 0.0;
+      if (now && !first && !slack_(i, k)) {
+        ++summary.slack_events;
+        ++summary.slack_events_per_cable[i];
+      }
+      slack_(i, k) = now;
+    }
+  }
+  return true;
+}
+
+void SimulationRecorder::Record(double t, const Instant& now) {
+  SimulationSummary& summary = result_->summary;
+  const TrajectoryPoint desired = trajectory_.Evaluate(t);
+  const Eigen::Vector3d e = now.x.tail<3>() - desired.position, ev = now.v.tail<3>() - desired.velocity;
+  const Eigen::Vector3d mid = Cable1Midpoint(model_, now.x);
+  ee_error_.Add(e);
+  ee_velocity_error_.Add(ev);
+  midpoint_.Add(mid);
+  for (int i = 0; i < now.command.size(); ++i) {
+    summary.winch_command_peak = std::max(summary.winch_command_peak, std::abs(now.command[i]));
+    summary.winch_offset_peak_m = std::max(summary.winch_offset_peak_m, std::abs(now.offset[i]));
+    summary.winch_rate_peak_m_s = std::max(summary.winch_rate_peak_m_s, std::abs(now.rate[i]));
+  }
+  if (!options_.record_series || (t > 0 && (std::lround(t * options_.control_rate) % stride_) != 0)) return;
+  if (sample_ >= num_samples_) return;
+  SimulationSeries& series = result_->series;
+  series.time.push_back(t);
+  series.ee_position.col(sample_) = now.x.tail<3>();
+  series.ee_desired.col(sample_) = desired.position;
+  series.ee_velocity.col(sample_) = now.v.tail<3>();
+  series.ee_velocity_desired.col(sample_) = desired.velocity;
+  series.cable1_midpoint.col(sample_) = mid;
+  series.tension_ee_end.col(sample_) = now.tension_ee_end;
+  series.tension_min.col(sample_) = now.element_tensions.rowwise().minCoeff();
+  nominal_->Lengths(t, &nominal_now_);
+  series.length_nominal.col(sample_) = nominal_now_;
+  series.delta_length.col(sample_) = now.offset;
+  series.winch_rate.col(sample_) = now.rate;
+  series.command.col(sample_) = now.command;
+  ++sample_;
+}
+
+void SimulationRecorder::Finish() {
+  SimulationSummary& summary = result_->summary;
+  if (options_.record_series) {
+    SimulationSeries& series = result_->series;
+    const Eigen::Index num_cables = series.tension_ee_end.rows();
+    for (Eigen::Matrix3Xd* m : {&series.ee_position, &series.ee_desired, &series.ee_velocity,
+                                &series.ee_velocity_desired, &series.cable1_midpoint})
+      m->conservativeResize(3, sample_);
+    for (Eigen::MatrixXd* m : {&series.tension_ee_end, &series.tension_min, &series.length_nominal,
+                               &series.delta_length, &series.winch_rate, &series.command})
+      m->conservativeResize(num_cables, sample_);
+  }
+  constexpr double kMm = 1e3;
+  summary.ee_error_max_mm = kMm * ee_error_.max_abs;
+  summary.ee_error_mean_mm = kMm * ee_error_.mean_abs();
+  summary.ee_error_rms_mm = kMm * ee_error_.rms();
+  summary.ee_velocity_error_max_mm_s = kMm * ee_velocity_error_.max_abs;
+  summary.ee_velocity_error_mean_mm_s = kMm * ee_velocity_error_.mean_abs();
+  summary.ee_velocity_error_rms_mm_s = kMm * ee_velocity_error_.rms();
+  summary.cable1_midpoint_max_mm = kMm * midpoint_.max_abs;
+  summary.cable1_midpoint_range_mm = kMm * (midpoint_.max - midpoint_.min);
+  summary.min_tension_n = summary.tension_min_n.minCoeff();
+  for (int i = 0; i < summary.tension_min_n.size(); ++i) {
+    if (summary.tension_min_n[i] <= 0.0) summary.slack_cables.push_back(i);
+  }
+  summary.status = result_->status;
+  summary.message = result_->message;
+  summary.real_time_factor = summary.wall_time_s > 0 ? result_->time_reached / summary.wall_time_s : 0.0;
+}
+
+}  // namespace cdpm::detail
