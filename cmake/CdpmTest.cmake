@@ -1,11 +1,12 @@
 # cdpm_add_test(<file_test.cc> LIBS <targets...>): one GoogleTest executable per test file,
-# named after it, registered with ctest (each TEST becomes its own ctest entry).
+# named after it, registered with ctest (each TEST becomes its own ctest entry); it sees the
+# shared helpers of tests/support/ (cdpm_test_support).
 include(GoogleTest)
 function(cdpm_add_test source)
   cmake_parse_arguments(ARG "" "TIMEOUT" "LIBS" ${ARGN})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main cdpm_warnings)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} cdpm_test_support GTest::gtest_main cdpm_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE CDPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              CDPM_BINARY_DIR="${PROJECT_BINARY_DIR}")

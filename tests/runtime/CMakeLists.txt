@@ -1,4 +1,5 @@
 cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::runtime nlohmann_json::nlohmann_json)
+target_link_libraries(allocation_test PRIVATE cdpm_allocation_guard)
 
 # The C API from a C program (compiled as C, linked by the C++ driver for the C++ runtime).
 add_executable(c_api_test c_api_test.c)

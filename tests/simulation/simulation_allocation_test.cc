@@ -1,29 +1,38 @@
 // The simulation's step loop does not allocate (docs/simulate-command.md, Performance): a run
 // twice as long allocates no more, except Eigen's one index array per Jacobian factorisation.
+// Counted with the shared guard of tests/support: operator new and (glibc, no sanitizer) malloc,
+// where Eigen's dense storage comes from.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 
 #include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_guard.h"
 
 namespace cdpm {
 namespace {
+
+using testing::AllocationGuard;
+
+// The guard must see what the step loop could allocate: a dynamic Eigen temporary.
+TEST(SimulationAllocations, TheGuardSeesAnEigenTemporary) {
+  if (!testing::AllocationGuardCountsMalloc()) {
+    GTEST_SKIP() << "sanitizer build: malloc belongs to the sanitizer, only operator new is counted";
+  }
+  volatile int size = 40;  // not a compile-time constant: the allocation cannot be elided
+  const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(size, 0.0, 1.0);
+  long count = 0;
+  double norm = 0.0;
+  {
+    AllocationGuard guard;
+    const Eigen::VectorXd temporary = 2.0 * a + a.cwiseAbs2();
+    norm = temporary.norm();
+    count = guard.count();
+  }
+  EXPECT_GT(count, 0);
+  EXPECT_GT(norm, 0.0);
+}
 
 struct Count {
   long allocations;
@@ -34,11 +43,15 @@ Count CountedRun(const FeModel& model, const GainSchedule& schedule, double dura
   SimulationOptions options;
   options.duration = duration;
   options.output_interval = duration;  // the series is preallocated anyway; keep it small
-  const long before = g_allocations.load();
-  const SimulationResult r =
-      Simulate(model, PaperCircle(), {ControllerKind::kSchedule, &schedule}, options);
+  long allocations = 0;
+  SimulationResult r;
+  {
+    AllocationGuard guard;
+    r = Simulate(model, PaperCircle(), {ControllerKind::kSchedule, &schedule}, options);
+    allocations = guard.count();
+  }
   EXPECT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
-  return {g_allocations.load() - before, r.summary.factorizations};
+  return {allocations, r.summary.factorizations};
 }
 
 TEST(SimulationAllocations, StepLoopAllocatesOnlyPerFactorization) {
