@@ -14,8 +14,8 @@
 namespace cdpm {
 namespace {
 
-using test::CentralDifferences;
-using test::MatricesNear;
+using testing::CentralDifferences;
+using testing::MatricesNear;
 
 // Natural circular frequencies of the chain's interior nodes, restricted to the coordinates
 // `axis` (0 x, 1 y, 2 z) when axis >= 0 (exact when those coordinates decouple), ascending.

@@ -11,13 +11,13 @@
 namespace cdpm {
 namespace {
 
-using test::CentralDifferences;
-using test::GenericConfiguration;
-using test::MatricesNear;
+using testing::CentralDifferences;
+using testing::GenericConfiguration;
+using testing::MatricesNear;
 
 class ForcesOnLayout : public ::testing::TestWithParam<int> {
  protected:
-  RobotDescription Robot() const { return test::TestLayout(GetParam()); }
+  RobotDescription Robot() const { return testing::TestLayout(GetParam()); }
 };
 
 // K = −∂F/∂x against central differences of F at a generic non-symmetric configuration.
@@ -73,7 +73,7 @@ TEST_P(ForcesOnLayout, ForcesAreMinusTheEnergyGradient) {
 INSTANTIATE_TEST_SUITE_P(Layouts, ForcesOnLayout, ::testing::Values(0, 1, 2));
 
 TEST(FeModel, DofMapAndValidation) {
-  const FeModel model(test::FiveCableRobot());  // N = 5, n = 3
+  const FeModel model(testing::FiveCableRobot());  // N = 5, n = 3
   EXPECT_EQ(model.num_dofs(), 3 * (5 * 2 + 1));
   EXPECT_EQ(model.ee_dof(), 30);
   EXPECT_EQ(model.NodeDof(0, 0), -1);
@@ -96,14 +96,14 @@ TEST(CableElement, SlackElementHasNoTensionNorStiffness) {
 
 TEST(CableElement, TensionLengthSensitivityMatchesDifferences) {
   const Eigen::Vector3d a(0.3, -1, 2), b(1.9, 0.4, -3);
-  const double l = 0.98 * (b - a).norm(), ea = 8.6e5, h = test::FdStep(l);
+  const double l = 0.98 * (b - a).norm(), ea = 8.6e5, h = testing::FdStep(l);
   const double fd = (EvaluateCableElement(a, b, l + h, ea).tension -
                      EvaluateCableElement(a, b, l - h, ea).tension) / (2 * h);
   EXPECT_NEAR(EvaluateCableElement(a, b, l, ea).dtension_dlength, fd, 1e-7 * std::abs(fd));
 }
 
 TEST(MassMatrix, ConsistentRowSumsAreTheLumpedMasses) {
-  RobotDescription robot = test::ThreeCableRobot();
+  RobotDescription robot = testing::ThreeCableRobot();
   robot.mass_model = MassModel::kConsistent;
   const FeModel model(robot);
   const Eigen::VectorXd L = Eigen::Vector3d(20.0, 25.0, 22.0);

@@ -19,7 +19,7 @@
 namespace cdpm {
 namespace {
 
-using test::MatricesNear;
+using testing::MatricesNear;
 
 // An independent solver of min ½|T|² s.t. W T = w, lo <= T <= hi: ADMM (Boyd et al., 2011,
 // "Distributed Optimization and Statistical Learning via ADMM", §5) with the splitting T = z,
@@ -92,7 +92,7 @@ TEST(TensionDistribution, InfeasibleNamesTheCableAndTheLimit) {
 
 // The seed's massless method (model.md §3): W T = m(a − g⃗), L_i = |A_i − p|/(1 + T_i/EA).
 TEST(InverseKinematics, MasslessLengthsFollowTheSeedFormula) {
-  const FeModel model(test::FiveCableRobot());
+  const FeModel model(testing::FiveCableRobot());
   const Eigen::Vector3d p(3.1, -2.4, 0.7), a(0.4, -0.3, 0.6);
   const Equilibrium eq = SolveInverseKinematics(model, p, a, IkMethod::kMassless);
   Eigen::Matrix3Xd W(3, 5);
@@ -117,7 +117,7 @@ TEST(InverseKinematics, MasslessLengthsFollowTheSeedFormula) {
 // weight in the load (the fixed point of inverse_kinematics.h).
 TEST(InverseKinematics, SagCompensatedPutsTheEeAtP) {
   const Eigen::Vector3d points[] = {{3.1, -2.4, 0.7}, {-1.5, 2.0, -2.0}, {0.0, 0.0, 0.0}};
-  for (RobotDescription robot : {PaperRobot(), test::ThreeCableRobot(), test::FiveCableRobot()}) {
+  for (RobotDescription robot : {PaperRobot(), testing::ThreeCableRobot(), testing::FiveCableRobot()}) {
     for (int n : {3, 12}) {
       robot.elements_per_cable = n;
       const FeModel model(robot);
@@ -195,7 +195,7 @@ TEST(InverseKinematics, HeavyCablesThroughContinuationInTheWeight) {
 }
 
 TEST(InverseKinematics, WarmStartGivesTheSameState) {
-  const FeModel model(test::ThreeCableRobot());
+  const FeModel model(testing::ThreeCableRobot());
   const Equilibrium a = SolveInverseKinematics(model, {1.0, 1.0, 0.0}, Eigen::Vector3d::Zero(), IkMethod::kSag);
   const Eigen::Vector3d p(1.05, 0.97, 0.02);
   const Equilibrium cold = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);

@@ -12,15 +12,15 @@
 namespace cdpm {
 namespace {
 
-using test::CentralDifferences;
-using test::MatricesNear;
+using testing::CentralDifferences;
+using testing::MatricesNear;
 
 // Every derivative of model.md §4 against central differences of the nonlinear model at a
 // generic, non-symmetric equilibrium (p = (3.1, −2.4, 0.7), sag-compensated lengths).
 class LinearizationOnLayout : public ::testing::TestWithParam<int> {
  protected:
   void SetUp() override {
-    RobotDescription robot = test::TestLayout(GetParam());
+    RobotDescription robot = testing::TestLayout(GetParam());
     robot.rayleigh_alpha = 0.03;
     robot.rayleigh_beta = 2e-4;
     model_ = std::make_unique<FeModel>(robot);

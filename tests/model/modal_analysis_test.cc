@@ -11,10 +11,10 @@
 namespace cdpm {
 namespace {
 
-using test::MatricesNear;
+using testing::MatricesNear;
 
 LinearModel GenericLinearModel(MassModel mass, int n = 6) {
-  RobotDescription robot = test::FiveCableRobot();
+  RobotDescription robot = testing::FiveCableRobot();
   robot.mass_model = mass;
   robot.elements_per_cable = n;
   const FeModel model(robot);

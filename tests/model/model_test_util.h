@@ -1,17 +1,15 @@
 #pragma once
-// Shared helpers of the model tests: robots with generic layouts, generic taut configurations,
-// and central finite differences (step cbrt(eps)·max(|x|, 1)).
-#include <gtest/gtest.h>
-
+// Shared fixtures of the model tests: robots with generic layouts, generic taut configurations;
+// with the generic helpers of tests/support (finite differences, matrix comparisons).
 #include <Eigen/Core>
-#include <cmath>
-#include <limits>
 #include <random>
 
 #include "cdpm/design/fe_model.h"
 #include "cdpm/runtime/robot_description.h"
+#include "support/finite_difference.h"
+#include "support/matrix_compare.h"
 
-namespace cdpm::test {
+namespace cdpm::testing {
 
 // N = 3 and N = 5 layouts with per-cable EA and ρ (no symmetry), anchors at different heights.
 inline RobotDescription ThreeCableRobot() {
@@ -32,45 +30,6 @@ inline RobotDescription FiveCableRobot() {
   r.cables = {{859200.0, 0.0419}, {7.0e5, 0.05}, {859200.0, 0.0419}, {1.0e6, 0.035}, {9.0e5, 0.045}};
   r.elements_per_cable = 3;
   return r;
-}
-
-inline double FdStep(double x) {
-  return std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(std::abs(x), 1.0);
-}
-
-// Central differences of f: R^n -> R^m at x, m × n.
-template <typename F>
-Eigen::MatrixXd CentralDifferences(F&& f, const Eigen::VectorXd& x) {
-  Eigen::MatrixXd J;
-  for (int j = 0; j < x.size(); ++j) {
-    const double h = FdStep(x[j]);
-    Eigen::VectorXd xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const Eigen::VectorXd d = (f(xp) - f(xm)) / (2 * h);
-    if (j == 0) J.setConstant(d.size(), x.size(), std::numeric_limits<double>::quiet_NaN());
-    J.col(j) = d;
-  }
-  return J;
-}
-
-// ‖A − B‖ / max(‖B‖, floor), printed with both matrices on failure.
-inline ::testing::AssertionResult MatricesNear(const Eigen::MatrixXd& actual,
-                                               const Eigen::MatrixXd& expected, double rel_tol,
-                                               double floor = 1e-12) {
-  if (actual.rows() != expected.rows() || actual.cols() != expected.cols()) {
-    return ::testing::AssertionFailure() << "size " << actual.rows() << "x" << actual.cols()
-                                         << " vs " << expected.rows() << "x" << expected.cols();
-  }
-  const double err = (actual - expected).norm() / std::max(expected.norm(), floor);
-  if (actual.allFinite() && err <= rel_tol) return ::testing::AssertionSuccess();
-  Eigen::IOFormat f(4, 0, " ", "\n");
-  auto failure = ::testing::AssertionFailure() << "relative error " << err << " > " << rel_tol;
-  if (actual.size() <= 400) {
-    failure << "\nexpected:\n" << expected.format(f) << "\nactual:\n" << actual.format(f)
-            << "\ndifference:\n" << (actual - expected).format(f);
-  }
-  return failure;
 }
 
 // A taut, generic configuration: EE at p, interior nodes on the chords perturbed transversally,
@@ -106,4 +65,4 @@ inline RobotDescription TestLayout(int which) {
   }
 }
 
-}  // namespace cdpm::test
+}  // namespace cdpm::testing

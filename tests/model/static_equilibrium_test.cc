@@ -13,7 +13,7 @@
 namespace cdpm {
 namespace {
 
-using test::MatricesNear;
+using testing::MatricesNear;
 
 Eigen::VectorXd Chords(const FeModel& model, const Eigen::Vector3d& p) {
   Eigen::VectorXd c(model.num_cables());
@@ -35,7 +35,7 @@ void ExpectAllTaut(const FeModel& model, const Equilibrium& eq) {
 // Heavily sagging cables (L 30 % longer than the chords to the centre; straight chords would be
 // slack everywhere) converge, for N = 3, 4, 5 and n up to 40.
 TEST(StaticEquilibrium, ConvergesWithHeavilySaggingCables) {
-  for (RobotDescription robot : {PaperRobot(), test::ThreeCableRobot(), test::FiveCableRobot()}) {
+  for (RobotDescription robot : {PaperRobot(), testing::ThreeCableRobot(), testing::FiveCableRobot()}) {
     for (int n : {2, 10, 40}) {
       robot.elements_per_cable = n;
       const FeModel model(robot);
@@ -54,7 +54,7 @@ TEST(StaticEquilibrium, ConvergesWithHeavilySaggingCables) {
 
 // The equilibrium is a minimum of the total potential energy (elastic + gravity).
 TEST(StaticEquilibrium, IsAMinimumOfThePotentialEnergy) {
-  const FeModel model(test::FiveCableRobot());
+  const FeModel model(testing::FiveCableRobot());
   const Eigen::VectorXd L = 1.05 * Chords(model, {2.0, 1.0, -1.0});
   const Equilibrium eq = SolveEquilibrium(model, L);
   auto energy = [&](const Eigen::VectorXd& x) {
@@ -87,7 +87,7 @@ TEST(StaticEquilibrium, WarmAndColdStartAgree) {
 
 // An external EE force (d'Alembert) is balanced: the cables carry weight minus it.
 TEST(StaticEquilibrium, BalancesTheExternalEeForce) {
-  const FeModel model(test::ThreeCableRobot());
+  const FeModel model(testing::ThreeCableRobot());
   EquilibriumOptions options;
   options.ee_force = Eigen::Vector3d(4.0, -7.0, 30.0);
   const Eigen::VectorXd L = 1.01 * Chords(model, {1.0, 2.0, -3.0});
@@ -101,7 +101,7 @@ TEST(StaticEquilibrium, BalancesTheExternalEeForce) {
 // of each interior node; e.g. Irvine, Cable Structures, 1981, §2 for the discrete chain) is the
 // FE equilibrium of every cable, to solver tolerance.
 TEST(StaticEquilibrium, EveryCableIsTheExactChain) {
-  RobotDescription robot = test::FiveCableRobot();
+  RobotDescription robot = testing::FiveCableRobot();
   robot.elements_per_cable = 12;
   const FeModel model(robot);
   const Eigen::VectorXd L = 1.02 * Chords(model, {-1.0, 2.0, 0.5});

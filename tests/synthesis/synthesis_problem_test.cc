@@ -9,6 +9,7 @@
 
 #include "first_order_plant.h"
 #include "spectrum.h"
+#include "support/finite_difference.h"
 #include "synthesis/synthesis_test_models.h"
 
 namespace cdpm::detail {
@@ -68,7 +69,7 @@ TEST_P(GradientTest, MatchesCentralDifferences) {
   Eigen::VectorXd fd_grad(x.size());
   Eigen::MatrixXd fd_jac(constraints.size(), x.size());
   for (int i = 0; i < x.size(); ++i) {
-    const double h = std::cbrt(2.2e-16) * std::max(std::abs(x(i)), 1.0);
+    const double h = testing::FdStep(x(i));
     Eigen::VectorXd xp = x, xm = x;
     xp(i) += h;
     xm(i) -= h;

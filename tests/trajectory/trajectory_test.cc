@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cdpm/runtime/input_error.h"
+#include "support/finite_difference.h"
 
 namespace cdpm {
 namespace {
@@ -16,7 +17,7 @@ const std::string kExamples = std::string(CDPM_SOURCE_DIR) + "/examples/trajecto
 // Central differences of p and ṗ against ṗ and p̈ (step cbrt(eps)·max(|t|, 1)); relative norm
 // comparison guarded near zero by the size of the quantity's scale.
 void ExpectDerivativesMatchFiniteDifferences(const Trajectory& trajectory, double t, double scale) {
-  const double h = std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(std::fabs(t), 1.0);
+  const double h = testing::FdStep(t);
   const TrajectoryPoint at = trajectory.Evaluate(t);
   const TrajectoryPoint plus = trajectory.Evaluate(t + h), minus = trajectory.Evaluate(t - h);
   const Eigen::Vector3d velocity_fd = (plus.position - minus.position) / (2.0 * h);
