@@ -37,6 +37,24 @@ Eigen::Vector3d Cable1Midpoint(const FeModel& model, const Eigen::VectorXd& x) {
   return {d.dot(axial), d.dot(lateral), d.dot(normal)};
 }
 
+namespace {
+
+// Every matrix of the series to `samples` columns (3 or N rows); `keep`: the leading samples kept.
+void ResizeSeries(Eigen::Index num_cables, Eigen::Index samples, bool keep, SimulationSeries* series) {
+  for (Eigen::Matrix3Xd* m : {&series->ee_position, &series->ee_desired, &series->ee_velocity,
+                              &series->ee_velocity_desired, &series->cable1_midpoint}) {
+    if (keep) m->conservativeResize(3, samples);
+    else m->resize(3, samples);
+  }
+  for (Eigen::MatrixXd* m : {&series->tension_ee_end, &series->tension_min, &series->length_nominal,
+                             &series->delta_length, &series->winch_rate, &series->command}) {
+    if (keep) m->conservativeResize(num_cables, samples);
+    else m->resize(num_cables, samples);
+  }
+}
+
+}  // namespace
+
 SimulationRecorder::SimulationRecorder(const FeModel& model, const Trajectory& trajectory,
                                        LengthProgram* nominal, const SimulationOptions& options,
                                        long num_periods, SimulationResult* result)
@@ -56,12 +74,7 @@ SimulationRecorder::SimulationRecorder(const FeModel& model, const Trajectory& t
   if (!options.record_series) return;
   SimulationSeries& series = result->series;
   series.time.reserve(num_samples_);
-  for (Eigen::Matrix3Xd* m : {&series.ee_position, &series.ee_desired, &series.ee_velocity,
-                              &series.ee_velocity_desired, &series.cable1_midpoint})
-    m->resize(3, num_samples_);
-  for (Eigen::MatrixXd* m : {&series.tension_ee_end, &series.tension_min, &series.length_nominal,
-                             &series.delta_length, &series.winch_rate, &series.command})
-    m->resize(num_cables, num_samples_);
+  ResizeSeries(num_cables, num_samples_, /*keep=*/false, &series);
 }
 
 bool SimulationRecorder::TrackTensions(const Eigen::MatrixXd& te, bool first) {
@@ -118,13 +131,7 @@ void SimulationRecorder::Finish() {
   SimulationSummary& summary = result_->summary;
   if (options_.record_series) {
     SimulationSeries& series = result_->series;
-    const Eigen::Index num_cables = series.tension_ee_end.rows();
-    for (Eigen::Matrix3Xd* m : {&series.ee_position, &series.ee_desired, &series.ee_velocity,
-                                &series.ee_velocity_desired, &series.cable1_midpoint})
-      m->conservativeResize(3, sample_);
-    for (Eigen::MatrixXd* m : {&series.tension_ee_end, &series.tension_min, &series.length_nominal,
-                               &series.delta_length, &series.winch_rate, &series.command})
-      m->conservativeResize(num_cables, sample_);
+    ResizeSeries(series.tension_ee_end.rows(), sample_, /*keep=*/true, &series);
   }
   constexpr double kMm = 1e3;
   summary.ee_error_max_mm = kMm * ee_error_.max_abs;
