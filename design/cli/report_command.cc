@@ -5,11 +5,12 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
-#include <thread>
 
 #include "arg_parser.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/parallel_for.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/schedule_validation.h"
 #include "cdpm/design/paper_controller.h"
@@ -25,29 +26,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
-
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Runs a and b at the same time (the machine has two cores).
+// Runs a and b at the same time (the machine has two cores); a's exception first.
 void InParallel(const std::function<void()>& a, const std::function<void()>& b) {
-  std::exception_ptr error;
-  std::thread worker([&] {
-    try {
-      a();
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
-  b();
-  worker.join();
-  if (error) std::rethrow_exception(error);
+  detail::ParallelFor(2, 2, [&](int lane) { lane == 0 ? a() : b(); });
 }
 
 // Nominal lengths and EE-end tensions along the trajectory (the seed's Figs 7–8), `count` points.
@@ -148,7 +133,7 @@ int RunReport(const std::vector<std::string>& args) {
           paper = ConstantGainSchedule(robot, trajectory, IkMethod::kMassless, ActuatorKind::kLength, 0.0,
                                        paper_gain * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n));
           paper_source = "the seed's decentralised static tension feedback with a hand-set gain, "
-                         "dL = -G dT on every cable, G = " + Number(paper_gain) +
+                         "dL = -G dT on every cable, G = " + FormatSignificant(paper_gain, 6) +
                          " m/N (negative G stiffens the cables: the seed's 'amplitude decreases, frequency "
                          "increases'; docs/simulate-command.md), nominal lengths from the massless IK";
         }

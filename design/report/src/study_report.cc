@@ -1,12 +1,12 @@
 #include "cdpm/design/study_report.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "cdpm/design/html_document.h"
+#include "cdpm/design/number_format.h"
 #include "cdpm/design/svg_plot.h"
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
@@ -18,17 +18,10 @@ const char* kAxes[] = {"x", "y", "z"};
 constexpr int kPlotWidth = 960;  // [px] the page's text width
 const char* kCableColors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"};
 
+// FormatFixed, but "inf", "-inf" or "n/a" (NaN) for a figure that a failed run leaves non-finite.
 std::string Fixed(double value, int decimals) {
   if (!std::isfinite(value)) return value > 0 ? "inf" : (value < 0 ? "-inf" : "n/a");
-  char text[48];
-  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
-  return text;
-}
-
-std::string General(double value) {
-  char text[48];
-  std::snprintf(text, sizeof(text), "%.4g", value);
-  return text;
+  return FormatFixed(value, decimals);
 }
 
 std::vector<double> Row(const Eigen::MatrixXd& m, int row, double scale = 1.0) {
@@ -92,9 +85,9 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
 
   doc.Heading("Set-up and assumptions");
   doc.Paragraph(
-      "Robot: the seed's paper case (" + std::to_string(N) + " cables, m = " + General(in.robot.ee_mass) +
-      " kg, EA = " + General(in.robot.cables[0].axial_stiffness) + " N, rho = " +
-      General(in.robot.cables[0].mass_per_length) + " kg/m, n = " +
+      "Robot: the seed's paper case (" + std::to_string(N) + " cables, m = " + FormatSignificant(in.robot.ee_mass, 4) +
+      " kg, EA = " + FormatSignificant(in.robot.cables[0].axial_stiffness, 4) + " N, rho = " +
+      FormatSignificant(in.robot.cables[0].mass_per_length, 4) + " kg/m, n = " +
       std::to_string(in.robot.elements_per_cable) + " elements per cable). Trajectory: " +
       in.trajectory_description + ".");
   doc.Paragraph(
@@ -150,8 +143,8 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
     metrics.push_back({run->label, v3(s.ee_error_max_mm, 2), v3(s.ee_error_mean_mm, 2),
                        v3(s.ee_error_rms_mm, 2), v3(s.ee_velocity_error_max_mm_s, 1),
                        v3(s.cable1_midpoint_range_mm, 1), Fixed(s.min_tension_n, 1),
-                       std::to_string(s.slack_events), General(s.winch_offset_peak_m * 1000),
-                       General(s.winch_rate_peak_m_s * 1000), Fixed(s.real_time_factor, 1)});
+                       std::to_string(s.slack_events), FormatSignificant(s.winch_offset_peak_m * 1000, 4),
+                       FormatSignificant(s.winch_rate_peak_m_s * 1000, 4), Fixed(s.real_time_factor, 1)});
   }
   doc.Table({"run", "max |e| x/y/z [mm]", "mean |e| [mm]", "RMS e [mm]", "max |e_v| [mm/s]",
              "cable-1 midpoint range axial/lateral/normal [mm]", "min tension [N]", "slack events",
@@ -247,14 +240,15 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
     doc.Heading("Validation of our schedule (cdpm-design validate)");
     std::vector<std::vector<std::string>> vrows;
     for (const auto& c : in.validation) {
-      vrows.push_back({c.name, General(c.value) + (c.unit.empty() ? "" : " " + c.unit), c.relation,
-                       General(c.limit), c.passed ? "PASS" : "FAIL", c.detail});
+      vrows.push_back({c.name, FormatSignificant(c.value, 4) + (c.unit.empty() ? "" : " " + c.unit),
+                       CheckRelationSymbol(c.relation), FormatSignificant(c.limit, 4),
+                       c.passed ? "PASS" : "FAIL", c.detail});
     }
     doc.Table({"check", "value", "", "limit", "result", "detail"}, vrows);
   }
   if (!in.timings_s.empty()) {
     std::vector<std::vector<std::string>> trows;
-    for (const auto& [stage, seconds] : in.timings_s) trows.push_back({stage, Fixed(seconds, 2)});
+    for (const auto& [stage, seconds] : in.timings_s) trows.push_back({stage, FormatFixed(seconds, 2)});
     doc.Table({"stage", "wall time [s]"}, trows, "How long this report took");
   }
   return doc.Render();

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
+#include "cdpm/design/number_format.h"
 #include "cdpm/runtime/input_error.h"
 
 namespace cdpm {
@@ -20,10 +20,9 @@ constexpr double kCharWidth = 7.0;    // [px] estimated advance at kFontSize (sa
 constexpr int kMarginLeft = 78, kMarginRight = 18, kMarginBottom = 48, kTitleHeight = 26,
               kLegendRow = 20;
 
+// FormatFixed without the sign of a negative zero ("-0.0" is written "0.0").
 std::string Fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
-  std::string s = text;
+  std::string s = FormatFixed(value, decimals);
   if (s.find_first_not_of("-0.") == std::string::npos && s[0] == '-') s.erase(0, 1);  // "-0"
   return s;
 }

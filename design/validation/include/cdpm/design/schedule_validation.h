@@ -1,5 +1,5 @@
 #pragma once
-// Validation of a gain schedule (docs/validate-command.md, issue 5 §3): does the schedule, as the
+// Validation of a gain schedule (docs/validate-command.md): does the schedule, as the
 // runtime interpolates it, do what it claims on the robot it will run on?
 //  (a) the fingerprint recorded in the file is its embedded robot's and the reference robot's;
 //  (b) at every sample and at `points_between_samples` points between neighbours: the nominal
@@ -20,13 +20,21 @@
 
 namespace cdpm {
 
+// How a check's value must compare with its limit.
+enum class CheckRelation { kLess, kLessEqual, kGreaterEqual, kGreater, kEqual };
+
+// The symbol the table and the JSON show: "<", "<=", ">=", ">", "==".
+const char* CheckRelationSymbol(CheckRelation relation);
+// value <relation> limit; false when either is NaN.
+bool RelationHolds(CheckRelation relation, double value, double limit);
+
 // One row of the validation table. `passed` = value <relation> limit.
 struct ValidationCheck {
   std::string name;      // e.g. "closed_loop.min_ee_damping"
   bool passed = false;
   double value = 0.0;    // the measured figure (unit in `unit`)
   double limit = 0.0;    // the bound it is held to
-  std::string relation;  // "<", "<=", ">=", "==" (value relation limit must hold)
+  CheckRelation relation = CheckRelation::kEqual;  // value relation limit must hold
   std::string unit;      // e.g. "1/s", "mm", "" (dimensionless)
   std::string detail;    // where the worst case is, or why the check was skipped
 };
@@ -67,7 +75,11 @@ struct ScheduleTargets {
 };
 
 // The design context read back from a schedule: the trajectory, the IK method, the damping the
-// design assumed and its targets. Missing fields are reconstructed and `notes` says how.
+// design assumed and its targets. From the schedule's design record when it has one
+// (ScheduleData::design); otherwise from the provenance extras the synthesize command wrote before
+// the record existed ("trajectory_json", "ik", "participation_min", "damping_target",
+// "decay_min"). Anything still missing is reconstructed and a note saying "not recorded" states
+// exactly what is assumed. Throws InputError naming the field for a malformed recorded value.
 struct ScheduleContext {
   Trajectory trajectory = PaperCircle();
   IkMethod ik = IkMethod::kSag;

@@ -1,0 +1,175 @@
+#include "closed_loop_scan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/linearization.h"
+#include "cdpm/design/nominal_point.h"
+#include "cdpm/design/parallel_for.h"
+#include "cdpm/design/static_equilibrium.h"
+#include "cdpm/runtime/schedule_interpolator.h"
+#include "validation_check.h"
+
+namespace cdpm::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Recorded figures must be reproduced at the samples to this (ζ is dimensionless; the spectral
+// abscissa relative to max(1, |a|)): the same IK and the same analysis, so only the solvers'
+// tolerances separate them.
+constexpr double kReproductionTolerance = 1e-4;
+// The runtime's interpolated nominal lengths must stay this close to the recomputed IK between
+// samples [m]: a length error moves the EE by about as much.
+constexpr double kLengthInterpolationLimit = 1e-3;
+
+}  // namespace
+
+EvaluationPoints SamplesAndBetween(const GainSchedule& schedule, int between) {
+  const ScheduleData& data = schedule.data();
+  EvaluationPoints points;
+  const int K = schedule.num_samples();
+  for (int k = 0; k < K; ++k) {
+    const double s0 = data.samples[k].s;
+    const double s1 = k + 1 < K ? data.samples[k + 1].s : (data.periodic ? data.s_max + data.samples[0].s - data.s_min : s0);
+    points.s.push_back(s0);
+    points.at_sample.push_back(true);
+    if (s1 == s0) continue;
+    for (int j = 1; j <= between; ++j) {
+      points.s.push_back(s0 + (s1 - s0) * j / (between + 1));
+      points.at_sample.push_back(false);
+    }
+  }
+  return points;
+}
+
+std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const ScheduleContext& context,
+                                     const Variant& variant, const std::vector<double>& points,
+                                     int threads) {
+  const FeModel model(variant.robot);
+  std::vector<PointResult> results(points.size());
+  auto work = [&](std::size_t begin, std::size_t end) {
+    ScheduleWorkspace workspace(schedule);
+    ScheduleEvaluation evaluation(schedule);
+    Equilibrium previous;
+    bool have_previous = false;
+    for (std::size_t k = begin; k < end; ++k) {
+      PointResult& r = results[k];
+      const TrajectoryPoint tp = context.trajectory.Evaluate(points[k]);
+      Evaluate(schedule, points[k], &workspace, &evaluation);
+      try {
+        Equilibrium eq;
+        if (variant.recompute_ik) {
+          eq = SolveInverseKinematics(model, tp.position, tp.acceleration, context.ik,
+                                      have_previous ? &previous : nullptr);
+        } else {
+          EquilibriumOptions eo;
+          eo.ee_force = -variant.robot.ee_mass * tp.acceleration;
+          eq = SolveEquilibrium(model, evaluation.lengths, eo, have_previous ? &previous.x : nullptr);
+        }
+        previous = eq;
+        have_previous = true;
+        LinearModel linear = Linearize(model, eq);
+        ApplyStructuralDamping(StructuralDamping{context.structural_alpha, context.structural_beta}, &linear);
+        r.length_error = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
+        r.figures = AnalyzeClosedLoop(linear, variant.actuator, Gains{evaluation.K_T, evaluation.K_L},
+                                      context.targets.participation_min);
+      } catch (const std::exception& e) {
+        r.error = e.what();
+        have_previous = false;
+      }
+    }
+  };
+  const std::size_t n = points.size();
+  const int chunks = std::max(1, std::min<int>(threads, static_cast<int>(n)));
+  ParallelFor(chunks, chunks, [&](int t) { work(n * t / chunks, n * (t + 1) / chunks); });
+  return results;
+}
+
+Worst WorstOf(const std::vector<PointResult>& results, const std::vector<double>& points) {
+  Worst w;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const PointResult& r = results[k];
+    if (!r.error.empty()) {
+      if (w.failures++ == 0) w.first_error = AtS(points[k]) + ": " + r.error;
+      continue;
+    }
+    const ClosedLoopFigures& f = r.figures;
+    if (f.spectral_abscissa > w.abscissa) w.abscissa = f.spectral_abscissa, w.s_abscissa = points[k];
+    if (f.min_ee_damping < w.damping) w.damping = f.min_ee_damping, w.s_damping = points[k];
+    if (f.min_ee_decay < w.decay) w.decay = f.min_ee_decay, w.s_decay = points[k];
+    if (r.length_error > w.length_error) w.length_error = r.length_error, w.s_length = points[k];
+  }
+  if (w.failures > 0) {  // a point without figures fails every figure check
+    w.abscissa = kInf;
+    w.damping = w.decay = -kInf;
+  }
+  return w;
+}
+
+std::string Where(const Worst& w, double s) {
+  return w.failures > 0 ? std::to_string(w.failures) + " point(s) failed, first " + w.first_error
+                        : AtS(s);
+}
+
+void CheckNominalClosedLoop(const GainSchedule& schedule, const EvaluationPoints& points,
+                            int between, int threads, ValidationReport* report) {
+  const ScheduleData& data = schedule.data();
+  const ScheduleContext& context = report->context;
+  const Variant nominal{"nominal", data.robot, ActuatorModel{data.actuator, data.winch_lag}, true};
+  const std::vector<double>& s = points.s;
+  const std::vector<PointResult> scan = ScanVariant(schedule, context, nominal, s, threads);
+  const Worst w = WorstOf(scan, s);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const PointResult& r = scan[k];
+    const bool ok = r.error.empty();
+    report->scan.s.push_back(s[k]);
+    report->scan.at_sample.push_back(points.at_sample[k]);
+    report->scan.min_ee_damping.push_back(ok ? r.figures.min_ee_damping : NAN);
+    report->scan.min_ee_decay.push_back(ok ? r.figures.min_ee_decay : NAN);
+    report->scan.spectral_abscissa.push_back(ok ? r.figures.spectral_abscissa : NAN);
+    report->scan.length_error.push_back(ok ? r.length_error : NAN);
+  }
+  // Reproduction of the recorded nominal lengths and figures at the samples.
+  double sample_length_error = 0, damping_diff = 0, abscissa_diff = 0, s_len = 0, s_damp = 0, s_abs = 0;
+  int sample_index = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (!points.at_sample[k]) continue;
+    const ScheduleSample& sample = data.samples[sample_index++];
+    const PointResult& r = scan[k];
+    if (!r.error.empty()) {
+      sample_length_error = damping_diff = abscissa_diff = kInf;
+      continue;
+    }
+    if (r.length_error > sample_length_error) sample_length_error = r.length_error, s_len = sample.s;
+    const double dz = std::abs(r.figures.min_ee_damping - sample.min_ee_damping);
+    if (dz > damping_diff) damping_diff = dz, s_damp = sample.s;
+    const double da = std::abs(r.figures.spectral_abscissa - sample.spectral_abscissa) /
+                      std::max(1.0, std::abs(sample.spectral_abscissa));
+    if (da > abscissa_diff) abscissa_diff = da, s_abs = sample.s;
+  }
+  const std::string over = std::to_string(s.size()) + " points (" + std::to_string(schedule.num_samples()) +
+                           " samples + " + std::to_string(between) + " between neighbours)";
+  const ScheduleTargets& targets = context.targets;
+  using R = CheckRelation;
+  auto& checks = report->checks;
+  checks.push_back(MakeCheck("nominal.lengths_at_samples", sample_length_error, R::kLessEqual, 1e-6, "m",
+                             std::string("recomputed ") + IkMethodName(context.ik) + " IK vs recorded, worst " + AtS(s_len)));
+  checks.push_back(MakeCheck("nominal.lengths_interpolated", w.length_error, R::kLessEqual, kLengthInterpolationLimit, "m",
+                             "runtime's L(s) vs recomputed IK over " + over + ", worst " + Where(w, w.s_length)));
+  checks.push_back(MakeCheck("closed_loop.spectral_abscissa", w.abscissa, R::kLess, 0.0, "1/s",
+                             "strict stability over " + over + ", worst " + Where(w, w.s_abscissa)));
+  checks.push_back(MakeCheck("closed_loop.min_ee_damping", w.damping, R::kGreaterEqual, targets.min_ee_damping, "",
+                             "limit: " + targets.damping_source + "; worst " + Where(w, w.s_damping)));
+  checks.push_back(MakeCheck("closed_loop.min_ee_decay", w.decay,
+                             targets.min_ee_decay > 0 ? R::kGreaterEqual : R::kGreater, targets.min_ee_decay, "1/s",
+                             "limit: " + targets.decay_source + "; worst " + Where(w, w.s_decay)));
+  checks.push_back(MakeCheck("closed_loop.recorded_damping_reproduced", damping_diff, R::kLessEqual, kReproductionTolerance, "",
+                             "max |zeta recomputed - recorded| at the samples, worst " + AtS(s_damp)));
+  checks.push_back(MakeCheck("closed_loop.recorded_abscissa_reproduced", abscissa_diff, R::kLessEqual, kReproductionTolerance, "",
+                             "max |a recomputed - recorded| / max(1, |a|) at the samples, worst " + AtS(s_abs)));
+}
+
+}  // namespace cdpm::detail

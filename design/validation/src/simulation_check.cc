@@ -1,0 +1,72 @@
+#include "simulation_check.h"
+
+#include <cmath>
+#include <string>
+
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/parallel_for.h"
+#include "validation_check.h"
+
+namespace cdpm::detail {
+namespace {
+
+// RMS over t >= from [s] of the EE position error per axis [mm] (NaN when no point is there).
+Eigen::Vector3d ResidualRmsMm(const SimulationSeries& series, double from) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (std::size_t k = 0; k < series.time.size(); ++k) {
+    if (series.time[k] < from) continue;
+    const Eigen::Index j = static_cast<Eigen::Index>(k);
+    sum += (series.ee_position.col(j) - series.ee_desired.col(j)).cwiseAbs2();
+    ++count;
+  }
+  if (count == 0) return Eigen::Vector3d::Constant(std::nan(""));
+  return 1e3 * (sum / count).cwiseSqrt();
+}
+
+}  // namespace
+
+void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& options, int threads,
+                     ValidationReport* report) {
+  const ScheduleData& data = schedule.data();
+  const ScheduleContext& context = report->context;
+  const FeModel model(data.robot);
+  SimulationOptions so;
+  so.duration = options.simulation_duration > 0 ? options.simulation_duration : data.s_max - data.s_min;
+  so.ik = context.ik;
+  ParallelFor(2, threads, [&](int run) {
+    if (run == 0) {
+      report->scheduled = Simulate(model, context.trajectory, SimulationController{ControllerKind::kSchedule, &schedule}, so);
+    } else {
+      report->uncontrolled = Simulate(model, context.trajectory, SimulationController{ControllerKind::kNone, nullptr}, so);
+    }
+  });
+  const SimulationResult& a = report->scheduled;
+  const SimulationResult& b = report->uncontrolled;
+  auto& checks = report->checks;
+  checks.push_back(MakeCheck("simulation.completed", a.time_reached, CheckRelation::kGreaterEqual, so.duration - 1e-9, "s",
+                             a.status == SimulationStatus::kCompleted ? "with the schedule" : a.message));
+  checks.push_back(MakeCheck("simulation.slack_events", a.summary.slack_events, CheckRelation::kEqual, 0, "",
+                             "min tension " + FormatSignificant(a.summary.min_tension_n, 4) + " N"));
+  const char* axes[] = {"x", "y", "z"};
+  const double from = options.residual_from_fraction * so.duration;
+  const Eigen::Vector3d residual_scheduled = ResidualRmsMm(a.series, from);
+  const Eigen::Vector3d residual_uncontrolled = ResidualRmsMm(b.series, from);
+  for (int i = 0; i < 3; ++i) {
+    checks.push_back(MakeCheck(std::string("simulation.residual_vibration_rms_") + axes[i],
+                               residual_scheduled[i], CheckRelation::kLess, residual_uncontrolled[i], "mm",
+                               "RMS of the EE error from t = " + FormatSignificant(from, 4) +
+                                   " s; limit: the same run without control"));
+  }
+  for (int i = 0; i < 3; ++i) {
+    report->context.notes.push_back(
+        std::string("simulation from rest, axis ") + axes[i] + ": max |e| " +
+        FormatSignificant(a.summary.ee_error_max_mm[i], 4) + " mm (no control " +
+        FormatSignificant(b.summary.ee_error_max_mm[i], 4) + "), mean |e| " +
+        FormatSignificant(a.summary.ee_error_mean_mm[i], 4) + " mm (no control " +
+        FormatSignificant(b.summary.ee_error_mean_mm[i], 4) + ")");
+  }
+}
+
+}  // namespace cdpm::detail
