@@ -5,7 +5,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/CdpmTest.cmake)
 # so a model test binary does not link Ipopt or NLopt.
 add_subdirectory(runtime)
 if(CDPM_BUILD_DESIGN)
-  foreach(layer trajectory model synthesis pipeline simulation report cli)
+  foreach(layer trajectory model synthesis pipeline simulation validation report cli)
     add_subdirectory(${layer})
   endforeach()
 endif()
