@@ -63,11 +63,30 @@ ScheduleDesignRecord Record() {
   return r;
 }
 
+// The design of Record(), read from wherever it was recorded.
+void ExpectRecordedDesign(const ScheduleContext& c, const std::string& trajectory_name) {
+  EXPECT_EQ(c.trajectory.name(), trajectory_name);
+  EXPECT_EQ(c.ik, IkMethod::kMassless);
+  EXPECT_EQ(c.targets.min_ee_damping, 0.65);
+  EXPECT_EQ(c.targets.min_ee_decay, 0.4);
+  EXPECT_EQ(c.targets.participation_min, 0.25);
+}
+
 bool AnyNoteHas(const ScheduleContext& c, const std::string& text) {
   for (const auto& note : c.notes) {
     if (note.find(text) != std::string::npos) return true;
   }
   return false;
+}
+
+// The message of the InputError that loading and reading `data` throws ("" when none is thrown).
+std::string InputErrorOf(const ScheduleData& data) {
+  try {
+    ReadScheduleContext(GainSchedule::FromData(data));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 std::string Notes(const ScheduleContext& c) {
@@ -85,11 +104,7 @@ TEST(ReadScheduleContext, EverythingFromTheDesignRecord) {
   data.provenance.extras["damping_target"] = "0.1";
   data.provenance.extras["trajectory_json"] = RenamedCircleJson("from-the-extras");
   const ScheduleContext c = ReadScheduleContext(GainSchedule::FromData(data));
-  EXPECT_EQ(c.trajectory.name(), "from-the-record");
-  EXPECT_EQ(c.ik, IkMethod::kMassless);
-  EXPECT_EQ(c.targets.min_ee_damping, 0.65);
-  EXPECT_EQ(c.targets.min_ee_decay, 0.4);
-  EXPECT_EQ(c.targets.participation_min, 0.25);
+  ExpectRecordedDesign(c, "from-the-record");
   EXPECT_EQ(c.targets.damping_source, "design.damping_target");
   EXPECT_EQ(c.targets.decay_source, "design.decay_min");
   EXPECT_EQ(c.structural_alpha, 0.0);
@@ -103,59 +118,36 @@ TEST(ReadScheduleContext, MalformedRecordNamesTheField) {
   ScheduleData data = CircleSchedule(IkMethod::kSag);
   data.design = Record();
   data.design->ik = "straight";
-  try {
-    ReadScheduleContext(GainSchedule::FromData(data));
-    FAIL() << "an unknown IK method was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schedule.design.ik"), std::string::npos) << e.what();
-  }
+  const std::string ik_error = InputErrorOf(data);
+  EXPECT_NE(ik_error.find("schedule.design.ik"), std::string::npos) << ik_error;
   data.design = Record();
   data.design->trajectory_json = "{\"format\": \"cdpm-trajectory\"}";
-  try {
-    ReadScheduleContext(GainSchedule::FromData(data));
-    FAIL() << "a trajectory without its fields was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schedule.design.trajectory"), std::string::npos) << e.what();
-  }
+  const std::string trajectory_error = InputErrorOf(data);
+  EXPECT_NE(trajectory_error.find("schedule.design.trajectory"), std::string::npos) << trajectory_error;
 }
 
 TEST(ReadScheduleContext, WithoutARecordTheLegacyExtras) {
   ScheduleData data = CircleSchedule(IkMethod::kSag);
   data.provenance.structural_beta = 2e-5;
   auto& extras = data.provenance.extras;
-  extras["trajectory_json"] = RenamedCircleJson("from-the-extras");
-  extras["ik"] = "massless";
-  extras["participation_min"] = "0.25";
-  extras["damping_target"] = "0.65";
-  extras["decay_min"] = "0.4";
+  extras = {{"trajectory_json", RenamedCircleJson("from-the-extras")}, {"ik", "massless"},
+            {"participation_min", "0.25"}, {"damping_target", "0.65"}, {"decay_min", "0.4"}};
   const ScheduleContext c = ReadScheduleContext(GainSchedule::FromData(data));
-  EXPECT_EQ(c.trajectory.name(), "from-the-extras");
-  EXPECT_EQ(c.ik, IkMethod::kMassless);
-  EXPECT_EQ(c.targets.participation_min, 0.25);
-  EXPECT_EQ(c.targets.min_ee_damping, 0.65);
-  EXPECT_EQ(c.targets.min_ee_decay, 0.4);
+  ExpectRecordedDesign(c, "from-the-extras");
   EXPECT_EQ(c.targets.damping_source, "provenance.damping_target");
   EXPECT_EQ(c.structural_beta, 2e-5);
   EXPECT_FALSE(AnyNoteHas(c, "not recorded")) << Notes(c);
 
   extras["decay_min"] = "fast";
-  try {
-    ReadScheduleContext(GainSchedule::FromData(data));
-    FAIL() << "a decay target that is not a number was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("decay_min"), std::string::npos) << e.what();
-  }
+  const std::string decay_error = InputErrorOf(data);
+  EXPECT_NE(decay_error.find("provenance.decay_min"), std::string::npos) << decay_error;
 }
 
 TEST(ReadScheduleContext, KeysNothingWroteAreIgnored) {
   ScheduleData data = CircleSchedule(IkMethod::kSag);
-  auto& extras = data.provenance.extras;
-  extras["trajectory"] = RenamedCircleJson("from-an-alias");
-  extras["ik_method"] = "massless";
-  extras["zeta_target"] = "0.9";
-  extras["min_ee_damping_target"] = "0.9";
-  extras["sigma_min"] = "2";
-  extras["min_ee_decay_target"] = "2";
+  data.provenance.extras = {{"trajectory", RenamedCircleJson("from-an-alias")}, {"ik_method", "massless"},
+                            {"zeta_target", "0.9"}, {"min_ee_damping_target", "0.9"},
+                            {"sigma_min", "2"}, {"min_ee_decay_target", "2"}};
   const ScheduleContext c = ReadScheduleContext(GainSchedule::FromData(data));
   EXPECT_EQ(c.trajectory.name(), PaperCircle().name());
   EXPECT_EQ(c.ik, IkMethod::kSag);  // guessed from the lengths, not the alias
