@@ -62,7 +62,7 @@ StudyInputs SyntheticInputs() {
   in.ours_scan.s = {0.0, 0.5, 1.0};
   in.ours_scan.min_ee_damping = {0.7, 0.72, 0.71};
   in.damping_target = 0.7;
-  in.validation.push_back({"fingerprint", true, 1, 1, "==", "", "ok"});
+  in.validation.push_back({"fingerprint", true, 1, 1, CheckRelation::kEqual, "", "ok"});
   return in;
 }
 
