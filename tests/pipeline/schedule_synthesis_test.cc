@@ -129,10 +129,66 @@ TEST_F(PaperCaseDesign, StatesAndRecordsTheAssumedStructuralDamping) {
   EXPECT_EQ(p.elements_per_cable, 5);
   EXPECT_EQ(p.goal, "max-damping");
   EXPECT_EQ(p.solver, SolverBackendName(SynthesisOptions().solver));
-  EXPECT_EQ(p.extras.at("ik"), "sag");
   EXPECT_NE(p.tool_version.find(ToolVersion()), std::string::npos);
   // The embedded robot is the robot itself (its damping is not rewritten).
   EXPECT_EQ(RobotFingerprint(d.schedule.robot), RobotFingerprint(PaperRobot()));
+}
+
+// The typed record says what the schedule was designed for; the provenance's extras no longer
+// repeat it (only what the record does not hold, like the figures between samples).
+TEST_F(PaperCaseDesign, RecordsWhatItWasDesignedFor) {
+  const ScheduleDesign& d = *design_;
+  ASSERT_TRUE(d.schedule.design.has_value());
+  const ScheduleDesignRecord& record = *d.schedule.design;
+  const Trajectory trajectory = ParseTrajectoryJson(record.trajectory_json);
+  EXPECT_EQ(trajectory.ToJson(), PaperCircle().ToJson());
+  for (const SampleDesign& s : d.samples) {
+    EXPECT_EQ(trajectory.Evaluate(s.s).position, PaperCircle().Evaluate(s.s).position) << s.s;
+  }
+  EXPECT_EQ(record.trajectory_json.find('\n'), std::string::npos) << "compact text";
+  EXPECT_EQ(record.ik, "sag");
+  EXPECT_EQ(record.goal, "max-damping");
+  EXPECT_EQ(record.structure, "full");
+  EXPECT_EQ(record.samples, 6);
+  const SynthesisOptions defaults;
+  EXPECT_EQ(record.damping_target, defaults.damping_target);
+  EXPECT_EQ(record.decay_min, defaults.decay_min);
+  EXPECT_EQ(record.participation_min, defaults.participation_min);
+  EXPECT_EQ(record.gain_bound, defaults.gain_bound);
+  EXPECT_EQ(record.structural_damping, "assumed");
+  const auto& extras = d.schedule.provenance.extras;
+  for (const char* key : {"trajectory_json", "ik", "samples", "structure", "participation_min",
+                          "decay_min", "damping_target", "gain_bound", "structural_damping"}) {
+    EXPECT_EQ(extras.count(key), 0u) << key;
+  }
+  EXPECT_EQ(extras.count("between_samples_min_ee_damping"), 1u);
+}
+
+TEST(ScheduleSynthesis, RecordFollowsTheOptions) {
+  DesignOptions options = SmallDesign(3);
+  options.ik = IkMethod::kMassless;
+  options.actuator.kind = ActuatorKind::kLength;
+  options.structural_beta = 2e-5;
+  options.synthesis.structure = GainStructure::kDiagonal;
+  options.synthesis.goal = SynthesisGoal::kMaxDecay;
+  options.synthesis.damping_target = 0.3;
+  options.synthesis.participation_min = 0.25;
+  options.synthesis.gain_bound = 4.0;
+  options.smoothing_passes = 0;
+  options.repair_rounds = 0;
+  const Trajectory line = Trajectory::Line({-0.5, 0, 0}, {0.5, 0, 0}, 4.0, "short-line");
+  const ScheduleDesign d = DesignSchedule(PaperRobot(), line, options);
+  ASSERT_TRUE(d.schedule.design.has_value());
+  const ScheduleDesignRecord& record = *d.schedule.design;
+  EXPECT_EQ(ParseTrajectoryJson(record.trajectory_json).ToJson(), line.ToJson());
+  EXPECT_EQ(record.ik, "massless");
+  EXPECT_EQ(record.goal, "max-decay");
+  EXPECT_EQ(record.structure, "diagonal");
+  EXPECT_EQ(record.samples, 3);
+  EXPECT_EQ(record.damping_target, 0.3);
+  EXPECT_EQ(record.participation_min, 0.25);
+  EXPECT_EQ(record.gain_bound, 4.0);
+  EXPECT_EQ(record.structural_damping, "given");
 }
 
 TEST(ScheduleSynthesis, LengthActuatorAssumesNoDamping) {
@@ -144,6 +200,8 @@ TEST(ScheduleSynthesis, LengthActuatorAssumesNoDamping) {
   EXPECT_FALSE(d.structural_damping_assumed);
   EXPECT_EQ(d.structural_beta, 0.0);
   EXPECT_EQ(d.schedule.provenance.structural_beta, 0.0);
+  ASSERT_TRUE(d.schedule.design.has_value());
+  EXPECT_EQ(d.schedule.design->structural_damping, "none");
   for (const SampleDesign& s : d.samples) EXPECT_EQ(s.gains.K_L, Eigen::VectorXd::Zero(4));
 }
 

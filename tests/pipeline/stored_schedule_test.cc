@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "cdpm/design/closed_loop.h"
@@ -18,6 +19,30 @@ namespace cdpm {
 namespace {
 
 const std::string kStored = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+
+// What the stored schedule was designed for: its design record, or for a file written before the
+// record existed, the provenance extras the synthesis wrote then.
+struct DesignedFor {
+  Trajectory trajectory;
+  IkMethod ik = IkMethod::kSag;
+  double participation_min = 0.0;
+  double decay_min = 0.0;
+};
+
+DesignedFor ReadDesignedFor(const ScheduleData& data) {
+  if (data.design) {
+    const ScheduleDesignRecord& record = *data.design;
+    IkMethod ik = IkMethod::kSag;
+    EXPECT_TRUE(IkMethodFromName(record.ik, &ik)) << record.ik;
+    return {ParseTrajectoryJson(record.trajectory_json), ik, record.participation_min,
+            record.decay_min};
+  }
+  const std::map<std::string, std::string>& extras = data.provenance.extras;
+  IkMethod ik = IkMethod::kSag;
+  EXPECT_TRUE(IkMethodFromName(extras.at("ik"), &ik)) << extras.at("ik");
+  return {ParseTrajectoryJson(extras.at("trajectory_json")), ik,
+          std::stod(extras.at("participation_min")), std::stod(extras.at("decay_min"))};
+}
 
 TEST(StoredSchedule, IsForTheCurrentPaperRobot) {
   const GainSchedule schedule = LoadGainSchedule(kStored);
@@ -33,11 +58,12 @@ TEST(StoredSchedule, StillMeetsItsRecordedFigures) {
   const GainSchedule schedule = LoadGainSchedule(kStored);
   const ScheduleData& data = schedule.data();
   const ScheduleProvenance& prov = data.provenance;
-  const Trajectory trajectory = ParseTrajectoryJson(prov.extras.at("trajectory_json"));
+  const DesignedFor designed = ReadDesignedFor(data);
+  const Trajectory& trajectory = designed.trajectory;
   EXPECT_EQ(trajectory.ToJson(), PaperCircle().ToJson());
-  const IkMethod ik = prov.extras.at("ik") == "sag" ? IkMethod::kSag : IkMethod::kMassless;
-  const double participation_min = std::stod(prov.extras.at("participation_min"));
-  const double decay_min = std::stod(prov.extras.at("decay_min"));
+  const IkMethod ik = designed.ik;
+  const double participation_min = designed.participation_min;
+  const double decay_min = designed.decay_min;
   ActuatorModel actuator;
   actuator.kind = data.actuator;
   actuator.winch_lag = data.winch_lag;
@@ -69,8 +95,9 @@ TEST(StoredSchedule, InterpolatedGainsAreStableBetweenSamples) {
   const GainSchedule schedule = LoadGainSchedule(kStored);
   const ScheduleData& data = schedule.data();
   const ScheduleProvenance& prov = data.provenance;
-  const Trajectory trajectory = ParseTrajectoryJson(prov.extras.at("trajectory_json"));
-  const IkMethod ik = prov.extras.at("ik") == "sag" ? IkMethod::kSag : IkMethod::kMassless;
+  const DesignedFor designed = ReadDesignedFor(data);
+  const Trajectory& trajectory = designed.trajectory;
+  const IkMethod ik = designed.ik;
   ActuatorModel actuator;
   actuator.kind = data.actuator;
   actuator.winch_lag = data.winch_lag;
@@ -88,9 +115,9 @@ TEST(StoredSchedule, InterpolatedGainsAreStableBetweenSamples) {
         StructuralDamping{prov.structural_alpha, prov.structural_beta}, "mid");
     const ClosedLoopFigures f = AnalyzeClosedLoop(
         fresh.linear, actuator, Gains{evaluation.K_T, evaluation.K_L},
-        std::stod(prov.extras.at("participation_min")));
+        designed.participation_min);
     EXPECT_TRUE(f.stable) << "s = " << s << ": spectral abscissa " << f.spectral_abscissa;
-    EXPECT_GE(f.min_ee_decay, std::stod(prov.extras.at("decay_min"))) << "s = " << s;
+    EXPECT_GE(f.min_ee_decay, designed.decay_min) << "s = " << s;
     min_damping = std::min(min_damping, f.min_ee_damping);
   }
   EXPECT_NEAR(min_damping, std::stod(prov.extras.at("between_samples_min_ee_damping")), 1e-6);

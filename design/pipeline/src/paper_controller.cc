@@ -1,10 +1,24 @@
 // The seed's controller through the schedule pipeline, and fixed-gain schedules (paper_controller.h).
-#include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/paper_controller.h"
+
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/runtime/input_error.h"
-#include "json/json_field.h"
+#include "design_record.h"
 
 namespace cdpm {
+namespace {
+
+bool IsDiagonal(const Eigen::MatrixXd& m) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      if (i != j && m(i, j) != 0.0) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
 
 GainSchedule DesignPaperController(const RobotDescription& robot, const Trajectory& trajectory,
                                    IkMethod ik, int samples) {
@@ -39,7 +53,14 @@ GainSchedule ConstantGainSchedule(const RobotDescription& robot, const Trajector
   data.provenance.goal = "constant-gain";
   data.provenance.solver = "none";
   data.provenance.elements_per_cable = robot.elements_per_cable;
-  data.provenance.extras["ik"] = IkMethodName(ik);
+  // No synthesis: no target is claimed (zero damping and decay floors); the EE modes are those
+  // of the synthesis' default participation, and the bound is the synthesis' default.
+  SynthesisOptions targets;
+  targets.damping_target = 0.0;
+  targets.decay_min = 0.0;
+  data.design = detail::MakeDesignRecord(trajectory, ik, samples, data.provenance.goal,
+                                         IsDiagonal(K_T) ? GainStructure::kDiagonal : GainStructure::kFull,
+                                         targets, "none");
   const Equilibrium* warm = nullptr;
   Equilibrium previous;
   for (double s : SampleTimes(trajectory, samples)) {
@@ -47,7 +68,7 @@ GainSchedule ConstantGainSchedule(const RobotDescription& robot, const Trajector
     try {
       previous = SolveInverseKinematics(model, point.position, point.acceleration, ik, warm);
     } catch (const InputError& e) {
-      throw InputError("trajectory at t = " + detail::ShortestDouble(s) + " s: " + e.what());
+      throw InputError("trajectory at t = " + FormatShortest(s) + " s: " + e.what());
     }
     warm = &previous;
     ScheduleSample sample;

@@ -1,5 +1,5 @@
 #pragma once
-// From a robot and a trajectory to a gain schedule (shared/docs/model.md §3–7, issue 4 §2–4;
+// From a robot and a trajectory to a gain schedule (docs/model.md §3–7;
 // docs/synthesize-command.md):
 //   1. K samples of the trajectory; at each, the quasi-static nominal configuration from the
 //      inverse kinematics with the EE's d'Alembert force −m·p̈, and the linearisation;

@@ -1,0 +1,76 @@
+#include "design_criteria.h"
+
+#include <algorithm>
+
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/schedule_synthesis.h"
+
+namespace cdpm {
+namespace detail {
+namespace {
+
+double ReferenceFeedthrough(const LinearModel& model) { return model.feedthrough.cwiseAbs().mean(); }
+
+}  // namespace
+
+Eigen::VectorXd NormalizedGains(const LinearModel& model, const Gains& gains) {
+  const int n = gains.num_cables();
+  Eigen::VectorXd v(n * n + n);
+  v.head(n * n) = Eigen::Map<const Eigen::VectorXd>(gains.K_T.data(), n * n) *
+                  ReferenceFeedthrough(model);
+  v.tail(n) = gains.K_L.size() == n ? gains.K_L : Eigen::VectorXd::Zero(n);
+  return v;
+}
+
+double RelativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const double scale = std::max(a.norm(), b.norm());
+  return scale > 0.0 ? (a - b).norm() / scale : 0.0;
+}
+
+double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm) {
+  switch (options.goal) {
+    case SynthesisGoal::kMaxDamping: return figures.min_ee_damping;
+    case SynthesisGoal::kMaxDecay: return figures.min_ee_decay;
+    case SynthesisGoal::kMinEffort: return -norm;
+  }
+  return 0.0;
+}
+
+std::string ConstraintViolation(const SynthesisOptions& options, const ClosedLoopFigures& f) {
+  if (!f.stable) {
+    return "not strictly stable (spectral abscissa " + FormatSignificant(f.spectral_abscissa, 3) +
+           " 1/s)";
+  }
+  if (options.goal == SynthesisGoal::kMaxDamping) {
+    if (f.min_ee_decay < options.decay_min * (1.0 - kTargetRelativeTolerance)) {
+      return "min EE decay " + FormatSignificant(f.min_ee_decay, 3) + " 1/s < decay_min " +
+             FormatSignificant(options.decay_min, 3) + " 1/s";
+    }
+  } else if (f.min_ee_damping < options.damping_target * (1.0 - kTargetRelativeTolerance)) {
+    return "min EE damping " + FormatFixed(f.min_ee_damping, 4) + " < damping_target " +
+           FormatFixed(options.damping_target, 4);
+  }
+  return {};
+}
+
+bool Usable(const SynthesisResult& r) {
+  return r.status == SynthesisStatus::kConverged || r.status == SynthesisStatus::kMaxIterations;
+}
+
+bool Better(const SynthesisOptions& options, const LinearModel& model, const SynthesisResult& a,
+            const SynthesisResult& b) {
+  auto rank = [&](const SynthesisResult& r) {
+    return (Usable(r) ? 2 : 0) + (ConstraintViolation(options, r.figures).empty() ? 1 : 0);
+  };
+  if (rank(a) != rank(b)) return rank(a) > rank(b);
+  return GoalValue(options, a.figures, NormalizedGainNorm(model, a.gains)) >
+         GoalValue(options, b.figures, NormalizedGainNorm(model, b.gains));
+}
+
+}  // namespace detail
+
+double NormalizedGainNorm(const LinearModel& model, const Gains& gains) {
+  return detail::NormalizedGains(model, gains).norm();
+}
+
+}  // namespace cdpm

@@ -1,0 +1,42 @@
+#pragma once
+// What the schedule design asks of one sample's gains (docs/model.md §6–7): the goal's
+// constraints, the value the goal maximises, the normalised gains that smoothness is measured on,
+// and which of two results to keep.
+#include <Eigen/Core>
+#include <string>
+
+#include "cdpm/design/closed_loop.h"
+#include "cdpm/design/gain_synthesis.h"
+#include "cdpm/design/gains.h"
+#include "cdpm/design/linear_model.h"
+
+namespace cdpm::detail {
+
+// A relative figure is compared with a target the optimiser holds as an active constraint with
+// its own tolerance (1e-8); stability is never given any tolerance.
+constexpr double kTargetRelativeTolerance = 1e-6;
+
+// The gains in the synthesis' normalised units, stacked: [vec(K_T)·d_ref; K_L] (N² + N),
+// d_ref = mean_i |D_ii| of `model`.
+Eigen::VectorXd NormalizedGains(const LinearModel& model, const Gains& gains);
+
+// ‖a − b‖ / max(‖a‖, ‖b‖), 0 when both are zero.
+double RelativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+// The value the goal maximises, on independently recomputed figures; `norm` is the normalised
+// gain norm (min-effort maximises −norm).
+double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm);
+
+// Empty when the figures meet the goal's constraints (and strict stability); else one line,
+// e.g. "min EE damping 0.6500 < damping_target 0.7000".
+std::string ConstraintViolation(const SynthesisOptions& options, const ClosedLoopFigures& figures);
+
+// Converged, or the iteration limit reached with the best point found.
+bool Usable(const SynthesisResult& result);
+
+// Of two results for one sample, whether `a` is the one to keep: usable and meeting the
+// constraints first, then the better goal value.
+bool Better(const SynthesisOptions& options, const LinearModel& model, const SynthesisResult& a,
+            const SynthesisResult& b);
+
+}  // namespace cdpm::detail

@@ -1,0 +1,38 @@
+#pragma once
+// The phases of DesignSchedule (schedule_synthesis.h), in the order it runs them, over the shared
+// DesignState; each phase is one file. Deterministic for any thread count: work is split by
+// sample, and choices between results are made in sample order afterwards.
+#include "design_state.h"
+
+namespace cdpm::detail {
+
+// 0. The structural damping of the design (docs/model.md §5–6): the robot's Rayleigh
+// coefficients, --beta, or kAssumedStructuralBeta for a rate actuator on a robot with none;
+// stated in design.notes (nominal_synthesis.cc).
+void ChooseStructuralDamping(DesignState* state);
+// 1. Nominal configurations and linearisations at every sample and mid time (nominal_synthesis.cc).
+void ComputeNominals(DesignState* state);
+// 2. The gains at every sample: the baseline scan, or the synthesis along the chain plan
+// (nominal_synthesis.cc).
+void RunBaseline(DesignState* state);
+void RunChains(DesignState* state);
+// 3. One smoothing pass over the colours; false when no sample was rough (schedule_smoothing.cc).
+bool SmoothingPass(DesignState* state);
+// 4. The schedule and the sample table of the current gains (schedule_check.cc).
+void FillSchedule(DesignState* state);
+// 5. Every figure recomputed from scratch, at the samples and between them (schedule_check.cc).
+void Check(DesignState* state);
+// 5b. One repair round of the intervals found unstable by Check; false when nothing changed
+// (schedule_repair.cc).
+bool RepairIntervals(DesignState* state);
+// 6. Failures, notes, and the recomputed figures into the schedule (schedule_check.cc).
+void Judge(DesignState* state);
+// 7. The provenance and the design record (design_record.cc).
+void FillProvenance(DesignState* state);
+
+// The schedule data of the current gains (figures zero until Judge).
+ScheduleData BuildScheduleData(const DesignState& state);
+// The closed loop at mid time k with the gains `schedule` interpolates there.
+ClosedLoopFigures MidpointFigures(const DesignState& state, const GainSchedule& schedule, int k);
+
+}  // namespace cdpm::detail

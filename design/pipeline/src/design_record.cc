@@ -1,0 +1,73 @@
+// Phase 7 of DesignSchedule (design_phases.h): the provenance and the design record.
+#include "design_record.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <nlohmann/json.hpp>
+
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/version.h"
+#include "design_phases.h"
+
+namespace cdpm::detail {
+namespace {
+
+std::string IsoDateUtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buffer;
+}
+
+}  // namespace
+
+ScheduleDesignRecord MakeDesignRecord(const Trajectory& trajectory, IkMethod ik, int samples,
+                                      const std::string& goal, GainStructure structure,
+                                      const SynthesisOptions& targets,
+                                      const std::string& structural_damping) {
+  ScheduleDesignRecord record;
+  record.trajectory_json = nlohmann::json::parse(trajectory.ToJson()).dump();
+  record.ik = IkMethodName(ik);
+  record.goal = goal;
+  record.structure = GainStructureName(structure);
+  record.samples = samples;
+  record.damping_target = targets.damping_target;
+  record.decay_min = targets.decay_min;
+  record.participation_min = targets.participation_min;
+  record.gain_bound = targets.gain_bound;
+  record.structural_damping = structural_damping;
+  return record;
+}
+
+// Extras keep only what the record does not hold: the baseline's leak and the figures between
+// samples.
+void FillProvenance(DesignState* state) {
+  const DesignOptions& options = state->options;
+  const SynthesisOptions& synthesis = options.synthesis;
+  ScheduleDesign& design = state->design;
+  ScheduleProvenance& prov = design.schedule.provenance;
+  prov.goal = options.baseline ? "baseline" : SynthesisGoalName(synthesis.goal);
+  prov.solver = options.baseline ? "scan" : SolverBackendName(synthesis.solver);
+  prov.tool_version = std::string("cdpm-design ") + ToolVersion();
+  prov.date = options.date.empty() ? IsoDateUtcNow() : options.date;
+  prov.structural_alpha = design.structural_alpha;
+  prov.structural_beta = design.structural_beta;
+  prov.elements_per_cable = state->model.elements_per_cable();
+  design.schedule.design = MakeDesignRecord(state->trajectory, options.ik, state->plan.count,
+                                            prov.goal, synthesis.structure, synthesis,
+                                            state->structural_damping);
+  auto& extras = prov.extras;
+  if (options.baseline) extras["baseline_leak"] = FormatShortest(options.baseline_leak);
+  double mid_min_damping = 1.0, mid_abscissa = -INFINITY;
+  for (const MidpointCheck& mid : design.midpoints) {
+    mid_min_damping = std::min(mid_min_damping, mid.figures.min_ee_damping);
+    mid_abscissa = std::max(mid_abscissa, mid.figures.spectral_abscissa);
+  }
+  extras["between_samples_min_ee_damping"] = FormatShortest(mid_min_damping);
+  extras["between_samples_spectral_abscissa"] = FormatShortest(mid_abscissa);
+}
+
+}  // namespace cdpm::detail

@@ -1,0 +1,70 @@
+#pragma once
+// The state the phases of DesignSchedule share (design_phases.h): the inputs, the sample plan,
+// the nominal points, the current result at every sample, and the design being filled. Every
+// parallel loop over it writes one slot per task.
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/schedule_synthesis.h"
+#include "design_criteria.h"
+#include "sample_plan.h"
+
+namespace cdpm::detail {
+
+// Serialises progress reports from the workers.
+class ProgressReporter final {
+ public:
+  explicit ProgressReporter(const DesignProgressCallback& callback) : callback_(callback) {}
+  void Start(const char* phase, int total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    phase_ = phase;
+    total_ = total;
+    done_ = 0;
+    if (callback_) callback_({phase_, 0, total_});
+  }
+  void Tick() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    if (callback_) callback_({phase_, done_, total_});
+  }
+
+ private:
+  const DesignProgressCallback& callback_;
+  std::mutex mutex_;
+  const char* phase_ = "";
+  int done_ = 0, total_ = 0;
+};
+
+struct DesignState {
+  DesignState(const RobotDescription& robot, const Trajectory& trajectory,
+              const DesignOptions& options, const DesignProgressCallback& progress)
+      : model(robot), trajectory(trajectory), options(options), progress(progress),
+        plan(MakeSamplePlan(trajectory, options.samples)),
+        smoothed(options.samples, false) {}
+
+  const FeModel model;
+  const Trajectory& trajectory;
+  const DesignOptions& options;
+  ProgressReporter progress;
+  const SamplePlan plan;
+  std::vector<NominalPoint> nominal, mid_nominal;  // at plan.times, plan.mid_times
+  std::vector<SynthesisResult> results;            // the current gains of every sample
+  std::vector<bool> smoothed;                      // replaced by smoothing or repair
+  // Where the structural damping came from: "robot", "given", "assumed" or "none"
+  // (ScheduleDesignRecord::structural_damping).
+  std::string structural_damping;
+  ScheduleDesign design;
+
+  const LinearModel& Linear(int k) const { return nominal[k].linear; }
+  Eigen::VectorXd Normalized(int k) const { return NormalizedGains(Linear(k), results[k].gains); }
+  bool Valid(const SynthesisResult& r) const {
+    return Usable(r) && ConstraintViolation(options.synthesis, r.figures).empty();
+  }
+  double Goal(int k, const SynthesisResult& r) const {
+    return GoalValue(options.synthesis, r.figures, NormalizedGainNorm(Linear(k), r.gains));
+  }
+};
+
+}  // namespace cdpm::detail

@@ -1,0 +1,113 @@
+// Phases 0–2 of DesignSchedule (design_phases.h): the structural damping, the nominal points,
+// and the first gains at every sample.
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/parallel_for.h"
+#include "design_phases.h"
+
+namespace cdpm::detail {
+namespace {
+
+NominalPoint NominalAt(const DesignState& state, const TrajectoryPoint& point, const std::string& label) {
+  const ScheduleDesign& design = state.design;
+  return ComputeNominalPoint(state.model, point.position, point.acceleration, state.options.ik,
+                             StructuralDamping{design.structural_alpha, design.structural_beta},
+                             label);
+}
+
+// Synthesis warm-started from `start`; if that run is not usable, also from the synthesis' own
+// start, keeping the better (deterministic: both depend only on this sample and `start`).
+SynthesisResult SolveSample(const LinearModel& model, const DesignOptions& options,
+                            const Gains* start) {
+  SynthesisResult result = SynthesizeGains(model, options.actuator, options.synthesis, start);
+  if (start != nullptr && !Usable(result)) {
+    SynthesisResult cold = SynthesizeGains(model, options.actuator, options.synthesis, nullptr);
+    cold.iterations += result.iterations;
+    if (Better(options.synthesis, model, cold, result)) return cold;
+  }
+  return result;
+}
+
+}  // namespace
+
+void ChooseStructuralDamping(DesignState* state) {
+  const RobotDescription& robot = state->model.robot();
+  const DesignOptions& options = state->options;
+  ScheduleDesign& design = state->design;
+  design.structural_alpha = robot.rayleigh_alpha;
+  design.structural_beta = robot.rayleigh_beta;
+  state->structural_damping = "robot";
+  if (options.structural_beta) {
+    design.structural_beta = *options.structural_beta;
+    state->structural_damping = "given";
+  } else if (robot.rayleigh_alpha == 0.0 && robot.rayleigh_beta == 0.0 &&
+             options.actuator.kind == ActuatorKind::kRate) {
+    design.structural_beta = kAssumedStructuralBeta;
+    design.structural_damping_assumed = true;
+    state->structural_damping = "assumed";
+    design.notes.push_back(
+        "structural damping: the robot has none; assuming Rayleigh beta = " +
+        FormatShortest(kAssumedStructuralBeta) +
+        " s (without it the axial FE modes cannot be strictly stable under rate feedback, "
+        "docs/model.md §6); recorded in the schedule's provenance");
+  } else if (design.structural_alpha == 0.0 && design.structural_beta == 0.0) {
+    state->structural_damping = "none";
+    design.notes.push_back(
+        "structural damping: none (length actuator): the closed-loop eigenvalues then sum to "
+        "zero whatever the gains (docs/model.md §5), so strict stability is impossible; "
+        "state the cables' damping with --beta or in the robot file");
+  }
+}
+
+// Every sample and every mid time, independent.
+void ComputeNominals(DesignState* state) {
+  const SamplePlan& plan = state->plan;
+  const int count = plan.count, num_midpoints = plan.num_midpoints();
+  state->nominal.resize(count);
+  state->mid_nominal.resize(num_midpoints);
+  state->progress.Start("nominal", count + num_midpoints);
+  ParallelFor(count + num_midpoints, state->options.threads, [&](int task) {
+    const bool mid = task >= count;
+    const int k = mid ? task - count : task;
+    const double t = mid ? plan.mid_times[k] : plan.times[k];
+    const std::string label = mid ? MidpointLabel(plan, k) : SampleLabel(k, t);
+    (mid ? state->mid_nominal[k] : state->nominal[k]) = NominalAt(*state, state->trajectory.Evaluate(t), label);
+    state->progress.Tick();
+  });
+}
+
+// Every sample independently.
+void RunBaseline(DesignState* state) {
+  const DesignOptions& options = state->options;
+  const int count = state->plan.count;
+  state->results.assign(count, SynthesisResult());
+  state->progress.Start("synthesis", count);
+  const double leak = options.actuator.kind == ActuatorKind::kRate ? options.baseline_leak : 0.0;
+  ParallelFor(count, options.threads, [&](int k) {
+    state->results[k] =
+        ScanDecentralizedGain(state->Linear(k), options.actuator, options.synthesis, leak);
+    state->progress.Tick();
+  });
+}
+
+// The anchor, then its chains in parallel.
+void RunChains(DesignState* state) {
+  const DesignOptions& options = state->options;
+  const int count = state->plan.count;
+  std::vector<SynthesisResult>& results = state->results;
+  results.assign(count, SynthesisResult());
+  state->progress.Start("synthesis", count);
+  const ChainPlan chains = MakeChainPlan(count, state->plan.periodic);
+  results[chains.anchor] = SolveSample(state->Linear(chains.anchor), options, nullptr);
+  state->progress.Tick();
+  ParallelFor(static_cast<int>(chains.chains.size()), options.threads, [&](int c) {
+    int previous = chains.anchor;
+    for (int k : chains.chains[c]) {
+      results[k] = SolveSample(state->Linear(k), options, &results[previous].gains);
+      // A failed sample does not break the chain: the next starts from the last usable one.
+      if (Usable(results[k])) previous = k;
+      state->progress.Tick();
+    }
+  });
+}
+
+}  // namespace cdpm::detail

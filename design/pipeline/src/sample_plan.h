@@ -1,0 +1,46 @@
+#pragma once
+// Where the design samples the trajectory and in which order it solves them (docs/model.md §7):
+// the sample times, the mid times checked between samples, the warm-start chains, and the
+// neighbours and colours of the smoothing passes. All fixed by K and periodicity alone, never by
+// the thread count.
+#include <string>
+#include <vector>
+
+#include "cdpm/design/trajectory.h"
+
+namespace cdpm::detail {
+
+struct SamplePlan {
+  int count = 0;                  // K samples
+  bool periodic = false;          // the trajectory's; the last interval then wraps to sample 0
+  double duration = 0.0;          // the trajectory's [s]
+  std::vector<double> times;      // SampleTimes: K values [s]
+  std::vector<double> mid_times;  // between samples k and k+1 (wrapping when periodic) [s]
+
+  int num_midpoints() const { return static_cast<int>(mid_times.size()); }
+  // The samples next to k: both (wrapping) on a periodic trajectory, one at an open end.
+  std::vector<int> Neighbours(int k) const;
+  // The smoothing colour of sample k: no two neighbours share one (red-black; a periodic plan
+  // with an odd K gives its last sample a third colour).
+  int Colour(int k) const;
+};
+
+SamplePlan MakeSamplePlan(const Trajectory& trajectory, int count);
+
+// The warm-start chains: one anchor sample solved from the synthesis' own start, then two chains
+// leaving it in opposite directions, each sample warm-started from the previous one of its chain.
+struct ChainPlan {
+  int anchor = 0;
+  std::vector<std::vector<int>> chains;
+};
+
+ChainPlan MakeChainPlan(int count, bool periodic);
+
+// A time for a message: 6 significant digits ("3.33333"), not the 17 of a round trip.
+std::string TimeText(double t);
+// "trajectory at t = 2.5 s (sample 10)", the label of an error at a sample.
+std::string SampleLabel(int k, double s);
+// "trajectory at t = 2.5 s (between samples 10 and 11)".
+std::string MidpointLabel(const SamplePlan& plan, int k);
+
+}  // namespace cdpm::detail

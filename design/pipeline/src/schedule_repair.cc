@@ -1,0 +1,69 @@
+// Phase 5b of DesignSchedule (design_phases.h): repair. An interval whose interpolated gains are
+// not strictly stable gets one of its two samples re-solved from the other's gains (so the pair
+// lies on one branch). A new solution is kept if it is valid and every mid-time check it affects
+// (PCHIP: the two intervals on each side of the sample) is then strictly stable; of the two, the
+// better goal value. Intervals are visited in order, so the result does not depend on the thread
+// count.
+#include <cmath>
+
+#include "cdpm/design/parallel_for.h"
+#include "design_phases.h"
+
+namespace cdpm::detail {
+
+bool RepairIntervals(DesignState* state) {
+  const SamplePlan& plan = state->plan;
+  const DesignOptions& options = state->options;
+  std::vector<SynthesisResult>& results = state->results;
+  const int count = plan.count, num_midpoints = plan.num_midpoints();
+  struct Task {
+    int interval, sample, from;
+    SynthesisResult result;
+  };
+  std::vector<Task> tasks;
+  for (int k = 0; k < num_midpoints; ++k) {
+    if (state->design.midpoints[k].figures.stable) continue;
+    const int next = (k + 1) % count;
+    tasks.push_back({k, next, k, {}});
+    tasks.push_back({k, k, next, {}});
+  }
+  if (tasks.empty()) return false;
+  state->progress.Start("repair", static_cast<int>(tasks.size()));
+  ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
+    tasks[j].result = SynthesizeGains(state->Linear(tasks[j].sample), options.actuator,
+                                      options.synthesis, &results[tasks[j].from].gains);
+    state->progress.Tick();
+  });
+  bool changed = false;
+  for (std::size_t j = 0; j + 1 < tasks.size(); j += 2) {
+    int chosen = -1;
+    double chosen_value = -INFINITY;
+    for (std::size_t c = j; c < j + 2; ++c) {
+      const Task& task = tasks[c];
+      if (!state->Valid(task.result)) continue;
+      SynthesisResult saved = results[task.sample];
+      results[task.sample] = task.result;
+      const GainSchedule trial = GainSchedule::FromData(BuildScheduleData(*state));
+      results[task.sample] = std::move(saved);
+      bool stable = true;
+      for (int d = -2; d <= 1 && stable; ++d) {
+        const int m = plan.periodic ? (task.sample + d + count) % count : task.sample + d;
+        if (m >= 0 && m < num_midpoints) stable = MidpointFigures(*state, trial, m).stable;
+      }
+      const double value = state->Goal(task.sample, task.result);
+      if (stable && value > chosen_value) {
+        chosen = static_cast<int>(c);
+        chosen_value = value;
+      }
+    }
+    if (chosen < 0) continue;
+    Task& task = tasks[chosen];
+    task.result.iterations += results[task.sample].iterations;
+    results[task.sample] = std::move(task.result);
+    state->smoothed[task.sample] = true;
+    changed = true;
+  }
+  return changed;
+}
+
+}  // namespace cdpm::detail

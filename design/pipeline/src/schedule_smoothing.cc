@@ -1,0 +1,95 @@
+// Phase 3 of DesignSchedule (design_phases.h): smoothing, in colours. The samples of one colour
+// have no neighbour of that colour, so a colour is re-solved in parallel against fixed neighbours
+// (SamplePlan::Colour). Deterministic: the colours depend on K alone.
+#include <cmath>
+
+#include "cdpm/design/parallel_for.h"
+#include "design_phases.h"
+
+namespace cdpm::detail {
+namespace {
+
+Gains Mean(const Gains& a, const Gains& b) { return Gains{0.5 * (a.K_T + b.K_T), 0.5 * (a.K_L + b.K_L)}; }
+
+// Re-solves the samples of one colour that are rough (warm start: the neighbours' mean) or
+// whose neighbour reaches a better goal value (warm start: that neighbour's gains, so a better
+// branch spreads), and keeps a new solution when it is valid and either better by more than
+// smoothing_max_loss, or no worse by more than that and smoother.
+bool SmoothColour(DesignState* state, int colour) {
+  const SamplePlan& plan = state->plan;
+  const DesignOptions& options = state->options;
+  std::vector<SynthesisResult>& results = state->results;
+  const int count = plan.count;
+  std::vector<Eigen::VectorXd> g(count);
+  std::vector<double> goal(count);
+  for (int k = 0; k < count; ++k) {
+    g[k] = state->Normalized(k);
+    goal[k] = state->Valid(results[k]) ? state->Goal(k, results[k]) : -INFINITY;
+  }
+  const double loss = options.smoothing_max_loss;
+  auto margin = [&](double value) { return loss * std::fabs(value); };
+  // Where sample k "should" be: the neighbours' mean; at the ends of an open trajectory, the
+  // linear extrapolation of the next two.
+  auto target_of = [&](int k) -> Eigen::VectorXd {
+    if (plan.periodic) return 0.5 * (g[(k + count - 1) % count] + g[(k + 1) % count]);
+    if (k == 0) return 2.0 * g[1] - g[2];
+    if (k == count - 1) return 2.0 * g[count - 2] - g[count - 3];
+    return 0.5 * (g[k - 1] + g[k + 1]);
+  };
+  struct Task {
+    int k;
+    Gains start;
+    SynthesisResult result;
+  };
+  std::vector<Task> tasks;
+  std::vector<double> roughness(count);
+  for (int k = 0; k < count; ++k) {
+    if (plan.Colour(k) != colour) continue;
+    const std::vector<int> near = plan.Neighbours(k);
+    roughness[k] = RelativeDifference(g[k], target_of(k));
+    if (roughness[k] > options.smoothing_threshold) {
+      tasks.push_back({k, near.size() == 2 ? Mean(results[near[0]].gains, results[near[1]].gains)
+                                           : results[near[0]].gains, {}});
+    }
+    int best = -1;
+    for (int n : near) {
+      if (goal[n] > goal[k] + margin(goal[k]) && (best < 0 || goal[n] > goal[best])) best = n;
+    }
+    if (best >= 0) tasks.push_back({k, results[best].gains, {}});
+  }
+  if (tasks.empty()) return false;
+  state->progress.Start("smoothing", static_cast<int>(tasks.size()));
+  ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
+    tasks[j].result = SynthesizeGains(state->Linear(tasks[j].k), options.actuator, options.synthesis,
+                                      &tasks[j].start);
+    state->progress.Tick();
+  });
+  for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic
+    const int k = task.k;
+    const SynthesisResult& candidate = task.result;
+    if (!state->Valid(candidate)) continue;
+    const double value = state->Goal(k, candidate);
+    const double rough =
+        RelativeDifference(NormalizedGains(state->Linear(k), candidate.gains), target_of(k));
+    const bool better = value > goal[k] + margin(goal[k]);
+    const bool smoother = value >= goal[k] - margin(goal[k]) && rough < roughness[k];
+    if (std::isfinite(goal[k]) && !better && !smoother) continue;
+    const int iterations = results[k].iterations + candidate.iterations;
+    results[k] = candidate;
+    results[k].iterations = iterations;
+    goal[k] = value;
+    roughness[k] = rough;
+    state->smoothed[k] = true;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool SmoothingPass(DesignState* state) {
+  bool any = false;
+  for (int colour = 0; colour < 3; ++colour) any = SmoothColour(state, colour) || any;
+  return any;
+}
+
+}  // namespace cdpm::detail
