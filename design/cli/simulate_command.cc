@@ -10,6 +10,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "enum_choices.h"
 
 namespace cdpm::cli {
 namespace {
@@ -46,7 +47,8 @@ int RunSimulate(const std::vector<std::string>& args) {
   parser.AddOption("schedule", "FILE",
                    "gain schedule (schedule controller; for paper: a length schedule, default: "
                    "designed now by the length synthesis)");
-  parser.AddOption("ik", "METHOD", "nominal lengths for none and paper: sag | massless", "sag");
+  parser.AddOption("ik", "METHOD", "nominal lengths for none and paper: " + kIkChoices.List(),
+                   IkMethodName(IkMethod::kSag));
   parser.AddOption("duration", "S", "simulated time [s]; default: the trajectory's duration");
   parser.AddOption("start", "STATE", "rest (static equilibrium at the start) | moving", "rest");
   parser.AddOption("integrator", "NAME", "generalized-alpha | rk4", "generalized-alpha");
@@ -68,7 +70,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   const std::string out_dir = parser.String("out");
   const std::string kind = parser.Choice("controller", {"none", "paper", "schedule"});
   SimulationOptions options;
-  options.ik = parser.Choice("ik", {"sag", "massless"}) == "sag" ? IkMethod::kSag : IkMethod::kMassless;
+  options.ik = kIkChoices.Parse(parser, "ik");
   options.start = parser.Choice("start", {"rest", "moving"}) == "rest" ? StartState::kRest : StartState::kMoving;
   options.integrator = parser.Choice("integrator", {"generalized-alpha", "rk4"}) == "rk4"
                            ? IntegratorKind::kRk4

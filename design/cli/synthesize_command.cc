@@ -9,10 +9,12 @@
 #include <thread>
 
 #include "arg_parser.h"
+#include "cdpm/design/number_format.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "enum_choices.h"
 
 namespace cdpm::cli {
 namespace {
@@ -44,18 +46,6 @@ class ProgressPrinter final {
   bool tty_;
   int last_quarter_ = -1;
 };
-
-std::string FormatDefault(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", x);
-  return buffer;
-}
-
-SynthesisGoal ParseGoal(const std::string& s) {
-  if (s == "max-decay") return SynthesisGoal::kMaxDecay;
-  if (s == "min-effort") return SynthesisGoal::kMinEffort;
-  return SynthesisGoal::kMaxDamping;
-}
 
 // The provenance date: SOURCE_DATE_EPOCH (reproducible regeneration) when set, else now.
 std::string ProvenanceDate() {
@@ -161,45 +151,50 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    "trajectory file (docs/trajectory-format.md); default: the seed's circle");
   parser.AddOption("samples", "K", "samples along the trajectory (periodic: end not repeated)",
                    std::to_string(defaults.samples));
-  parser.AddOption("ik", "METHOD", "inverse kinematics: sag | massless (the seed's)",
+  parser.AddOption("ik", "METHOD", "inverse kinematics: " + kIkChoices.List() + " (" +
+                       IkMethodName(IkMethod::kMassless) + ": the seed's)",
                    IkMethodName(defaults.ik));
-  parser.AddOption("actuator", "KIND", "actuator: rate (winch rate) | length (the seed's)",
+  parser.AddOption("actuator", "KIND",
+                   "actuator: " + kActuatorChoices.List() + " (" +
+                       ActuatorKindName(ActuatorKind::kLength) + ": the seed's)",
                    ActuatorKindName(defaults.actuator.kind));
   parser.AddOption("winch-lag", "TAU", "first-order winch lag tau [s] (rate only)", "0");
-  parser.AddOption("goal", "GOAL", "max-damping | max-decay | min-effort",
+  parser.AddOption("goal", "GOAL", kGoalChoices.List(),
                    SynthesisGoalName(defaults.synthesis.goal));
-  parser.AddOption("structure", "S", "structure of K_T: full | diagonal",
+  parser.AddOption("structure", "S", "structure of K_T: " + kStructureChoices.List(),
                    GainStructureName(defaults.synthesis.structure));
   parser.AddOption("beta", "B",
                    "Rayleigh beta [s] of the structural damping; default: the robot's, or 1e-5 "
                    "when the robot has none and the actuator is rate");
-  parser.AddOption("solver", "NAME", "ipopt | nlopt", SolverBackendName(defaults.synthesis.solver));
+  parser.AddOption("solver", "NAME", kSolverChoices.List(), SolverBackendName(defaults.synthesis.solver));
   parser.AddOption("decay-min", "SIGMA", "max-damping: decay rate floor on EE modes [1/s]",
-                   FormatDefault(defaults.synthesis.decay_min));
+                   FormatSignificant(defaults.synthesis.decay_min, 6));
   parser.AddOption("damping-target", "ZETA", "max-decay, min-effort: damping floor on EE modes",
-                   FormatDefault(defaults.synthesis.damping_target));
+                   FormatSignificant(defaults.synthesis.damping_target, 6));
   parser.AddOption("participation-min", "PI", "EE participation of an EE mode",
-                   FormatDefault(defaults.synthesis.participation_min));
+                   FormatSignificant(defaults.synthesis.participation_min, 6));
   parser.AddOption("gain-bound", "G", "bound on the normalised tension gains |K_T d_ref|",
-                   FormatDefault(defaults.synthesis.gain_bound));
+                   FormatSignificant(defaults.synthesis.gain_bound, 6));
   parser.AddOption("leak-min", "KL", "lower bound of the leak gains K_L,i [1/s] (rate)",
-                   FormatDefault(defaults.synthesis.leak_min));
+                   FormatSignificant(defaults.synthesis.leak_min, 6));
   parser.AddOption("leak-max", "KL", "upper bound of the leak gains K_L,i [1/s] (rate; = leak-min: fixed)",
-                   FormatDefault(defaults.synthesis.leak_max));
+                   FormatSignificant(defaults.synthesis.leak_max, 6));
   parser.AddOption("tie-tolerance", "DZ",
                    "max-damping: the min-norm second run keeps min zeta >= zeta* - DZ (0: skip it)",
-                   FormatDefault(defaults.synthesis.tie_tolerance));
+                   FormatSignificant(defaults.synthesis.tie_tolerance, 6));
   parser.AddOption("max-iterations", "N", "per optimiser run",
                    std::to_string(defaults.synthesis.max_iterations));
-  parser.AddOption("interpolation", "KIND", "runtime interpolation of the gains: pchip | spline | linear",
+  parser.AddOption("interpolation", "KIND",
+                   "runtime interpolation of the gains: " + kInterpolationChoices.List(),
                    InterpolationName(defaults.interpolation));
   parser.AddOption("nominal-interpolation", "KIND",
-                   "runtime interpolation of lengths, tensions, EE position: spline | pchip | linear",
+                   "runtime interpolation of lengths, tensions, EE position: " +
+                       kInterpolationChoices.List(),
                    InterpolationName(defaults.nominal_interpolation));
   parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
                              "(1-D scan) with a fixed leak");
   parser.AddOption("baseline-leak", "KL", "baseline's fixed leak K_L [1/s]",
-                   FormatDefault(defaults.baseline_leak));
+                   FormatSignificant(defaults.baseline_leak, 6));
   parser.AddOption("threads", "T", "worker threads (the result does not depend on it)",
                    std::to_string(cores));
   parser.AddOption("out", "FILE", "the schedule file to write (required)");
@@ -213,18 +208,13 @@ int RunSynthesize(const std::vector<std::string>& args) {
       parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
   DesignOptions options;
   options.samples = parser.Integer("samples", 2);
-  options.ik = parser.Choice("ik", {"sag", "massless"}) == "sag" ? IkMethod::kSag : IkMethod::kMassless;
-  options.actuator.kind = parser.Choice("actuator", {"rate", "length"}) == "rate"
-                              ? ActuatorKind::kRate
-                              : ActuatorKind::kLength;
+  options.ik = kIkChoices.Parse(parser, "ik");
+  options.actuator.kind = kActuatorChoices.Parse(parser, "actuator");
   options.actuator.winch_lag = parser.Number("winch-lag");
   SynthesisOptions& synthesis = options.synthesis;
-  synthesis.goal = ParseGoal(parser.Choice("goal", {"max-damping", "max-decay", "min-effort"}));
-  synthesis.structure = parser.Choice("structure", {"full", "diagonal"}) == "full"
-                            ? GainStructure::kFull
-                            : GainStructure::kDiagonal;
-  synthesis.solver = parser.Choice("solver", {"ipopt", "nlopt"}) == "ipopt" ? SolverBackend::kIpopt
-                                                                            : SolverBackend::kNlopt;
+  synthesis.goal = kGoalChoices.Parse(parser, "goal");
+  synthesis.structure = kStructureChoices.Parse(parser, "structure");
+  synthesis.solver = kSolverChoices.Parse(parser, "solver");
   synthesis.decay_min = parser.Number("decay-min");
   synthesis.damping_target = parser.Number("damping-target");
   synthesis.participation_min = parser.Number("participation-min");
@@ -234,10 +224,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.tie_tolerance = parser.Number("tie-tolerance");
   synthesis.max_iterations = parser.Integer("max-iterations", 1);
   if (parser.Has("beta")) options.structural_beta = parser.Number("beta");
-  InterpolationFromName(parser.Choice("interpolation", {"pchip", "spline", "linear"}),
-                        &options.interpolation);
-  InterpolationFromName(parser.Choice("nominal-interpolation", {"spline", "pchip", "linear"}),
-                        &options.nominal_interpolation);
+  options.interpolation = kInterpolationChoices.Parse(parser, "interpolation");
+  options.nominal_interpolation = kInterpolationChoices.Parse(parser, "nominal-interpolation");
   options.baseline = parser.Flag("baseline");
   options.baseline_leak = parser.Number("baseline-leak");
   options.threads = parser.Integer("threads", 1);

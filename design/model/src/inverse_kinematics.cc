@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cdpm/design/cable_chain.h"
+#include "cdpm/design/enum_names.h"
 #include "cdpm/design/tension_distribution.h"
 #include "cdpm/runtime/input_error.h"
 #include "model_internal.h"
@@ -177,6 +178,10 @@ void SagFixedPoint(const FeModel& model, const Eigen::Vector3d& p, const Eigen::
 }  // namespace
 
 const char* IkMethodName(IkMethod method) { return method == IkMethod::kMassless ? "massless" : "sag"; }
+
+bool IkMethodFromName(const std::string& name, IkMethod* out) {
+  return EnumFromName(name, {IkMethod::kMassless, IkMethod::kSag}, &IkMethodName, out);
+}
 
 Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& p,
                                    const Eigen::Vector3d& acceleration, IkMethod method,

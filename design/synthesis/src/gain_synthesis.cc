@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "cdpm/design/enum_names.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "first_order_plant.h"
@@ -486,6 +487,19 @@ const char* SolverBackendName(SolverBackend solver) {
 
 const char* GainStructureName(GainStructure structure) {
   return structure == GainStructure::kFull ? "full" : "diagonal";
+}
+
+bool SynthesisGoalFromName(const std::string& name, SynthesisGoal* out) {
+  return EnumFromName(name, {SynthesisGoal::kMaxDamping, SynthesisGoal::kMaxDecay, SynthesisGoal::kMinEffort},
+                      &SynthesisGoalName, out);
+}
+
+bool SolverBackendFromName(const std::string& name, SolverBackend* out) {
+  return EnumFromName(name, {SolverBackend::kIpopt, SolverBackend::kNlopt}, &SolverBackendName, out);
+}
+
+bool GainStructureFromName(const std::string& name, GainStructure* out) {
+  return EnumFromName(name, {GainStructure::kFull, GainStructure::kDiagonal}, &GainStructureName, out);
 }
 
 }  // namespace cdpm

@@ -29,5 +29,7 @@ Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& 
                                    const Equilibrium* warm_start = nullptr);
 
 const char* IkMethodName(IkMethod method);  // "massless" | "sag"
+// The inverse of IkMethodName; false (and *out untouched) for any other name.
+bool IkMethodFromName(const std::string& name, IkMethod* out);
 
 }  // namespace cdpm

@@ -59,6 +59,10 @@ struct SynthesisOptions {
 const char* SynthesisGoalName(SynthesisGoal goal);        // "max-damping" | "max-decay" | "min-effort"
 const char* SolverBackendName(SolverBackend solver);      // "ipopt" | "nlopt"
 const char* GainStructureName(GainStructure structure);   // "full" | "diagonal"
+// The inverses of the names above; false (and *out untouched) for any other name.
+bool SynthesisGoalFromName(const std::string& name, SynthesisGoal* out);
+bool SolverBackendFromName(const std::string& name, SolverBackend* out);
+bool GainStructureFromName(const std::string& name, GainStructure* out);
 
 enum class SynthesisStatus {
   kConverged,      // the optimiser converged and the independent check meets the constraints
