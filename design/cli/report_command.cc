@@ -10,6 +10,7 @@
 #include "arg_parser.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/number_format.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/schedule_validation.h"
 #include "cdpm/design/paper_controller.h"
@@ -24,12 +25,6 @@ namespace cdpm::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
-}
 
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -148,7 +143,7 @@ int RunReport(const std::vector<std::string>& args) {
           paper = ConstantGainSchedule(robot, trajectory, IkMethod::kMassless, ActuatorKind::kLength, 0.0,
                                        paper_gain * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n));
           paper_source = "the seed's decentralised static tension feedback with a hand-set gain, "
-                         "dL = -G dT on every cable, G = " + Number(paper_gain) +
+                         "dL = -G dT on every cable, G = " + FormatSignificant(paper_gain, 6) +
                          " m/N (negative G stiffens the cables: the seed's 'amplitude decreases, frequency "
                          "increases'; docs/simulate-command.md), nominal lengths from the massless IK";
         }

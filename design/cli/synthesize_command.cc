@@ -56,12 +56,7 @@ std::string ProvenanceDate() {
   if (*end != '\0' || seconds < 0) {
     throw InputError(std::string("SOURCE_DATE_EPOCH = ") + epoch + ": expected seconds since 1970");
   }
-  const std::time_t t = static_cast<std::time_t>(seconds);
-  std::tm utc{};
-  gmtime_r(&t, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
+  return IsoDateUtc(static_cast<std::time_t>(seconds));
 }
 
 double Finite(double x) { return std::isfinite(x) ? x : std::nan(""); }

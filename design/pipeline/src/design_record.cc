@@ -10,20 +10,17 @@
 #include "cdpm/design/version.h"
 #include "design_phases.h"
 
-namespace cdpm::detail {
-namespace {
+namespace cdpm {
 
-std::string IsoDateUtcNow() {
-  const std::time_t now = std::time(nullptr);
+std::string IsoDateUtc(std::time_t t) {
   std::tm utc{};
-  gmtime_r(&now, &utc);
+  gmtime_r(&t, &utc);
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return buffer;
 }
 
-}  // namespace
-
+namespace detail {
 ScheduleDesignRecord MakeDesignRecord(const Trajectory& trajectory, IkMethod ik, int samples,
                                       const std::string& goal, GainStructure structure,
                                       const SynthesisOptions& targets,
@@ -52,7 +49,7 @@ void FillProvenance(DesignState* state) {
   prov.goal = options.baseline ? "baseline" : SynthesisGoalName(synthesis.goal);
   prov.solver = options.baseline ? "scan" : SolverBackendName(synthesis.solver);
   prov.tool_version = std::string("cdpm-design ") + ToolVersion();
-  prov.date = options.date.empty() ? IsoDateUtcNow() : options.date;
+  prov.date = options.date.empty() ? IsoDateUtc(std::time(nullptr)) : options.date;
   prov.structural_alpha = design.structural_alpha;
   prov.structural_beta = design.structural_beta;
   prov.elements_per_cable = state->model.elements_per_cable();
@@ -70,4 +67,5 @@ void FillProvenance(DesignState* state) {
   extras["between_samples_spectral_abscissa"] = FormatShortest(mid_abscissa);
 }
 
-}  // namespace cdpm::detail
+}  // namespace detail
+}  // namespace cdpm

@@ -11,6 +11,7 @@
 //      samples with the gains the runtime interpolates there; an interval found unstable there
 //      gets one of its samples re-solved from the other (repair rounds).
 // Work is spread over threads, and the result is the same, bit for bit, for any thread count.
+#include <ctime>
 #include <functional>
 #include <optional>
 #include <string>
@@ -132,6 +133,9 @@ std::vector<double> SampleTimes(const Trajectory& trajectory, int samples);
 ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& trajectory,
                               const DesignOptions& options,
                               const DesignProgressCallback& progress = {});
+
+// `t` in the provenance date's form, ISO 8601 UTC: "2026-12-12T09:52:59Z".
+std::string IsoDateUtc(std::time_t t);
 
 // ‖[K_T·d_ref, K_L]‖_F with d_ref = mean_i |D_ii| of `model` (gain_synthesis.h's normalisation).
 double NormalizedGainNorm(const LinearModel& model, const Gains& gains);
