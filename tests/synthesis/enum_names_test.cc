@@ -35,19 +35,19 @@ TEST(EnumNames, ReadBackToTheSameEnumerator) {
   ExpectRoundTrip({IkMethod::kMassless, IkMethod::kSag}, &IkMethodName, &IkMethodFromName);
 }
 
+// The enumerator `from_name` reads from `name`, starting from `start`.
+template <typename Enum>
+Enum Parsed(bool (*from_name)(const std::string&, Enum*), const std::string& name, Enum start) {
+  EXPECT_TRUE(from_name(name, &start)) << name;
+  return start;
+}
+
 TEST(EnumNames, AreTheDocumentedOnes) {
-  SynthesisGoal goal = SynthesisGoal::kMaxDamping;
-  ASSERT_TRUE(SynthesisGoalFromName("min-effort", &goal));
-  EXPECT_EQ(goal, SynthesisGoal::kMinEffort);
-  IkMethod ik = IkMethod::kSag;
-  ASSERT_TRUE(IkMethodFromName("massless", &ik));
-  EXPECT_EQ(ik, IkMethod::kMassless);
-  GainStructure structure = GainStructure::kFull;
-  ASSERT_TRUE(GainStructureFromName("diagonal", &structure));
-  EXPECT_EQ(structure, GainStructure::kDiagonal);
-  SolverBackend solver = SolverBackend::kNlopt;
-  ASSERT_TRUE(SolverBackendFromName("ipopt", &solver));
-  EXPECT_EQ(solver, SolverBackend::kIpopt);
+  EXPECT_EQ(Parsed(&SynthesisGoalFromName, "min-effort", SynthesisGoal::kMaxDamping),
+            SynthesisGoal::kMinEffort);
+  EXPECT_EQ(Parsed(&IkMethodFromName, "massless", IkMethod::kSag), IkMethod::kMassless);
+  EXPECT_EQ(Parsed(&GainStructureFromName, "diagonal", GainStructure::kFull), GainStructure::kDiagonal);
+  EXPECT_EQ(Parsed(&SolverBackendFromName, "ipopt", SolverBackend::kNlopt), SolverBackend::kIpopt);
 }
 
 }  // namespace
