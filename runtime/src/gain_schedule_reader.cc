@@ -1,0 +1,135 @@
+// Reading a schedule file: ParseGainSchedule / LoadGainSchedule (docs/schedule-format.md). The
+// reader checks types and shapes; GainSchedule::FromData checks the rules.
+#include <string>
+#include <utility>
+
+#include "cdpm/runtime/gain_schedule.h"
+#include "robot_json.h"
+#include "schedule_format.h"
+
+namespace cdpm {
+namespace {
+
+using detail::JsonField;
+using detail::kScheduleRoot;
+
+Interpolation ParseInterpolation(const JsonField& field) {
+  Interpolation interpolation = Interpolation::kPchip;
+  InterpolationFromName(field.OneOf({"linear", "pchip", "spline"}), &interpolation);
+  return interpolation;
+}
+
+
+ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
+  f.RequireObject();
+  ScheduleSample x;
+  x.s = f["s"].Number();
+  x.ee_position = f["ee_position"].Vector(3);
+  x.lengths = f["lengths"].Vector(n);
+  x.tensions_ref = f["tensions_ref"].Vector(n);
+  const JsonField k_t = f["K_T"];
+  k_t.RequireArraySize(static_cast<std::size_t>(n));
+  x.K_T.resize(n, n);
+  for (int i = 0; i < n; ++i) x.K_T.row(i) = k_t[static_cast<std::size_t>(i)].Vector(n).transpose();
+  if (actuator == ActuatorKind::kRate) {
+    x.K_L = f["K_L"].Vector(n);
+  } else if (auto k_l = f.Optional("K_L")) {
+    x.K_L = k_l->Vector(n);
+  }
+  x.min_ee_damping = f["min_ee_damping"].Number();
+  x.spectral_abscissa = f["spectral_abscissa"].Number();
+  return x;
+}
+
+ScheduleProvenance ParseProvenance(const JsonField& f) {
+  f.RequireObject();
+  ScheduleProvenance p;
+  if (auto goal = f.Optional("goal")) p.goal = goal->String();
+  if (auto solver = f.Optional("solver")) p.solver = solver->String();
+  if (auto version = f.Optional("tool_version")) p.tool_version = version->String();
+  if (auto date = f.Optional("date")) p.date = date->String();
+  if (auto damping = f.Optional("structural_damping")) {
+    damping->RequireObject();
+    if (auto alpha = damping->Optional("alpha")) p.structural_alpha = alpha->NonNegativeNumber();
+    if (auto beta = damping->Optional("beta")) p.structural_beta = beta->NonNegativeNumber();
+  }
+  if (auto elements = f.Optional("elements_per_cable")) p.elements_per_cable = elements->Integer(0);
+  if (auto extras = f.Optional("extras")) {
+    extras->RequireObject();
+    for (const auto& item : extras->json().items()) {
+      p.extras[item.key()] = JsonField(item.value(), extras->path() + "." + item.key()).String();
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& where) {
+  const nlohmann::json document = detail::ParseJsonText(json_text, where);
+  const JsonField root(document, where);
+  root.RequireObject();
+  if (root["format"].String() != detail::kScheduleFormatName) {
+    root["format"].FailExpected(std::string("\"") + detail::kScheduleFormatName + "\"");
+  }
+  const JsonField version = root["version"];
+  if (version.Integer(1) != detail::kScheduleFormatVersion) {
+    version.Fail("unsupported major version " + std::to_string(version.Integer(1)) +
+                 " (this library reads version " + std::to_string(detail::kScheduleFormatVersion) + ")");
+  }
+
+  ScheduleData data;
+  const JsonField robot = root["robot"];
+  robot.RequireObject();
+  data.robot = detail::ParseRobotJsonValue(robot.json(), robot.path());
+  const JsonField fingerprint = root["robot_fingerprint"];
+  const std::string expected_fingerprint = RobotFingerprint(data.robot);
+  if (fingerprint.String() != expected_fingerprint) {
+    fingerprint.FailExpected("\"" + expected_fingerprint + "\" (the embedded robot's)");
+  }
+
+  const JsonField actuator = root["actuator"];
+  actuator.RequireObject();
+  data.actuator = actuator["model"].OneOf({"rate", "length"}) == "rate" ? ActuatorKind::kRate
+                                                                         : ActuatorKind::kLength;
+  if (auto lag = actuator.Optional("winch_lag")) data.winch_lag = lag->NonNegativeNumber();
+
+  const JsonField scheduling = root["scheduling"];
+  scheduling.RequireObject();
+  data.variable = scheduling["variable"].OneOf({"time"});
+  data.s_min = scheduling["s_min"].Number();
+  data.s_max = scheduling["s_max"].Number();
+  data.periodic = scheduling["periodic"].Bool();
+  data.interpolation = ParseInterpolation(scheduling["interpolation"]);
+  const auto nominal = scheduling.Optional("nominal_interpolation");
+  data.nominal_interpolation = nominal ? ParseInterpolation(*nominal) : data.interpolation;
+  data.provenance = ParseProvenance(root["provenance"]);
+
+  const JsonField samples = root["samples"];
+  const std::size_t count = samples.ArraySize();
+  if (count < 2) samples.FailExpected("an array of at least 2 samples");
+  const int n = data.robot.num_cables();
+  data.samples.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) data.samples.push_back(ParseSample(samples[k], n, data.actuator));
+  try {
+    return GainSchedule::FromData(std::move(data));
+  } catch (const InputError& e) {
+    // FromData names paths from "schedule"; re-root them under `where`.
+    const std::string message = e.what();
+    if (where != kScheduleRoot && message.compare(0, std::string(kScheduleRoot).size(), kScheduleRoot) == 0) {
+      throw InputError(where + message.substr(std::string(kScheduleRoot).size()));
+    }
+    throw;
+  }
+}
+
+GainSchedule LoadGainSchedule(const std::string& path) {
+  const std::string text = detail::ReadTextFile(path);
+  try {
+    return ParseGainSchedule(text);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+}  // namespace cdpm

@@ -1,0 +1,93 @@
+// Writing a schedule file: GainScheduleToJson / SaveGainSchedule (docs/schedule-format.md, "Writing").
+#include <algorithm>
+#include <string>
+
+#include "cdpm/runtime/gain_schedule.h"
+#include "schedule_format.h"
+
+namespace cdpm {
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+
+OrderedJson VectorJson(const Eigen::VectorXd& v) {
+  OrderedJson out = OrderedJson::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  return out;
+}
+
+OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator) {
+  OrderedJson k_t = OrderedJson::array();
+  for (Eigen::Index i = 0; i < x.K_T.rows(); ++i) k_t.push_back(VectorJson(x.K_T.row(i).transpose()));
+  OrderedJson out = {{"s", x.s},
+                     {"ee_position", VectorJson(x.ee_position)},
+                     {"lengths", VectorJson(x.lengths)},
+                     {"tensions_ref", VectorJson(x.tensions_ref)},
+                     {"K_T", k_t}};
+  if (actuator == ActuatorKind::kRate) out["K_L"] = VectorJson(x.K_L);
+  out["min_ee_damping"] = x.min_ee_damping;
+  out["spectral_abscissa"] = x.spectral_abscissa;
+  return out;
+}
+
+// Objects one key per line; arrays of numbers (or of arrays of numbers) on one line; arrays of
+// objects one compact element per line: readable, and diff-friendly for 1000 samples.
+std::string PrettyJson(const OrderedJson& value, int indent) {
+  const std::string pad(indent + 2, ' '), close(indent, ' ');
+  if (value.is_object() && !value.empty()) {
+    std::string text = "{\n";
+    std::size_t i = 0;
+    for (const auto& item : value.items()) {
+      text += pad + OrderedJson(item.key()).dump() + ": " + PrettyJson(item.value(), indent + 2);
+      text += ++i < value.size() ? ",\n" : "\n";
+    }
+    return text + close + "}";
+  }
+  const bool has_objects =
+      value.is_array() && std::any_of(value.begin(), value.end(), [](const OrderedJson& e) { return e.is_object(); });
+  if (!has_objects) return value.dump();
+  std::string text = "[\n";
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    text += pad + value[i].dump() + (i + 1 < value.size() ? ",\n" : "\n");
+  }
+  return text + close + "]";
+}
+
+}  // namespace
+
+std::string GainScheduleToJson(const GainSchedule& schedule) {
+  const ScheduleData& d = schedule.data();
+  const ScheduleProvenance& p = d.provenance;
+  OrderedJson extras = OrderedJson::object();
+  for (const auto& [key, value] : p.extras) extras[key] = value;
+  OrderedJson document = {
+      {"format", detail::kScheduleFormatName},
+      {"version", detail::kScheduleFormatVersion},
+      {"robot", OrderedJson::parse(RobotToJson(d.robot))},
+      {"robot_fingerprint", schedule.fingerprint()},
+      {"actuator", {{"model", ActuatorKindName(d.actuator)}, {"winch_lag", d.winch_lag}}},
+      {"scheduling",
+       {{"variable", d.variable},
+        {"s_min", d.s_min},
+        {"s_max", d.s_max},
+        {"periodic", d.periodic},
+        {"interpolation", InterpolationName(d.interpolation)},
+        {"nominal_interpolation", InterpolationName(d.nominal_interpolation)}}},
+      {"provenance",
+       {{"goal", p.goal},
+        {"solver", p.solver},
+        {"structural_damping", {{"alpha", p.structural_alpha}, {"beta", p.structural_beta}}},
+        {"elements_per_cable", p.elements_per_cable},
+        {"tool_version", p.tool_version},
+        {"date", p.date},
+        {"extras", extras}}},
+      {"samples", OrderedJson::array()}};
+  for (const auto& x : d.samples) document["samples"].push_back(SampleJson(x, d.actuator));
+  return PrettyJson(document, 0) + "\n";
+}
+
+void SaveGainSchedule(const GainSchedule& schedule, const std::string& path) {
+  detail::WriteFileAtomically(path, GainScheduleToJson(schedule));
+}
+
+}  // namespace cdpm
