@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "schedule_design_record.h"
 #include "schedule_format.h"
 #include "schedule_tables.h"
 
@@ -88,14 +89,29 @@ const char* InterpolationName(Interpolation interpolation) {
   return "unknown";
 }
 
-bool InterpolationFromName(const std::string& name, Interpolation* out) {
-  for (const Interpolation method : {Interpolation::kLinear, Interpolation::kPchip, Interpolation::kSpline}) {
-    if (name == InterpolationName(method)) {
-      *out = method;
+namespace {
+
+// The inverse of `name` over `values`; *out untouched when no value has that name.
+template <typename Enum, std::size_t kCount>
+bool FromName(const std::string& text, const Enum (&values)[kCount], const char* (*name)(Enum),
+              Enum* out) {
+  for (const Enum value : values) {
+    if (text == name(value)) {
+      *out = value;
       return true;
     }
   }
   return false;
+}
+
+}  // namespace
+
+bool ActuatorKindFromName(const std::string& name, ActuatorKind* out) {
+  return FromName(name, detail::kActuatorKinds, ActuatorKindName, out);
+}
+
+bool InterpolationFromName(const std::string& name, Interpolation* out) {
+  return FromName(name, detail::kInterpolations, InterpolationName, out);
 }
 
 GainSchedule GainSchedule::FromData(ScheduleData data) {
@@ -135,6 +151,7 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
     Fail(prov + ".elements_per_cable",
          "expected an integer >= 0, got " + std::to_string(p.elements_per_cable));
   }
+  if (data.design) detail::ValidateDesignRecord(root + ".design", &*data.design);
 
   auto& samples = data.samples;
   if (samples.size() < 2) {

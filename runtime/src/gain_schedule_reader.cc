@@ -5,6 +5,7 @@
 
 #include "cdpm/runtime/gain_schedule.h"
 #include "robot_json.h"
+#include "schedule_design_record.h"
 #include "schedule_format.h"
 
 namespace cdpm {
@@ -15,10 +16,16 @@ using detail::kScheduleRoot;
 
 Interpolation ParseInterpolation(const JsonField& field) {
   Interpolation interpolation = Interpolation::kPchip;
-  InterpolationFromName(field.OneOf({"linear", "pchip", "spline"}), &interpolation);
+  InterpolationFromName(field.OneOf(detail::EnumNames(detail::kInterpolations, InterpolationName)),
+                        &interpolation);
   return interpolation;
 }
 
+ActuatorKind ParseActuatorKind(const JsonField& field) {
+  ActuatorKind kind = ActuatorKind::kRate;
+  ActuatorKindFromName(field.OneOf(detail::EnumNames(detail::kActuatorKinds, ActuatorKindName)), &kind);
+  return kind;
+}
 
 ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
   f.RequireObject();
@@ -63,6 +70,25 @@ ScheduleProvenance ParseProvenance(const JsonField& f) {
   return p;
 }
 
+// Types only: GainSchedule::FromData checks the rules (schedule_design_record.h).
+ScheduleDesignRecord ParseDesignRecord(const JsonField& f) {
+  f.RequireObject();
+  ScheduleDesignRecord r;
+  const JsonField trajectory = f["trajectory"];
+  detail::RequireTrajectoryObject(trajectory.json(), trajectory.path());
+  r.trajectory_json = trajectory.json().dump();
+  r.ik = f["ik"].String();
+  r.goal = f["goal"].String();
+  r.structure = f["structure"].String();
+  r.samples = f["samples"].Integer(2);
+  r.damping_target = f["damping_target"].Number();
+  r.decay_min = f["decay_min"].NonNegativeNumber();
+  r.participation_min = f["participation_min"].Number();
+  r.gain_bound = f["gain_bound"].PositiveNumber();
+  r.structural_damping = f["structural_damping"].String();
+  return r;
+}
+
 }  // namespace
 
 GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& where) {
@@ -90,8 +116,7 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
 
   const JsonField actuator = root["actuator"];
   actuator.RequireObject();
-  data.actuator = actuator["model"].OneOf({"rate", "length"}) == "rate" ? ActuatorKind::kRate
-                                                                         : ActuatorKind::kLength;
+  data.actuator = ParseActuatorKind(actuator["model"]);
   if (auto lag = actuator.Optional("winch_lag")) data.winch_lag = lag->NonNegativeNumber();
 
   const JsonField scheduling = root["scheduling"];
@@ -104,6 +129,7 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
   const auto nominal = scheduling.Optional("nominal_interpolation");
   data.nominal_interpolation = nominal ? ParseInterpolation(*nominal) : data.interpolation;
   data.provenance = ParseProvenance(root["provenance"]);
+  if (auto design = root.Optional("design")) data.design = ParseDesignRecord(*design);
 
   const JsonField samples = root["samples"];
   const std::size_t count = samples.ArraySize();

@@ -30,6 +30,19 @@ OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator) {
   return out;
 }
 
+OrderedJson DesignJson(const ScheduleDesignRecord& r) {
+  return {{"trajectory", OrderedJson::parse(r.trajectory_json)},
+          {"ik", r.ik},
+          {"goal", r.goal},
+          {"structure", r.structure},
+          {"samples", r.samples},
+          {"damping_target", r.damping_target},
+          {"decay_min", r.decay_min},
+          {"participation_min", r.participation_min},
+          {"gain_bound", r.gain_bound},
+          {"structural_damping", r.structural_damping}};
+}
+
 // Objects one key per line; arrays of numbers (or of arrays of numbers) on one line; arrays of
 // objects one compact element per line: readable, and diff-friendly for 1000 samples.
 std::string PrettyJson(const OrderedJson& value, int indent) {
@@ -80,9 +93,10 @@ std::string GainScheduleToJson(const GainSchedule& schedule) {
         {"elements_per_cable", p.elements_per_cable},
         {"tool_version", p.tool_version},
         {"date", p.date},
-        {"extras", extras}}},
-      {"samples", OrderedJson::array()}};
-  for (const auto& x : d.samples) document["samples"].push_back(SampleJson(x, d.actuator));
+        {"extras", extras}}}};
+  if (d.design) document["design"] = DesignJson(*d.design);
+  OrderedJson& samples = document["samples"] = OrderedJson::array();
+  for (const auto& x : d.samples) samples.push_back(SampleJson(x, d.actuator));
   return PrettyJson(document, 0) + "\n";
 }
 

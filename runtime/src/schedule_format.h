@@ -2,7 +2,9 @@
 // What the schedule file's reader, writer and validation share (docs/schedule-format.md): the
 // format's name and version, the root of every message path, and how a message names a number.
 #include <string>
+#include <vector>
 
+#include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
 
@@ -17,6 +19,19 @@ inline std::string Num(double x) { return ShortestDouble(x); }
 
 [[noreturn]] inline void Fail(const std::string& path, const std::string& message) {
   throw InputError(path + ": " + message);
+}
+
+// Every value of the format's enumerations, in the order the messages list them.
+constexpr ActuatorKind kActuatorKinds[] = {ActuatorKind::kRate, ActuatorKind::kLength};
+constexpr Interpolation kInterpolations[] = {Interpolation::kLinear, Interpolation::kPchip,
+                                             Interpolation::kSpline};
+
+// The names of `values` (ActuatorKindName, InterpolationName): the choices of a JsonField::OneOf.
+template <typename Enum, std::size_t kCount>
+std::vector<std::string> EnumNames(const Enum (&values)[kCount], const char* (*name)(Enum)) {
+  std::vector<std::string> names;
+  for (const Enum value : values) names.emplace_back(name(value));
+  return names;
 }
 
 inline std::string SamplePath(std::size_t k) {

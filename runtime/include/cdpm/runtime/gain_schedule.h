@@ -22,7 +22,9 @@ enum class Interpolation { kLinear, kPchip, kSpline };
 
 const char* ActuatorKindName(ActuatorKind kind);           // "rate" | "length"
 const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchip" | "spline"
-// The inverse of InterpolationName; false (and *out untouched) for any other name.
+// The inverses of ActuatorKindName and InterpolationName; false (and *out untouched) for any other
+// name.
+bool ActuatorKindFromName(const std::string& name, ActuatorKind* out);
 bool InterpolationFromName(const std::string& name, Interpolation* out);
 
 struct ScheduleSample {
