@@ -54,6 +54,20 @@ void ExpectBitwiseEqual(const ScheduleData& a, const ScheduleData& b) {
   EXPECT_TRUE(SameBits(a.provenance.structural_beta, b.provenance.structural_beta));
   EXPECT_EQ(a.provenance.elements_per_cable, b.provenance.elements_per_cable);
   EXPECT_EQ(a.provenance.extras, b.provenance.extras);
+  ASSERT_EQ(a.design.has_value(), b.design.has_value());
+  if (a.design) {
+    const ScheduleDesignRecord &x = *a.design, &y = *b.design;
+    EXPECT_EQ(x.trajectory_json, y.trajectory_json);
+    EXPECT_EQ(x.ik, y.ik);
+    EXPECT_EQ(x.goal, y.goal);
+    EXPECT_EQ(x.structure, y.structure);
+    EXPECT_EQ(x.samples, y.samples);
+    EXPECT_TRUE(SameBits(x.damping_target, y.damping_target));
+    EXPECT_TRUE(SameBits(x.decay_min, y.decay_min));
+    EXPECT_TRUE(SameBits(x.participation_min, y.participation_min));
+    EXPECT_TRUE(SameBits(x.gain_bound, y.gain_bound));
+    EXPECT_EQ(x.structural_damping, y.structural_damping);
+  }
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t k = 0; k < a.samples.size(); ++k) {
     const ScheduleSample &x = a.samples[k], &y = b.samples[k];
@@ -95,15 +109,43 @@ ScheduleData AwkwardSchedule(ActuatorKind actuator) {
   return data;
 }
 
+// A design record with awkward doubles and a trajectory whose keys are not in dump()'s order.
+ScheduleDesignRecord AwkwardRecord() {
+  ScheduleDesignRecord r;
+  r.trajectory_json = R"({"type": "circle", "name": "ü \" ", "center": [0.0, -0.0, 1e-300],
+                          "radius": 1, "period": 10.000000000000002})";
+  r.ik = "sag";
+  r.goal = "max-damping";
+  r.structure = "diagonal";
+  r.samples = 40;
+  r.damping_target = 0.1 + 0.2;
+  r.decay_min = std::numeric_limits<double>::denorm_min();
+  r.participation_min = std::nextafter(1.0, 0.0);
+  r.gain_bound = 1.0 / 3.0;
+  r.structural_damping = "assumed";
+  return r;
+}
+
 TEST(GainSchedule, WritesAndReadsBackBitForBit) {
   for (const ActuatorKind actuator : {ActuatorKind::kRate, ActuatorKind::kLength}) {
-    const GainSchedule schedule = GainSchedule::FromData(AwkwardSchedule(actuator));
-    const std::string text = GainScheduleToJson(schedule);
-    const GainSchedule back = ParseGainSchedule(text);
-    ExpectBitwiseEqual(schedule.data(), back.data());
-    EXPECT_EQ(GainScheduleToJson(back), text);
-    EXPECT_EQ(back.fingerprint(), RobotFingerprint(schedule.data().robot));
-    EXPECT_EQ(back.fingerprint(), schedule.fingerprint());
+    for (const bool with_record : {false, true}) {
+      ScheduleData data = AwkwardSchedule(actuator);
+      if (with_record) data.design = AwkwardRecord();
+      const GainSchedule schedule = GainSchedule::FromData(data);
+      const std::string text = GainScheduleToJson(schedule);
+      const GainSchedule back = ParseGainSchedule(text);
+      ExpectBitwiseEqual(schedule.data(), back.data());
+      EXPECT_EQ(GainScheduleToJson(back), text);
+      EXPECT_EQ(back.fingerprint(), RobotFingerprint(schedule.data().robot));
+      EXPECT_EQ(back.fingerprint(), schedule.fingerprint());
+      // "design" between "provenance" and "samples", or no such key at all.
+      const auto design = text.find("\n  \"design\": {");
+      EXPECT_EQ(design != std::string::npos, with_record);
+      if (with_record) {
+        EXPECT_LT(text.find("\n  \"provenance\": {"), design);
+        EXPECT_LT(design, text.find("\n  \"samples\": ["));
+      }
+    }
   }
 }
 

@@ -1,0 +1,147 @@
+// The schedule's design record ("design", docs/schedule-format.md): FromData's rules, the
+// trajectory kept as compact text, files without a record; and the enum names with their inverses.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
+#include "runtime/schedule_fixtures.h"
+
+namespace cdpm {
+namespace {
+
+ScheduleDesignRecord Record() {
+  ScheduleDesignRecord r;
+  r.trajectory_json = R"({"type": "circle", "name": "ü \" ", "center": [0.0, -0.0, 1e-300],
+                          "radius": 1, "period": 10.000000000000002})";
+  r.ik = "massless";
+  r.goal = "baseline";
+  r.structure = "full";
+  r.samples = 2;
+  r.damping_target = 1.0;
+  r.decay_min = 0.0;
+  r.participation_min = 0.0;
+  r.gain_bound = 5.0;
+  r.structural_damping = "none";
+  return r;
+}
+
+ScheduleData WithRecord() {
+  ScheduleData data = testing::CircleExample(4, ActuatorKind::kRate, Interpolation::kPchip);
+  data.design = Record();
+  return data;
+}
+
+// FromData keeps the trajectory as the compact dump() of its object, which is what the reader
+// makes of the file's "trajectory"; the runtime does not look inside it.
+TEST(ScheduleDesignRecord, KeepsTheTrajectoryAsCompactText) {
+  const GainSchedule schedule = GainSchedule::FromData(WithRecord());
+  EXPECT_EQ(schedule.data().design->trajectory_json,
+            R"({"center":[0.0,-0.0,1e-300],"name":"ü \" ","period":10.000000000000002,"radius":1,)"
+            R"("type":"circle"})");
+  nlohmann::json document = nlohmann::json::parse(GainScheduleToJson(schedule));
+  EXPECT_EQ(document["design"]["trajectory"], nlohmann::json::parse(Record().trajectory_json));
+  EXPECT_EQ(document["design"]["ik"], "massless");
+  EXPECT_EQ(document["design"]["samples"], 2);
+  document["design"]["trajectory"] = {{"anything", {{"at", "all"}}}};
+  EXPECT_EQ(ParseGainSchedule(document.dump()).data().design->trajectory_json,
+            R"({"anything":{"at":"all"}})");
+  // A file without the record (or with "design": null) has none: "not recorded".
+  document.erase("design");
+  EXPECT_FALSE(ParseGainSchedule(document.dump()).data().design.has_value());
+  document["design"] = nullptr;
+  EXPECT_FALSE(ParseGainSchedule(document.dump()).data().design.has_value());
+}
+
+TEST(ScheduleDesignRecord, FromDataNamesTheRuleBroken) {
+  struct Case {
+    const char* what;
+    std::function<void(ScheduleDesignRecord*)> edit;
+    const char* message;
+  };
+  const std::string deep = std::string(33, '[') + std::string(33, ']');
+  const std::vector<Case> cases = {
+      {"not JSON", [](ScheduleDesignRecord* r) { r->trajectory_json = "{\"type\": "; },
+       "schedule.design.trajectory: expected the text of a JSON object, got text that is not JSON"},
+      {"empty text", [](ScheduleDesignRecord* r) { r->trajectory_json.clear(); },
+       "schedule.design.trajectory: expected the text of a JSON object, got text that is not JSON"},
+      {"an array", [](ScheduleDesignRecord* r) { r->trajectory_json = "[1, 2]"; },
+       "schedule.design.trajectory: expected an object, got an array [1,2]"},
+      {"too deep", [&](ScheduleDesignRecord* r) { r->trajectory_json = "{\"x\": " + deep + "}"; },
+       "schedule.design.trajectory: expected an object nested at most 32 levels deep"},
+      {"ik", [](ScheduleDesignRecord* r) { r->ik = "Sag"; },
+       "schedule.design.ik: expected one of \"massless\" | \"sag\", got \"Sag\""},
+      {"goal", [](ScheduleDesignRecord* r) { r->goal.clear(); },
+       "schedule.design.goal: expected a non-empty string, got \"\""},
+      {"structure", [](ScheduleDesignRecord* r) { r->structure = ""; },
+       "schedule.design.structure: expected one of \"full\" | \"diagonal\", got \"\""},
+      {"samples", [](ScheduleDesignRecord* r) { r->samples = 1; },
+       "schedule.design.samples: expected an integer >= 2, got 1"},
+      {"damping target", [](ScheduleDesignRecord* r) { r->damping_target = std::nextafter(1.0, 2.0); },
+       "schedule.design.damping_target: expected a number in [0, 1], got 1.0000000000000002"},
+      {"NaN target", [](ScheduleDesignRecord* r) { r->damping_target = std::nan(""); },
+       "schedule.design.damping_target: expected a number in [0, 1], got nan"},
+      {"decay", [](ScheduleDesignRecord* r) { r->decay_min = -0.5; },
+       "schedule.design.decay_min: expected a non-negative number, got -0.5"},
+      {"infinite decay",
+       [](ScheduleDesignRecord* r) { r->decay_min = std::numeric_limits<double>::infinity(); },
+       "schedule.design.decay_min: expected a non-negative number, got inf"},
+      {"participation", [](ScheduleDesignRecord* r) { r->participation_min = -0.1; },
+       "schedule.design.participation_min: expected a number in [0, 1], got -0.1"},
+      {"gain bound", [](ScheduleDesignRecord* r) { r->gain_bound = 0.0; },
+       "schedule.design.gain_bound: expected a positive number, got 0"},
+      {"structural damping", [](ScheduleDesignRecord* r) { r->structural_damping = "measured"; },
+       "schedule.design.structural_damping: expected one of \"robot\" | \"given\" | \"assumed\" | "
+       "\"none\", got \"measured\""},
+  };
+  ASSERT_NO_THROW(GainSchedule::FromData(WithRecord()));
+  for (const Case& c : cases) {
+    ScheduleData data = WithRecord();
+    c.edit(&*data.design);
+    try {
+      GainSchedule::FromData(data);
+      ADD_FAILURE() << c.what << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_STREQ(e.what(), c.message) << c.what;
+    }
+  }
+  // The messages are re-rooted under ParseGainSchedule's `where`, like every other.
+  nlohmann::json document = nlohmann::json::parse(GainScheduleToJson(GainSchedule::FromData(WithRecord())));
+  document["design"]["ik"] = "exact";
+  try {
+    ParseGainSchedule(document.dump(), "plan");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "plan.design.ik: expected one of \"massless\" | \"sag\", got \"exact\"");
+  }
+}
+
+TEST(ScheduleEnumNames, EachNameReadsBackAndOthersLeaveTheOutputAlone) {
+  for (const ActuatorKind kind : {ActuatorKind::kRate, ActuatorKind::kLength}) {
+    ActuatorKind back = kind == ActuatorKind::kRate ? ActuatorKind::kLength : ActuatorKind::kRate;
+    EXPECT_TRUE(ActuatorKindFromName(ActuatorKindName(kind), &back));
+    EXPECT_EQ(back, kind);
+  }
+  for (const Interpolation method : {Interpolation::kLinear, Interpolation::kPchip, Interpolation::kSpline}) {
+    Interpolation back = method == Interpolation::kLinear ? Interpolation::kSpline : Interpolation::kLinear;
+    EXPECT_TRUE(InterpolationFromName(InterpolationName(method), &back));
+    EXPECT_EQ(back, method);
+  }
+  ActuatorKind kind = ActuatorKind::kLength;
+  EXPECT_FALSE(ActuatorKindFromName("Rate", &kind));
+  EXPECT_FALSE(ActuatorKindFromName("", &kind));
+  EXPECT_EQ(kind, ActuatorKind::kLength);
+  Interpolation method = Interpolation::kSpline;
+  EXPECT_FALSE(InterpolationFromName("cubic", &method));
+  EXPECT_EQ(method, Interpolation::kSpline);
+}
+
+}  // namespace
+}  // namespace cdpm
