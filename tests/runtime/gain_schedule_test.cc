@@ -109,20 +109,14 @@ ScheduleData AwkwardSchedule(ActuatorKind actuator) {
   return data;
 }
 
-// A design record with awkward doubles and a trajectory whose keys are not in dump()'s order.
+// The example record with awkward doubles.
 ScheduleDesignRecord AwkwardRecord() {
-  ScheduleDesignRecord r;
-  r.trajectory_json = R"({"type": "circle", "name": "ü \" ", "center": [0.0, -0.0, 1e-300],
-                          "radius": 1, "period": 10.000000000000002})";
-  r.ik = "sag";
-  r.goal = "max-damping";
+  ScheduleDesignRecord r = testing::DesignRecordExample();
   r.structure = "diagonal";
-  r.samples = 40;
   r.damping_target = 0.1 + 0.2;
   r.decay_min = std::numeric_limits<double>::denorm_min();
   r.participation_min = std::nextafter(1.0, 0.0);
   r.gain_bound = 1.0 / 3.0;
-  r.structural_damping = "assumed";
   return r;
 }
 
@@ -198,12 +192,8 @@ TEST(GainSchedule, WhereRootsEveryPath) {
   nlohmann::json document = nlohmann::json::parse(
       GainScheduleToJson(GainSchedule::FromData(AwkwardSchedule(ActuatorKind::kRate))));
   document["samples"][2]["lengths"][1] = -1.0;
-  try {
-    ParseGainSchedule(document.dump(), "plan");
-    FAIL() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "plan.samples[2].lengths[1]: expected a positive number, got -1");
-  }
+  EXPECT_EQ(testing::RejectionMessage([&] { ParseGainSchedule(document.dump(), "plan"); }),
+            "plan.samples[2].lengths[1]: expected a positive number, got -1");
 }
 
 TEST(GainSchedule, UnknownFieldsAreIgnoredEverywhere) {

@@ -11,24 +11,19 @@
 #include <vector>
 
 #include "cdpm/runtime/gain_schedule.h"
-#include "cdpm/runtime/input_error.h"
 #include "runtime/schedule_fixtures.h"
 
 namespace cdpm {
 namespace {
 
+// The example record at the ends of its ranges (all accepted).
 ScheduleDesignRecord Record() {
-  ScheduleDesignRecord r;
-  r.trajectory_json = R"({"type": "circle", "name": "ü \" ", "center": [0.0, -0.0, 1e-300],
-                          "radius": 1, "period": 10.000000000000002})";
+  ScheduleDesignRecord r = testing::DesignRecordExample();
   r.ik = "massless";
-  r.goal = "baseline";
-  r.structure = "full";
   r.samples = 2;
   r.damping_target = 1.0;
   r.decay_min = 0.0;
   r.participation_min = 0.0;
-  r.gain_bound = 5.0;
   r.structural_damping = "none";
   return r;
 }
@@ -48,6 +43,7 @@ TEST(ScheduleDesignRecord, KeepsTheTrajectoryAsCompactText) {
             R"("type":"circle"})");
   nlohmann::json document = nlohmann::json::parse(GainScheduleToJson(schedule));
   EXPECT_EQ(document["design"]["trajectory"], nlohmann::json::parse(Record().trajectory_json));
+  EXPECT_EQ(document["design"]["damping_target"], 1.0);
   EXPECT_EQ(document["design"]["ik"], "massless");
   EXPECT_EQ(document["design"]["samples"], 2);
   document["design"]["trajectory"] = {{"anything", {{"at", "all"}}}};
@@ -105,22 +101,13 @@ TEST(ScheduleDesignRecord, FromDataNamesTheRuleBroken) {
   for (const Case& c : cases) {
     ScheduleData data = WithRecord();
     c.edit(&*data.design);
-    try {
-      GainSchedule::FromData(data);
-      ADD_FAILURE() << c.what << ": accepted";
-    } catch (const InputError& e) {
-      EXPECT_STREQ(e.what(), c.message) << c.what;
-    }
+    EXPECT_EQ(testing::RejectionMessage([&] { GainSchedule::FromData(data); }), c.message) << c.what;
   }
   // The messages are re-rooted under ParseGainSchedule's `where`, like every other.
   nlohmann::json document = nlohmann::json::parse(GainScheduleToJson(GainSchedule::FromData(WithRecord())));
   document["design"]["ik"] = "exact";
-  try {
-    ParseGainSchedule(document.dump(), "plan");
-    FAIL() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "plan.design.ik: expected one of \"massless\" | \"sag\", got \"exact\"");
-  }
+  EXPECT_EQ(testing::RejectionMessage([&] { ParseGainSchedule(document.dump(), "plan"); }),
+            "plan.design.ik: expected one of \"massless\" | \"sag\", got \"exact\"");
 }
 
 TEST(ScheduleEnumNames, EachNameReadsBackAndOthersLeaveTheOutputAlone) {

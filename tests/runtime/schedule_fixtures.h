@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/robot_description.h"
 
 namespace cdpm::testing {
@@ -92,6 +93,33 @@ inline ScheduleData CircleExample(int count, ActuatorKind actuator, Interpolatio
     data.samples.push_back(x);
   }
   return data;
+}
+
+// The InputError message that `call` throws, or "accepted" when it throws none.
+inline std::string RejectionMessage(const std::function<void()>& call) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// A valid design record; its trajectory's keys are not in the order of nlohmann's dump().
+inline ScheduleDesignRecord DesignRecordExample() {
+  ScheduleDesignRecord r;
+  r.trajectory_json = R"({"type": "circle", "name": "ü \" ", "center": [0.0, -0.0, 1e-300],
+                          "radius": 1, "period": 10.000000000000002})";
+  r.ik = "sag";
+  r.goal = "max-damping";
+  r.structure = "full";
+  r.samples = 40;
+  r.damping_target = 0.7;
+  r.decay_min = 0.5;
+  r.participation_min = 0.2;
+  r.gain_bound = 10.0;
+  r.structural_damping = "assumed";
+  return r;
 }
 
 }  // namespace cdpm::testing
