@@ -16,7 +16,6 @@ using detail::Fail;
 using detail::Num;
 using detail::SamplePath;
 
-
 // Every entry finite and satisfying `rule` ("a positive number" ...); names the first offender.
 template <typename Derived, typename Rule>
 void RequireEntries(const Eigen::DenseBase<Derived>& m, const std::string& path, const char* what,

@@ -1,5 +1,5 @@
 #pragma once
-// The gain-schedule file, version 1 (docs/schedule-format.md; shared/docs/model.md §7): the robot
+// The gain-schedule file, version 1 (docs/schedule-format.md; docs/model.md §7): the robot
 // it was designed for, the actuator, the scheduling variable s and, at samples s_k, the nominal
 // configuration, the gains and the closed-loop figures achieved. The design side builds a
 // ScheduleData and writes it through GainScheduleToJson; controllers load it with LoadGainSchedule.
