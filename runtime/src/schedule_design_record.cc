@@ -13,15 +13,10 @@ const std::vector<std::string> kIkMethods = {"massless", "sag"};
 const std::vector<std::string> kStructures = {"full", "diagonal"};
 const std::vector<std::string> kStructuralDamping = {"robot", "given", "assumed", "none"};
 
-// The message of JsonField::OneOf, for a value already read.
+// JsonField::OneOf's rule and message, for a value already read.
 void RequireOneOf(const std::string& path, const std::string& value,
                   const std::vector<std::string>& choices) {
-  std::string list;
-  for (const auto& c : choices) {
-    if (value == c) return;
-    list += (list.empty() ? "\"" : " | \"") + c + "\"";
-  }
-  Fail(path, "expected one of " + list + ", got " + DescribeJson(nlohmann::json(value)));
+  JsonField(nlohmann::json(value), path).OneOf(choices);
 }
 
 void RequireFraction(const std::string& path, double x) {
