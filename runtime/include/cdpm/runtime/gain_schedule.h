@@ -1,5 +1,5 @@
 #pragma once
-// The gain-schedule file, version 1 (docs/schedule-format.md; shared/docs/model.md §7): the robot
+// The gain-schedule file, version 1 (docs/schedule-format.md; docs/model.md §7): the robot
 // it was designed for, the actuator, the scheduling variable s and, at samples s_k, the nominal
 // configuration, the gains and the closed-loop figures achieved. The design side builds a
 // ScheduleData and writes it through GainScheduleToJson; controllers load it with LoadGainSchedule.
@@ -22,7 +22,9 @@ enum class Interpolation { kLinear, kPchip, kSpline };
 
 const char* ActuatorKindName(ActuatorKind kind);           // "rate" | "length"
 const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchip" | "spline"
-// The inverse of InterpolationName; false (and *out untouched) for any other name.
+// The inverses of ActuatorKindName and InterpolationName; false (and *out untouched) for any other
+// name.
+bool ActuatorKindFromName(const std::string& name, ActuatorKind* out);
 bool InterpolationFromName(const std::string& name, Interpolation* out);
 
 struct ScheduleSample {
