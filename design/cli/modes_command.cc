@@ -19,7 +19,7 @@ namespace {
 std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 void PrintTable(const FeModel& model, const Eigen::Vector3d& p, IkMethod method,
-                const Equilibrium& eq, const Modes& modes) {
+                const Equilibrium& eq, const IkCertificate& cert, const Modes& modes) {
   const RobotDescription& r = model.robot();
   const Eigen::Vector3d ee = eq.ee_position();
   std::printf("robot %s (%s): N = %d cables, n = %d elements, %s mass, ndof = %d\n",
@@ -28,9 +28,14 @@ void PrintTable(const FeModel& model, const Eigen::Vector3d& p, IkMethod method,
               model.num_dofs());
   std::printf("%s IK at p = (%.6g, %.6g, %.6g) m\n", IkMethodName(method), p.x(), p.y(), p.z());
   std::printf("equilibrium: EE at (%.9f, %.9f, %.9f) m, EE - p = (%.4f, %.4f, %.4f) mm, "
-              "residual %.2e N\n\n",
+              "residual %.2e N\n",
               ee.x(), ee.y(), ee.z(), 1e3 * (ee.x() - p.x()), 1e3 * (ee.y() - p.y()),
               1e3 * (ee.z() - p.z()), eq.residual);
+  std::string hanging = cert.hanging_cables.empty() ? "none" : "";
+  for (int i : cert.hanging_cables) hanging += (hanging.empty() ? "" : ", ") + std::to_string(i);
+  std::printf("IK certificate (%s): |EE - p| %.2e m, KKT residual %.2e (relative), "
+              "hanging cables: %s\n\n", cert.method.c_str(), cert.ee_error_m, cert.kkt_residual_rel,
+              hanging.c_str());
   std::printf("cable  unstressed L [m]  tension EE end [N]  tension anchor end [N]\n");
   for (int i = 0; i < model.num_cables(); ++i) {
     std::printf("%5d  %16.9f  %18.6f  %22.6f\n", i, eq.L[i], eq.tension_ee_end[i],
@@ -67,7 +72,9 @@ int RunModes(const std::vector<std::string>& args) {
       parser.Choice("ik", {"massless", "sag"}) == "massless" ? IkMethod::kMassless : IkMethod::kSag;
 
   const FeModel model(robot);  // validates (e.g. --elements with a weightless cable)
-  const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), method);
+  const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), method);
+  const Equilibrium& eq = ik.equilibrium;
+  const IkCertificate& cert = ik.certificate;
   const Modes modes = ComputeModes(Linearize(model, eq));
 
   if (parser.Flag("json")) {
@@ -83,11 +90,23 @@ int RunModes(const std::vector<std::string>& args) {
         {"tensions_ee_end", ToVector(eq.tension_ee_end)},
         {"tensions_anchor_end", ToVector(eq.tension_anchor_end)},
         {"residual", eq.residual},
+        {"ik_certificate",
+         {{"method", cert.method},
+          {"ee_error_m", cert.ee_error_m},
+          {"kkt_residual_rel", cert.kkt_residual_rel},
+          {"length_to_chord", ToVector(cert.length_to_chord)},
+          {"tension_slope_n_per_m", ToVector(cert.tension_slope)},
+          {"hanging_cables", cert.hanging_cables},
+          {"lower_bounds", ToVector(cert.lower_bounds)},
+          {"raised_lower_bounds", cert.raised_lower_bounds},
+          {"active_bounds", std::vector<int>(cert.active.data(), cert.active.data() + cert.active.size())},
+          {"newton_iterations", cert.newton_iterations},
+          {"continuation_steps", cert.continuation_steps}}},
         {"frequencies_hz", ToVector(modes.frequencies_hz)},
         {"ee_participation", ToVector(modes.ee_participation)}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
-    PrintTable(model, p, method, eq, modes);
+    PrintTable(model, p, method, eq, cert, modes);
   }
   return 0;
 }

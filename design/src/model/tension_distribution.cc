@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -15,7 +16,8 @@ namespace {
 // (−1 lo, +1 hi, 0 free) with at least 3 free cables of full rank, λ solves
 // (W_F W_Fᵀ) λ = w − W_B T_B. Returns true and fills *T when that point satisfies the KKT conditions.
 bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, const Eigen::VectorXd& lo,
-                    const Eigen::VectorXd& hi, const Eigen::VectorXi& active, Eigen::VectorXd* T) {
+                    const Eigen::VectorXd& hi, const Eigen::VectorXi& active, Eigen::VectorXd* T,
+                    Eigen::Vector3d* multiplier) {
   const int N = static_cast<int>(W.cols());
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = w;
@@ -33,6 +35,7 @@ bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, const E
   // Rank test relative to the directions' scale (unit vectors: trace = num_free).
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12 * num_free)) return false;
   const Eigen::Vector3d lambda = ldlt.solve(rhs);
+  *multiplier = lambda;
   const double tol = 1e-10 * std::max({hi.maxCoeff(), w.norm(), 1.0});
   T->resize(N);
   for (int i = 0; i < N; ++i) {
@@ -53,6 +56,15 @@ bool SolveActiveSet(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, const E
 
 }  // namespace
 
+double TensionBoundTolerance(double tension_min, double tension_max) {
+  return kTensionBoundRelativeTolerance * std::max(std::abs(tension_min), std::abs(tension_max));
+}
+
+bool TensionWithinLimits(double tension, double tension_min, double tension_max) {
+  const double tol = TensionBoundTolerance(tension_min, tension_max);
+  return tension >= tension_min - tol && tension <= tension_max + tol;
+}
+
 TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w,
                                        double lo, double hi) {
   const int N = static_cast<int>(W.cols());
@@ -69,7 +81,7 @@ TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::V
   // 1. Semismooth Newton on the active set (T = clamp(Wᵀλ)): usually exact in 1–3 steps.
   for (int step = 0; step < 2 * N + 2; ++step) {
     Eigen::VectorXd T;
-    if (SolveActiveSet(W, w, lo, hi, active, &T)) {
+    if (SolveActiveSet(W, w, lo, hi, active, &T, &result.multiplier)) {
       result.status = TensionStatus::kOptimal;
       result.tensions = T;
       result.active = active;
@@ -100,7 +112,7 @@ TensionDistribution DistributeTensions(const Eigen::Matrix3Xd& W, const Eigen::V
     std::function<bool(int, int)> place = [&](int from, int left) -> bool {
       if (left == 0) {
         Eigen::VectorXd T;
-        if (!SolveActiveSet(W, w, lo, hi, active, &T)) return false;
+        if (!SolveActiveSet(W, w, lo, hi, active, &T, &result.multiplier)) return false;
         result.status = TensionStatus::kOptimal;
         result.tensions = T;
         result.active = active;

@@ -8,6 +8,7 @@
 
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/linearization.h"
+#include "cdpm/design/tension_distribution.h"
 #include "cdpm/design/version.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
@@ -697,7 +698,7 @@ NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& po
   for (int i = 0; i < model.num_cables(); ++i) {
     for (const auto& [tension, end] : {std::pair{eq.tension_ee_end[i], "EE"},
                                        std::pair{eq.tension_anchor_end[i], "anchor"}}) {
-      if (tension < robot.tension_min || tension > robot.tension_max) {
+      if (!TensionWithinLimits(tension, robot.tension_min, robot.tension_max)) {
         throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
                          "-end tension of " + Fixed(tension, 3) + " N, outside the limits [" +
                          ShortestDouble(robot.tension_min) + ", " +

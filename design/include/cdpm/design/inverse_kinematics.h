@@ -1,6 +1,9 @@
 #pragma once
-// Inverse kinematics (shared/docs/model.md §3): unstressed lengths for a desired EE position.
+// Inverse kinematics (shared/docs/model.md §3, docs/model.md §3): unstressed lengths for a desired
+// EE position, with a certificate of the result.
 #include <Eigen/Core>
+#include <string>
+#include <vector>
 
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/static_equilibrium.h"
@@ -13,20 +16,58 @@ enum class IkMethod {
   kSag,       // sag-compensated: the FE equilibrium is at p (to 1e-9 m)
 };
 
+// What the returned configuration satisfies, recomputed from the final FE equilibrium (not from
+// the solver's iterates).
+struct IkCertificate {
+  std::string method;         // "massless" | "sag-kkt-newton" (docs/model.md §3)
+  double ee_error_m = 0.0;    // |EE of the FE equilibrium − p| [m]
+  // Relative KKT residual of the tension criterion for the final directions: W = unit directions
+  // of the cables' last elements at the EE of the equilibrium (massless: the straight chords),
+  // w = the load (EE weight share of the cables included for sag), T = tension_ee_end, λ = the
+  // solver's multiplier: max(‖T − clamp(Wᵀλ, lo, hi)‖∞, ‖W T − w‖∞) / max(‖T‖∞, ‖w‖∞) [-].
+  double kkt_residual_rel = 0.0;
+  Eigen::VectorXd length_to_chord;       // N: L_i / |A_i − EE| [-]
+  // Cables on the hanging branch at the equilibrium: ∂T_ee/∂L >= 0 with the EE held (a longer
+  // cable would pull harder: its loop hangs below the EE end). Empty for every sag result.
+  std::vector<int> hanging_cables;
+  Eigen::VectorXd tension_slope;         // N: ∂T_ee,i/∂L_i with the EE held [N/m] (< 0: taut branch)
+  Eigen::VectorXd lower_bounds;          // N: lower tension bounds the criterion used [N]
+  // Cables whose weight does not allow T_min at p: their bound is (1 + 1e-4) × their least
+  // EE-end tension (docs/model.md §3); empty when the criterion ran with [T_min, T_max] as given.
+  std::vector<int> raised_lower_bounds;
+  Eigen::VectorXi active;                // N: −1 at its lower bound, +1 at T_max, 0 free
+  int newton_iterations = 0;             // sag: KKT Newton iterations over all steps
+  int continuation_steps = 0;            // sag: weight steps (1: solved at the full weight directly)
+};
+
+struct IkResult {
+  Equilibrium equilibrium;
+  IkCertificate certificate;
+};
+
 // p: desired EE position [m]; acceleration: EE acceleration [m/s²], entering as the d'Alembert
 // force −m·a on the EE (m = the EE mass). Tensions: min Σ T_i² with T_min <= T_i <= T_max
-// (tension_distribution.h) on W·T = m·(a − g⃗); W = straight-chord directions (massless) or the
-// directions of the cables' last elements at the EE (sag; solved as a fixed point: T is the
-// minimum-norm distribution for the directions it produces, applied to the EE-end tensions, with
-// the EE node's share of the cable weight included in the load; a cable whose weight does not allow
-// an EE-end tension as low as asked gets its lower bound raised to 1.0001 × its least one at p;
-// continuation in the cable weight when the direct iteration fails; docs/modes-command.md).
+// (tension_distribution.h) on W·T = w.
+// - Massless: W = straight-chord directions, w = m·(a − g⃗).
+// - Sag: W = the unit directions of the cables' last elements at the EE of the FE equilibrium
+//   itself, w = m·(a − g⃗) + the EE node's share of the cables' weight. With the EE held at p the
+//   cables decouple and cable i is an exact chain (cable_chain.h) of its length L_i, giving its
+//   EE-end force f_i(L_i) and ∂f_i/∂L_i. Unknowns L (N) and λ (3); equations
+//   |f_i| = clamp(u_iᵀλ, lo_i, hi_i) (u_i = f_i/|f_i|) and Σ f_i = w(L): the KKT conditions of the
+//   criterion for the configuration's own directions, solved by semismooth Newton with a line
+//   search, every cable kept on its taut branch (∂|f_i|/∂L_i < 0). From the massless solution;
+//   if that Newton fails, continuation in the cable weight (ρ × s, s from 0 to 1, step doubled on
+//   success, quartered on failure). A cable pushed to its fold (least EE-end tension at p) gets
+//   lo_i = (1 + 1e-4) × that least tension (certificate.raised_lower_bounds).
 // Returns the FE equilibrium under the lengths found, with ee_force = −m·a. Throws InputError
-// naming p and the cable for an unreachable point (no tensions within limits, or a cable that
-// cannot reach p with the required EE-end tension).
+// naming p, the cable, the bound and the needed tension for a point without admissible tensions.
 Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& p,
                                    const Eigen::Vector3d& acceleration, IkMethod method,
                                    const Equilibrium* warm_start = nullptr);
+// The same, with the certificate.
+IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vector3d& p,
+                                         const Eigen::Vector3d& acceleration, IkMethod method,
+                                         const Equilibrium* warm_start = nullptr);
 
 const char* IkMethodName(IkMethod method);  // "massless" | "sag"
 
