@@ -1,0 +1,165 @@
+// The sag-compensated IK against independent computations on heavy-cable robots (issue 9):
+// re-solved FE statics from straight chords with the returned lengths, the tension criterion
+// re-solved by ADMM (Boyd et al. 2011, §5) for the re-solved equilibrium's last-element
+// directions, symmetric points, active bounds with round-off, and workspace grids.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/tension_distribution.h"
+#include "cdpm/runtime/input_error.h"
+#include "cdpm/runtime/robot_description.h"
+#include "model_test_util.h"
+
+namespace cdpm {
+namespace {
+
+using test::MatricesNear;
+
+RobotDescription Example(const std::string& name) {
+  return LoadRobotFile(std::string(CDPM_SOURCE_DIR) + "/examples/robots/" + name + ".json");
+}
+
+// min ½|T|² s.t. W T = w, lo <= T <= hi by ADMM with the splitting T = z, z in the box.
+Eigen::VectorXd AdmmTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w, const Eigen::VectorXd& lo, double hi) {
+  const int N = static_cast<int>(W.cols());
+  const Eigen::Matrix3d normal_inverse = (W * W.transpose()).inverse();
+  const double scale = std::max(w.norm(), 1.0);
+  Eigen::VectorXd z = Eigen::VectorXd::Constant(N, w.norm() / N), u = Eigen::VectorXd::Zero(N), T;
+  for (int it = 0; it < 400000; ++it) {
+    const Eigen::VectorXd v = 0.5 * (z - u);
+    T = v - W.transpose() * (normal_inverse * (W * v - w));
+    const Eigen::VectorXd z_old = z;
+    z = (T + u).cwiseMax(lo).cwiseMin(hi);
+    u += T - z;
+    if ((T - z).norm() < 1e-14 * scale && (z - z_old).norm() < 1e-14 * scale) break;
+  }
+  return z;
+}
+
+// Independent check of a sag IK result: cold FE statics with its lengths puts the EE at p, no
+// cable on the hanging branch, and the EE-end tensions are the criterion's solution (ADMM) for
+// the directions of that re-solved equilibrium.
+void ExpectCertified(const FeModel& model, const Eigen::Vector3d& p, const IkResult& ik,
+                     const std::string& where) {
+  // From straight chords; where that cold start does not converge (static_equilibrium.h's own
+  // limit, seen at 2 points of the three-cable grid), the FE Newton from the IK's state.
+  Equilibrium eq;
+  try {
+    eq = SolveEquilibrium(model, ik.equilibrium.L);
+  } catch (const InputError&) {
+    eq = SolveEquilibrium(model, ik.equilibrium.L, {}, &ik.equilibrium.x);
+  }
+  EXPECT_LT((eq.ee_position() - p).norm(), 1e-9) << where;
+  const int N = model.num_cables(), n = model.elements_per_cable();
+  Eigen::Matrix3Xd W(3, N);
+  double ee_mass = model.robot().ee_mass;
+  for (int i = 0; i < N; ++i) {
+    W.col(i) = (model.NodePosition(eq.x, i, n - 1) - eq.ee_position()).normalized();
+    ee_mass += 0.5 * model.mass_per_length(i) * eq.L[i] / n;
+  }
+  const Eigen::Vector3d load(0, 0, ee_mass * model.gravity());
+  // The criterion's bounds: T_min, raised only for cables whose weight does not allow it at p
+  // (certificate.raised_lower_bounds, documented in docs/model.md §3).
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(N, model.robot().tension_min);
+  for (int i : ik.certificate.raised_lower_bounds) lo[i] = ik.certificate.lower_bounds[i];
+  const Eigen::VectorXd admm = AdmmTensions(W, load, lo, model.robot().tension_max);
+  EXPECT_TRUE(MatricesNear(eq.tension_ee_end, admm, 1e-8)) << where;
+  EXPECT_TRUE(ik.certificate.hanging_cables.empty()) << where;
+  EXPECT_LT(ik.certificate.kkt_residual_rel, 1e-9) << where;
+  EXPECT_LT(ik.certificate.ee_error_m, 1e-9) << where;
+  for (int i = 0; i < N; ++i) {
+    EXPECT_TRUE(TensionWithinLimits(eq.tension_ee_end[i], model.robot().tension_min, model.robot().tension_max)) << where;
+  }
+}
+
+// The user's report (issue 9): at (30, −20, 10) the previous IK returned cable 1 at 283.8 m for a
+// 224 m chord, hanging, with ΣT² = 1.993e8 N² from the tensions (9475, 1766, 9058, 4941) N.
+TEST(SagIkCertificate, LongSpanUserPointIsTautWithLowerSumOfSquares) {
+  const FeModel model(Example("long-span"));
+  const Eigen::Vector3d p(30, -20, 10);
+  const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+  ExpectCertified(model, p, ik, "long-span (30,-20,10)");
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(ik.certificate.length_to_chord[i], 1.0) << i;
+    EXPECT_LT(ik.certificate.length_to_chord[i], 1.05) << i;  // near its chord, not 1.27
+  }
+  const double reported = 9475. * 9475 + 1766. * 1766 + 9058. * 9058 + 4941. * 4941;
+  EXPECT_LT(ik.equilibrium.tension_ee_end.squaredNorm(), reported);
+}
+
+// The symmetric centre the previous IK refused ("needs cable 1 at −16834 N").
+TEST(SagIkCertificate, LongSpanCentreHasFourEqualTensions) {
+  const FeModel model(Example("long-span"));
+  const IkResult ik = SolveInverseKinematicsCertified(model, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), IkMethod::kSag);
+  ExpectCertified(model, Eigen::Vector3d::Zero(), ik, "long-span centre");
+  const Eigen::VectorXd& T = ik.equilibrium.tension_ee_end;
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(T[i], T[0], 1e-9 * T[0]);
+  // Sag ratio of the heavy cables: well above the 2 % of issue 9's robot class.
+  EXPECT_GT(ik.certificate.length_to_chord[0], 1.005);
+}
+
+// Lower cables of the 8-cable robot sit at T_min = 50 N: the bound holds within the documented
+// tolerance (not exactly: 49.99999999997 N is a solver's 50 N).
+TEST(SagIkCertificate, ActiveLowerBoundsHoldWithinTheTolerance) {
+  const FeModel model(Example("redundant-eight"));
+  const Eigen::Vector3d p(1, -1, 0);
+  const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+  ExpectCertified(model, p, ik, "redundant-eight");
+  int active = 0;
+  for (int i = 0; i < 8; ++i) {
+    if (ik.certificate.active[i] < 0) {
+      ++active;
+      EXPECT_NEAR(ik.equilibrium.tension_ee_end[i], 50.0, TensionBoundTolerance(50.0, 20000.0));
+    }
+  }
+  EXPECT_EQ(active, 4);
+  EXPECT_FALSE(TensionWithinLimits(50.0 - 3e-5, 50.0, 20000.0));
+  EXPECT_TRUE(TensionWithinLimits(49.9999999988, 50.0, 20000.0));
+}
+
+struct GridCase {
+  const char* robot;
+  Eigen::Vector3d lo, hi;
+};
+
+// 5 × 5 × 3 grids over each example's workspace box: every point either passes the independent
+// check or is refused with a reason naming a cable and a bound.
+TEST(SagIkCertificate, WorkspaceGridsSucceedOrSayWhy) {
+  const GridCase cases[] = {{"paper-case", {-18, -13, -6}, {18, 13, 6}},
+                            {"three-cable", {-6, -6, -4}, {6, 6, 4}},
+                            {"redundant-eight", {-16, -12, -6}, {16, 12, 6}},
+                            {"long-span", {-100, -100, -20}, {100, 100, 50}}};
+  for (const GridCase& c : cases) {
+    const FeModel model(Example(c.robot));
+    int ok = 0, refused = 0;
+    for (int a = 0; a < 5; ++a) {
+      for (int b = 0; b < 5; ++b) {
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d p(c.lo.x() + (c.hi.x() - c.lo.x()) * a / 4, c.lo.y() + (c.hi.y() - c.lo.y()) * b / 4,
+                                  c.lo.z() + (c.hi.z() - c.lo.z()) * k / 2);
+          try {
+            const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+            ExpectCertified(model, p, ik, std::string(c.robot) + " p " + std::to_string(p.x()) + "," +
+                                              std::to_string(p.y()) + "," + std::to_string(p.z()));
+            ++ok;
+          } catch (const InputError& e) {
+            ++refused;
+            const std::string m = e.what();
+            EXPECT_NE(m.find("cable"), std::string::npos) << m;
+            EXPECT_TRUE(m.find("T_min") != std::string::npos || m.find("T_max") != std::string::npos) << m;
+          }
+        }
+      }
+    }
+    std::printf("%s: %d of 75 grid points solved and certified, %d refused\n", c.robot, ok, refused);
+    EXPECT_GT(ok, 0) << c.robot;
+  }
+}
+
+}  // namespace
+}  // namespace cdpm
