@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ using detail::FormatVector;
 constexpr int kMaxNewtonIterations = 40;
 constexpr int kMaxLineSearchCuts = 30;
 constexpr double kLeastTensionMargin = 1e-4;  // a raised bound is (1 + margin) × least tension
+// A sag result is accepted when the criterion's relative KKT residual and the EE error are below
+// these (docs/modes-command.md, "certificate").
+constexpr double kKktTolerance = 1e-8;
+constexpr double kEeTolerance = 1e-9;  // [m]
 
 [[noreturn]] void Unreachable(const Eigen::Vector3d& p, const std::string& why) {
   throw InputError("inverse kinematics: p = " + FormatVector(p) + " m is unreachable: " + why);
@@ -513,6 +518,76 @@ IkCertificate Certify(const FeModel& model, const Eigen::Vector3d& p, IkMethod m
   return cert;
 }
 
+// Certifies a sag configuration from its final FE equilibrium: the directions of the cables' last
+// elements at the EE, the load with the EE node's share of the cable weight, λ of the criterion
+// for those directions with bounds [lo, hi].
+IkCertificate CertifySag(const FeModel& model, const Eigen::Vector3d& p, const Equilibrium& eq,
+                         const Eigen::Vector3d& load, const Eigen::VectorXd& lo,
+                         const Eigen::VectorXd& hi, Eigen::Vector3d* lambda);
+
+// The frozen-direction fixed point from the massless solution (T0, L0) or the warm start's lengths,
+// with the first release's continuation in the cable weight (1/8 .. 8/8) when the direct iteration
+// fails. Its result is returned only when certified (taut branch, KKT residual <= kKktTolerance,
+// EE error <= kEeTolerance); otherwise nothing.
+std::optional<IkResult> SagByFixedPoint(const FeModel& model, const Eigen::Vector3d& p,
+                                        const Eigen::Vector3d& load, const Eigen::VectorXd& lo,
+                                        const Eigen::VectorXd& hi, const Eigen::VectorXd& T0,
+                                        const Eigen::VectorXd& L0, const Equilibrium* warm_start,
+                                        const EquilibriumOptions& options) {
+  const int N = model.num_cables();
+  Eigen::VectorXd T = T0, L = L0, lo_fp = lo;
+  if (warm_start && warm_start->L.size() == N) L = warm_start->L;
+  const Eigen::VectorXd L_start = L;
+  std::vector<CableChain> chains;
+  try {
+    try {
+      SagFixedPoint(model, p, load, lo_fp, hi, &T, &L, &chains);
+    } catch (const InputError&) {
+      T = T0;
+      L = L_start;
+      constexpr int kSteps = 8;
+      for (int step = 1; step <= kSteps; ++step) {
+        RobotDescription lighter = model.robot();
+        for (auto& c : lighter.cables) c.mass_per_length *= double(step) / kSteps;
+        SagFixedPoint(step == kSteps ? model : FeModel(lighter), p, load, lo_fp, hi, &T, &L, &chains);
+      }
+    }
+    const Eigen::VectorXd x = detail::StateFromChains(model, chains);
+    IkResult result;
+    result.equilibrium = SolveEquilibrium(model, L, options, &x);
+    Eigen::Vector3d lambda;
+    result.certificate = CertifySag(model, p, result.equilibrium, load, lo_fp, hi, &lambda);
+    result.certificate.method = "sag-fixed-point";
+    for (int i = 0; i < N; ++i) {
+      if (lo_fp[i] > lo[i]) result.certificate.raised_lower_bounds.push_back(i);
+    }
+    const IkCertificate& c = result.certificate;
+    if (!c.hanging_cables.empty() || !(c.kkt_residual_rel <= kKktTolerance) ||
+        !(c.ee_error_m <= kEeTolerance)) {
+      return std::nullopt;
+    }
+    return result;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+IkCertificate CertifySag(const FeModel& model, const Eigen::Vector3d& p, const Equilibrium& eq,
+                         const Eigen::Vector3d& load, const Eigen::VectorXd& lo,
+                         const Eigen::VectorXd& hi, Eigen::Vector3d* lambda) {
+  const int N = model.num_cables(), n = model.elements_per_cable();
+  Eigen::Matrix3Xd W(3, N);
+  for (int i = 0; i < N; ++i) W.col(i) = (model.NodePosition(eq.x, i, n - 1) - eq.ee_position()).normalized();
+  const Eigen::Vector3d w =
+      load + (detail::EeNodeWeight(model, eq.L) - model.robot().ee_mass * model.gravity()) *
+                 Eigen::Vector3d::UnitZ();
+  const TensionDistribution d = DistributeTensions(W, w, lo, hi);
+  *lambda = d.multiplier;
+  IkCertificate cert = Certify(model, p, IkMethod::kSag, eq, W, w, eq.tension_ee_end, *lambda, lo, hi);
+  cert.lower_bounds = lo;
+  return cert;
+}
+
 }  // namespace
 
 const char* IkMethodName(IkMethod method) { return method == IkMethod::kMassless ? "massless" : "sag"; }
@@ -559,7 +634,8 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
   }
   Eigen::VectorXd T0(N), L0(N);
   for (int i = 0; i < N; ++i) {
-    T0[i] = std::clamp(W.col(i).dot(lambda0), lo[i], hi[i]);
+    T0[i] = massless.status == TensionStatus::kOptimal ? massless.tensions[i]
+                                                       : std::clamp(W.col(i).dot(lambda0), lo[i], hi[i]);
     L0[i] = chord[i] / (1.0 + T0[i] / model.axial_stiffness(i));
   }
   if (method == IkMethod::kMassless) {
@@ -569,6 +645,18 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
     return result;
   }
 
+  // 1. The frozen-direction fixed point (the first release's method), accepted only when its
+  //    result is certified: every cable on its taut branch, the criterion's KKT conditions for
+  //    the equilibrium's own directions, the EE at p.
+  //    A result that raised a lower bound is kept only as the last resort: raising a cable's
+  //    bound to its least tension is this method's trap (the cable may be a long loop below the
+  //    EE while a taut configuration with lower tensions exists), so the KKT Newton goes first.
+  std::optional<IkResult> fixed_point;
+  if (massless.status == TensionStatus::kOptimal) {
+    fixed_point = SagByFixedPoint(model, p, load, lo, hi, T0, L0, warm_start, options);
+    if (fixed_point && fixed_point->certificate.raised_lower_bounds.empty()) return *fixed_point;
+  }
+  // 2. Otherwise the KKT Newton in the lengths (SagKktSolver).
   SagKktSolver solver(model, p, load);
   std::string failure;
   bool solved = false;
@@ -622,35 +710,9 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
     }
     solved = s_done == 1.0;
   }
-  std::vector<CableChain> chains;
-  Eigen::VectorXd L;
-  const char* method_name = "sag-kkt-newton";
-  Eigen::Vector3d lambda_final = solver.lambda_;
-  Eigen::VectorXd lo_final = solver.lo_;
-  if (!solved && solver.infeasible_.empty()) {
-    // The KKT branch from the massless solution turned back before the full weight (a turning
-    // point in s): the frozen-direction fixed point, whose result is certified like any other.
-    Eigen::VectorXd T_fp = T0, L_fp = L0, lo_fp = lo;
-    try {
-      SagFixedPoint(model, p, load, lo_fp, hi, &T_fp, &L_fp, &chains);
-      L = L_fp;
-      solved = true;
-      method_name = "sag-fixed-point";
-      Eigen::Matrix3Xd Wc(3, N);
-      for (int i = 0; i < N; ++i) Wc.col(i) = chains[i].force_on_end.normalized();
-      const Eigen::Vector3d w = solver.Load(L, 1.0);
-      // The bounds the fixed point used: raised where a cable sits above T_min at its least tension.
-      for (int i = 0; i < N; ++i) {
-        if (T_fp[i] > lo[i] + TensionBoundTolerance(lo[i], hi[i]) && T_fp[i] < (1.0 + 2 * kLeastTensionMargin) * T_fp[i]) {
-        }
-      }
-      const TensionDistribution d = DistributeTensions(Wc, w, lo_fp, hi);
-      lambda_final = d.multiplier;
-      lo_final = lo_fp;
-    } catch (const InputError&) {
-      chains.clear();
-    }
-  }
+  const Eigen::Vector3d lambda_final = solver.lambda_;
+  const Eigen::VectorXd lo_final = solver.lo_;
+  if (!solved && fixed_point) return *fixed_point;
   if (!solved) {
     if (!solver.infeasible_.empty()) Unreachable(p, solver.infeasible_);
     // Why: the criterion for the directions where the continuation stopped.
@@ -670,10 +732,9 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
                        FormatNumber(100 * s_done) + " % of the weight)");
   }
 
-  if (chains.empty()) {
-    L = solver.L_;
-    for (const CableState& c : solver.cables_) chains.push_back(c.chain);
-  }
+  const Eigen::VectorXd L = solver.L_;
+  std::vector<CableChain> chains;
+  for (const CableState& c : solver.cables_) chains.push_back(c.chain);
   const Eigen::VectorXd x = detail::StateFromChains(model, chains);
   IkResult result;
   result.equilibrium = SolveEquilibrium(model, L, options, &x);
@@ -683,7 +744,7 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
   for (int i = 0; i < N; ++i) We.col(i) = (model.NodePosition(eq.x, i, n - 1) - eq.ee_position()).normalized();
   result.certificate = Certify(model, p, method, eq, We, solver.Load(L, 1.0), eq.tension_ee_end,
                                lambda_final, lo_final, hi);
-  result.certificate.method = method_name;
+  result.certificate.method = "sag-kkt-newton";
   for (int i = 0; i < N; ++i) {
     if (lo_final[i] > lo[i]) result.certificate.raised_lower_bounds.push_back(i);
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Inverse kinematics (shared/docs/model.md §3, docs/model.md §3): unstressed lengths for a desired
+// Inverse kinematics (docs/model.md §3): unstressed lengths for a desired
 // EE position, with a certificate of the result.
 #include <Eigen/Core>
 #include <string>
@@ -19,7 +19,7 @@ enum class IkMethod {
 // What the returned configuration satisfies, recomputed from the final FE equilibrium (not from
 // the solver's iterates).
 struct IkCertificate {
-  std::string method;         // "massless" | "sag-kkt-newton" (docs/model.md §3)
+  std::string method;         // "massless" | "sag-fixed-point" | "sag-kkt-newton" (docs/modes-command.md)
   double ee_error_m = 0.0;    // |EE of the FE equilibrium − p| [m]
   // Relative KKT residual of the tension criterion for the final directions: W = unit directions
   // of the cables' last elements at the EE of the equilibrium (massless: the straight chords),
@@ -50,15 +50,14 @@ struct IkResult {
 // (tension_distribution.h) on W·T = w.
 // - Massless: W = straight-chord directions, w = m·(a − g⃗).
 // - Sag: W = the unit directions of the cables' last elements at the EE of the FE equilibrium
-//   itself, w = m·(a − g⃗) + the EE node's share of the cables' weight. With the EE held at p the
-//   cables decouple and cable i is an exact chain (cable_chain.h) of its length L_i, giving its
-//   EE-end force f_i(L_i) and ∂f_i/∂L_i. Unknowns L (N) and λ (3); equations
-//   |f_i| = clamp(u_iᵀλ, lo_i, hi_i) (u_i = f_i/|f_i|) and Σ f_i = w(L): the KKT conditions of the
-//   criterion for the configuration's own directions, solved by semismooth Newton with a line
-//   search, every cable kept on its taut branch (∂|f_i|/∂L_i < 0). From the massless solution;
-//   if that Newton fails, continuation in the cable weight (ρ × s, s from 0 to 1, step doubled on
-//   success, quartered on failure). A cable pushed to its fold (least EE-end tension at p) gets
-//   lo_i = (1 + 1e-4) × that least tension (certificate.raised_lower_bounds).
+//   itself, w = m·(a − g⃗) + the EE node's share of the cables' weight. Solved in three stages,
+//   each result certified (EE at p within 1e-9 m, relative KKT residual <= 1e-8, every cable on
+//   its taut branch): the frozen-direction fixed point, accepted when no bound had to be raised;
+//   else a semismooth Newton on the KKT conditions in the lengths (each cable an exact chain with
+//   the EE held at p, cable_chain.h) from the warm start or the massless solution, with
+//   continuation in the cable weight; else the fixed point's result with a lower bound raised to
+//   (1 + 1e-4) × a cable's least EE-end tension at p (certificate.raised_lower_bounds).
+//   docs/modes-command.md ("How it is computed") gives the details and why this order.
 // Returns the FE equilibrium under the lengths found, with ee_force = −m·a. Throws InputError
 // naming p, the cable, the bound and the needed tension for a point without admissible tensions.
 Equilibrium SolveInverseKinematics(const FeModel& model, const Eigen::Vector3d& p,
