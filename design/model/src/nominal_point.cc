@@ -4,6 +4,7 @@
 
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/number_format.h"
+#include "cdpm/design/tension_distribution.h"
 #include "cdpm/runtime/input_error.h"
 
 namespace cdpm {
@@ -21,7 +22,7 @@ void CheckTensionLimits(const FeModel& model, const Equilibrium& eq, const std::
   for (int i = 0; i < model.num_cables(); ++i) {
     for (const auto& [tension, end] : {std::pair{eq.tension_ee_end[i], "EE"},
                                        std::pair{eq.tension_anchor_end[i], "anchor"}}) {
-      if (tension < robot.tension_min || tension > robot.tension_max) {
+      if (!TensionWithinLimits(tension, robot.tension_min, robot.tension_max)) {
         throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
                          "-end tension of " + FormatFixed(tension, 3) + " N, outside the limits [" +
                          FormatShortest(robot.tension_min) + ", " +
