@@ -1,12 +1,18 @@
 #include "json/json_field.h"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <cstring>
+#include <set>
+#include <vector>
 
 #include "cdpm/runtime/input_error.h"
 
@@ -61,8 +67,58 @@ std::string DescribeJson(const nlohmann::json& value) {
 }
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
+  // Duplicate keys are rejected (nlohmann keeps the last one silently, so a typo like
+  // `"ee_mass": -5, "ee_mass": 20` would load): a stack of the open containers, each with the
+  // keys seen so far; the path is assembled only for the message (deep nesting stays linear).
+  struct Frame {
+    bool array = false;
+    std::size_t index = 0;  // arrays: the entry being read
+    std::string last_key;   // objects: the key being read
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> stack;
+  auto path_of_top = [&]() {
+    std::string path = where;
+    for (std::size_t i = 0; i + 1 < stack.size(); ++i) {
+      path += stack[i].array ? "[" + std::to_string(stack[i].index) + "]" : "." + stack[i].last_key;
+    }
+    return path;
+  };
+  auto entry_done = [&]() {
+    if (!stack.empty() && stack.back().array) ++stack.back().index;
+  };
+  using Event = nlohmann::json::parse_event_t;
+  const nlohmann::json::parser_callback_t callback = [&](int, Event event, nlohmann::json& parsed) {
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start: {
+        Frame frame;
+        frame.array = event == Event::array_start;
+        stack.push_back(std::move(frame));
+        break;
+      }
+      case Event::key: {
+        Frame& frame = stack.back();
+        const std::string key = parsed.get<std::string>();
+        if (!frame.keys.insert(key).second) {
+          throw InputError(path_of_top() + ": duplicate key " + nlohmann::json(key).dump());
+        }
+        frame.last_key = key;
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        stack.pop_back();
+        entry_done();
+        break;
+      case Event::value:
+        entry_done();
+        break;
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, callback);
   } catch (const nlohmann::json::exception& e) {
     // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, ...", or
     // "[json.exception.out_of_range.406] number overflow parsing '1e999'".
@@ -70,30 +126,147 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& where) 
   }
 }
 
+namespace {
+
+std::string ErrnoText(int error) { return std::strerror(error); }
+
+const char* FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a pipe";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISLNK(mode)) return "a symbolic link";
+  return "not a regular file";
+}
+
+std::string DirectoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string BaseName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// Removes "<target>.tmp.<pid>" files of dead processes (a crash between the write and the rename).
+void RemoveStaleTemporaries(const std::string& path) {
+  const std::string directory = DirectoryOf(path);
+  const std::string prefix = BaseName(path) + ".tmp.";
+  DIR* dir = ::opendir(directory.c_str());
+  if (dir == nullptr) return;
+  while (const dirent* entry = ::readdir(dir)) {
+    const std::string name = entry->d_name;
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours
+    ::unlink((directory + "/" + name).c_str());
+  }
+  ::closedir(dir);
+}
+
+}  // namespace
+
 std::string ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file for reading");
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read error");
-  return contents.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    throw InputError(path + ": cannot open the file for reading");
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw InputError(path + ": cannot stat the file (" + ErrnoText(errno) + ")");
+  if (!S_ISREG(info.st_mode)) {
+    throw InputError(path + ": " + FileKind(info.st_mode) + ", expected a regular file");
+  }
+  if (static_cast<unsigned long long>(info.st_size) > kMaxInputFileBytes) {
+    throw InputError(path + ": " + std::to_string(info.st_size) +
+                     " bytes, more than the input file limit of 64 MiB");
+  }
+  std::string contents;
+  contents.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(path + ": read error (" + ErrnoText(errno) + ")");
+    if (n == 0) break;
+    contents.append(buffer, static_cast<std::size_t>(n));
+    if (contents.size() > kMaxInputFileBytes) {  // grew while being read
+      throw InputError(path + ": more than the input file limit of 64 MiB");
+    }
+  }
+  return contents;
+}
+
+void CheckOutputFile(const std::string& path) {
+  if (path.empty()) throw InputError("output file: empty path");
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    if (!S_ISREG(info.st_mode)) {
+      throw InputError(path + ": " + FileKind(info.st_mode) +
+                       ", expected a regular file (refusing to replace it)");
+    }
+  } else if (errno != ENOENT) {
+    throw InputError(path + ": cannot write (" + ErrnoText(errno) + ")");
+  }
+  const std::string directory = DirectoryOf(path);
+  struct stat dir_info {};
+  if (::stat(directory.c_str(), &dir_info) != 0) {
+    throw InputError(path + ": cannot write in " + directory + " (" + ErrnoText(errno) + ")");
+  }
+  if (!S_ISDIR(dir_info.st_mode)) throw InputError(path + ": " + directory + " is not a directory");
+  if (::access(directory.c_str(), W_OK | X_OK) != 0) {
+    throw InputError(path + ": cannot write in " + directory + " (" + ErrnoText(errno) + ")");
+  }
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  CheckOutputFile(path);
+  RemoveStaleTemporaries(path);
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot open a temporary file for writing (" + temporary + ")");
-    out << contents;
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw InputError(path + ": write error");
-    }
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    throw InputError(path + ": cannot open a temporary file for writing (" + temporary + ": " +
+                     ErrnoText(errno) + ")");
+  }
+  auto fail = [&](const std::string& what) {
+    const int error = errno;
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": " + what + " (" + ErrnoText(error) + ")");
+  };
+  std::size_t written = 0;
+  while (written < contents.size()) {
+    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("write error");
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("cannot flush the file to disk");
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": write error (" + ErrnoText(error) + ")");
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError(path + ": cannot rename the temporary file into place");
+    const int error = errno;
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": cannot rename the temporary file into place (" + ErrnoText(error) + ")");
+  }
+  // The rename itself is durable only once the directory is.
+  const int dir_fd = ::open(DirectoryOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
   }
 }
 

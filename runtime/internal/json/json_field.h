@@ -13,14 +13,25 @@ namespace cdpm::detail {
 // A short rendering of a JSON value for an error message (long values are cut).
 std::string DescribeJson(const nlohmann::json& value);
 
-// Parses text; a syntax error becomes InputError("<where>: invalid JSON: ...").
+// Parses text; a syntax error becomes InputError("<where>: invalid JSON: ..."), a key given twice
+// in one object InputError("<where>.<path>: duplicate key \"k\"").
 nlohmann::json ParseJsonText(const std::string& text, const std::string& where);
 
-// Reads a whole file; InputError("<path>: cannot open ...") when it cannot.
+// Input files are at most this big (a schedule of thousands of samples is a few MiB).
+constexpr unsigned long long kMaxInputFileBytes = 64ull << 20;  // 64 MiB
+
+// Reads a whole regular file of at most kMaxInputFileBytes; InputError naming the path when it
+// cannot be opened, is a directory, a device or a pipe, or is too big.
 std::string ReadTextFile(const std::string& path);
 
-// Writes to "<path>.tmp.<pid>" and renames it into place, so a failure never leaves a
-// half-written file nor destroys the old one.
+// Throws InputError naming the path unless `path` can be written by WriteFileAtomically: it
+// does not exist or is a regular file (never a device, a directory or a pipe), and its directory
+// exists and is writable. Cheap: call it before a long computation.
+void CheckOutputFile(const std::string& path);
+
+// Writes to "<path>.tmp.<pid>", fsyncs it, renames it into place and fsyncs the directory, so a
+// failure never leaves a half-written file nor destroys the old one. Checks the target first
+// (CheckOutputFile) and removes stale "<path>.tmp.<pid>" files of processes no longer alive.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 // Formats a double with the shortest text that reads back to the same bits.
