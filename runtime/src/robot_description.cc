@@ -1,5 +1,6 @@
 #include "cdpm/runtime/robot_description.h"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -22,10 +23,79 @@ void Require(bool ok, const std::string& path, const std::string& message) {
   if (!ok) throw InputError(path + ": " + message);
 }
 
-CableProperties ParseCableProperties(const JsonField& field, const CableProperties& defaults) {
+// "in [0.001, 100000] kg"
+std::string RangeText(const RobotLimit& limit) {
+  return std::string("in [") + Num(limit.min) + ", " + Num(limit.max) + "]" +
+         (limit.unit[0] != '\0' ? " " : "") + limit.unit;
+}
+
+bool InRange(double x, const RobotLimit& limit) {
+  return std::isfinite(x) && x >= limit.min && x <= limit.max;
+}
+
+void RequireInRange(double x, const RobotLimit& limit, const std::string& path) {
+  Require(InRange(x, limit), path, "expected a number " + RangeText(limit) + ", got " + Num(x));
+}
+
+// A number of the file within its documented range (robot_description.h, docs/robot-format.md).
+double Bounded(const JsonField& field, const RobotLimit& limit) {
+  if (!field.json().is_number()) field.FailExpected("a number " + RangeText(limit));
+  const double x = field.json().get<double>();
+  if (!InRange(x, limit)) field.FailExpected("a number " + RangeText(limit));
+  return x;
+}
+
+// Levenshtein distance, for "did you mean" on a misspelt key.
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// Unknown keys are errors: a misspelt optional field ("gravty") would otherwise be ignored and
+// the robot loaded with the default.
+void RejectUnknownKeys(bool strict, const JsonField& field, const std::vector<std::string>& known) {
+  field.RequireObject();
+  if (!strict) return;
+  for (const auto& item : field.json().items()) {
+    if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
+    std::string message = "unknown key " + nlohmann::json(item.key()).dump();
+    std::string best;
+    std::size_t best_distance = std::string::npos;
+    for (const std::string& k : known) {
+      const std::size_t d = EditDistance(item.key(), k);
+      if (d < best_distance) best_distance = d, best = k;
+    }
+    if (best_distance <= std::max<std::size_t>(2, best.size() / 3)) {
+      message += " (did you mean \"" + best + "\"?)";
+    } else {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      message += " (known keys: " + list + ")";
+    }
+    field.Fail(message);
+  }
+}
+
+CableProperties ParseCableProperties(bool strict, const JsonField& field,
+                                     const CableProperties& defaults) {
+  RejectUnknownKeys(strict, field, {"EA", "rho"});
   CableProperties c = defaults;
-  if (auto ea = field.Optional("EA")) c.axial_stiffness = ea->PositiveNumber();
-  if (auto rho = field.Optional("rho")) c.mass_per_length = rho->NonNegativeNumber();
+  if (auto ea = field.Optional("EA")) c.axial_stiffness = Bounded(*ea, kRobotLimits.axial_stiffness);
+  if (auto rho = field.Optional("rho")) {
+    c.mass_per_length = rho->json().is_number() && rho->json().get<double>() == 0.0
+                            ? 0.0
+                            : Bounded(*rho, kRobotLimits.mass_per_length);
+  }
   return c;
 }
 
@@ -55,12 +125,18 @@ RobotDescription PaperRobot() {
 }
 
 void ValidateRobot(const RobotDescription& r, const std::string& where) {
+  const RobotLimits& lim = kRobotLimits;
   const int n_cables = r.num_cables();
-  Require(n_cables >= 3, where + ".anchors",
-          "expected at least 3 anchors, got " + std::to_string(n_cables));
+  Require(n_cables >= 3 && n_cables <= lim.max_cables, where + ".anchors",
+          "expected 3 to " + std::to_string(lim.max_cables) + " anchors, got " +
+              std::to_string(n_cables));
   for (int i = 0; i < n_cables; ++i) {
     const std::string path = where + ".anchors[" + std::to_string(i) + "]";
-    Require(r.anchors[i].allFinite(), path, "expected 3 finite numbers");
+    for (int k = 0; k < 3; ++k) {
+      Require(InRange(r.anchors[i][k], lim.anchor_coordinate), path,
+              "expected 3 numbers " + RangeText(lim.anchor_coordinate) + ", got " +
+                  Num(r.anchors[i][k]));
+    }
     for (int j = 0; j < i; ++j) {
       Require((r.anchors[i] - r.anchors[j]).norm() > kDuplicateAnchorDistance, path,
               "duplicates anchors[" + std::to_string(j) + "]");
@@ -69,43 +145,48 @@ void ValidateRobot(const RobotDescription& r, const std::string& where) {
   Require(static_cast<int>(r.cables.size()) == n_cables, where + ".cables",
           "expected " + std::to_string(n_cables) + " entries (one per anchor), got " +
               std::to_string(r.cables.size()));
-  Require(std::isfinite(r.ee_mass) && r.ee_mass > 0, where + ".ee_mass",
-          "expected a positive number, got " + Num(r.ee_mass));
-  Require(r.elements_per_cable >= 1, where + ".elements_per_cable",
-          "expected an integer >= 1, got " + std::to_string(r.elements_per_cable));
+  RequireInRange(r.ee_mass, lim.ee_mass, where + ".ee_mass");
+  // Code may go beyond the file's limit by the validation's doubled-elements variant.
+  Require(r.elements_per_cable >= 1 && r.elements_per_cable <= 2 * lim.max_elements_per_cable,
+          where + ".elements_per_cable",
+          "expected an integer in [1, " + std::to_string(2 * lim.max_elements_per_cable) +
+              "], got " + std::to_string(r.elements_per_cable));
   for (int i = 0; i < n_cables; ++i) {
     const std::string path = where + ".cables[" + std::to_string(i) + "]";
     const CableProperties& c = r.cables[i];
-    Require(std::isfinite(c.axial_stiffness) && c.axial_stiffness > 0, path + ".EA",
-            "expected a positive number, got " + Num(c.axial_stiffness));
-    Require(std::isfinite(c.mass_per_length) && c.mass_per_length >= 0, path + ".rho",
-            "expected a non-negative number, got " + Num(c.mass_per_length));
+    RequireInRange(c.axial_stiffness, lim.axial_stiffness, path + ".EA");
+    Require(c.mass_per_length == 0.0 || InRange(c.mass_per_length, lim.mass_per_length),
+            path + ".rho",
+            "expected 0 or a number " + RangeText(lim.mass_per_length) + ", got " +
+                Num(c.mass_per_length));
     // Interior nodes of a massless cable would have no inertia (a singular mass matrix).
     Require(c.mass_per_length > 0 || r.elements_per_cable == 1, path + ".rho",
             "rho = 0 needs elements_per_cable = 1 (massless interior nodes), got " +
                 std::to_string(r.elements_per_cable) + " elements");
   }
-  Require(std::isfinite(r.rayleigh_alpha) && r.rayleigh_alpha >= 0, where + ".rayleigh.alpha",
-          "expected a non-negative number, got " + Num(r.rayleigh_alpha));
-  Require(std::isfinite(r.rayleigh_beta) && r.rayleigh_beta >= 0, where + ".rayleigh.beta",
-          "expected a non-negative number, got " + Num(r.rayleigh_beta));
-  Require(std::isfinite(r.tension_min) && r.tension_min >= 0, where + ".tension_limits.min",
-          "expected a non-negative number, got " + Num(r.tension_min));
-  Require(std::isfinite(r.tension_max) && r.tension_max > r.tension_min,
-          where + ".tension_limits.max",
+  RequireInRange(r.rayleigh_alpha, lim.rayleigh_alpha, where + ".rayleigh.alpha");
+  RequireInRange(r.rayleigh_beta, lim.rayleigh_beta, where + ".rayleigh.beta");
+  RequireInRange(r.tension_min, lim.tension, where + ".tension_limits.min");
+  RequireInRange(r.tension_max, lim.tension, where + ".tension_limits.max");
+  Require(r.tension_max > r.tension_min, where + ".tension_limits.max",
           "expected a number greater than min = " + Num(r.tension_min) + ", got " +
               Num(r.tension_max));
-  Require(std::isfinite(r.gravity) && r.gravity >= 0, where + ".gravity",
-          "expected a non-negative number, got " + Num(r.gravity));
+  RequireInRange(r.gravity, lim.gravity, where + ".gravity");
 }
 
 RobotDescription ParseRobotJson(const std::string& json_text, const std::string& where) {
-  return detail::ParseRobotJsonValue(detail::ParseJsonText(json_text, where), where);
+  return detail::ParseRobotJsonValue(detail::ParseJsonText(json_text, where), where,
+                                     /*reject_unknown_keys=*/true);
 }
 
-RobotDescription detail::ParseRobotJsonValue(const json& document, const std::string& where) {
+RobotDescription detail::ParseRobotJsonValue(const json& document, const std::string& where,
+                                             bool reject_unknown_keys) {
+  const RobotLimits& lim = kRobotLimits;
   const JsonField root(document, where);
-  root.RequireObject();
+  const bool strict = reject_unknown_keys;
+  RejectUnknownKeys(strict, root, {"format", "version", "name", "anchors", "ee_mass", "cable",
+                           "cable_overrides", "elements_per_cable", "mass_model", "rayleigh",
+                           "tension_limits", "gravity"});
   if (root["format"].String() != "cdpm-robot") root["format"].FailExpected("\"cdpm-robot\"");
   if (root["version"].Integer(1) != 1) root["version"].FailExpected("1 (the only version)");
 
@@ -113,32 +194,63 @@ RobotDescription detail::ParseRobotJsonValue(const json& document, const std::st
   if (auto name = root.Optional("name")) r.name = name->String();
   const JsonField anchors = root["anchors"];
   const std::size_t n_cables = anchors.ArraySize(3);
-  for (std::size_t i = 0; i < n_cables; ++i) r.anchors.emplace_back(anchors[i].Vector(3));
-  r.ee_mass = root["ee_mass"].PositiveNumber();
+  if (n_cables > static_cast<std::size_t>(lim.max_cables)) {
+    anchors.Fail("expected at most " + std::to_string(lim.max_cables) + " anchors, got " +
+                 std::to_string(n_cables));
+  }
+  for (std::size_t i = 0; i < n_cables; ++i) {
+    const JsonField anchor = anchors[i];
+    anchor.RequireArraySize(3);
+    Eigen::Vector3d a;
+    for (std::size_t k = 0; k < 3; ++k) a[k] = Bounded(anchor[k], lim.anchor_coordinate);
+    r.anchors.push_back(a);
+  }
+  r.ee_mass = Bounded(root["ee_mass"], lim.ee_mass);
   const JsonField cable = root["cable"];
   cable.RequireObject();
-  const CableProperties defaults{cable["EA"].PositiveNumber(), cable["rho"].NonNegativeNumber()};
+  RejectUnknownKeys(strict, cable, {"EA", "rho"});
+  cable["EA"];
+  cable["rho"];  // both required in `cable`
+  const CableProperties defaults = ParseCableProperties(strict, cable, CableProperties{});
   r.cables.assign(n_cables, defaults);
+  // Where each cable's rho was given, for the rule on massless cables below.
+  std::vector<std::string> rho_path(n_cables, cable.path() + ".rho");
   if (auto overrides = root.Optional("cable_overrides")) {
     overrides->RequireArraySize(n_cables);
     for (std::size_t i = 0; i < n_cables; ++i) {
       const JsonField entry = (*overrides)[i];
-      if (!entry.json().is_null()) r.cables[i] = ParseCableProperties(entry.RequireObject(), defaults);
+      if (entry.json().is_null()) continue;
+      r.cables[i] = ParseCableProperties(strict, entry.RequireObject(), defaults);
+      if (entry.Has("rho")) rho_path[i] = entry.path() + ".rho";
     }
   }
-  r.elements_per_cable = root["elements_per_cable"].Integer(1);
+  const JsonField elements = root["elements_per_cable"];
+  r.elements_per_cable = elements.Integer(1);
+  if (r.elements_per_cable > lim.max_elements_per_cable) {
+    elements.FailExpected("an integer in [1, " + std::to_string(lim.max_elements_per_cable) + "]");
+  }
+  for (std::size_t i = 0; i < n_cables; ++i) {
+    // Interior nodes of a massless cable would have no inertia (a singular mass matrix).
+    Require(r.cables[i].mass_per_length > 0 || r.elements_per_cable == 1, rho_path[i],
+            "rho = 0 needs elements_per_cable = 1 (massless interior nodes), got " +
+                std::to_string(r.elements_per_cable) + " elements");
+  }
   r.mass_model = root["mass_model"].OneOf({"lumped", "consistent"}) == "lumped"
                      ? MassModel::kLumped
                      : MassModel::kConsistent;
   if (auto rayleigh = root.Optional("rayleigh")) {
-    rayleigh->RequireObject();
-    if (auto alpha = rayleigh->Optional("alpha")) r.rayleigh_alpha = alpha->NonNegativeNumber();
-    if (auto beta = rayleigh->Optional("beta")) r.rayleigh_beta = beta->NonNegativeNumber();
+    RejectUnknownKeys(strict, *rayleigh, {"alpha", "beta"});
+    if (auto alpha = rayleigh->Optional("alpha")) r.rayleigh_alpha = Bounded(*alpha, lim.rayleigh_alpha);
+    if (auto beta = rayleigh->Optional("beta")) r.rayleigh_beta = Bounded(*beta, lim.rayleigh_beta);
   }
   const JsonField limits = root["tension_limits"];
-  r.tension_min = limits["min"].NonNegativeNumber();
-  r.tension_max = limits["max"].PositiveNumber();
-  if (auto g = root.Optional("gravity")) r.gravity = g->NonNegativeNumber();
+  RejectUnknownKeys(strict, limits, {"min", "max"});
+  r.tension_min = Bounded(limits["min"], lim.tension);
+  r.tension_max = Bounded(limits["max"], lim.tension);
+  if (!(r.tension_max > r.tension_min)) {
+    limits["max"].FailExpected("a number greater than min = " + Num(r.tension_min));
+  }
+  if (auto g = root.Optional("gravity")) r.gravity = Bounded(*g, lim.gravity);
   ValidateRobot(r, where);
   return r;
 }

@@ -210,7 +210,7 @@ TEST(GainSchedule, FromDataNamesTheRuleBroken) {
       {"one sample", [](ScheduleData* d) { d->samples.resize(1); },
        "schedule.samples: expected at least 2 samples, got 1"},
       {"robot", [](ScheduleData* d) { d->robot.ee_mass = 0; },
-       "schedule.robot.ee_mass: expected a positive number, got 0"},
+       "schedule.robot.ee_mass: expected a number in [0.001, 1e+05] kg, got 0"},
       {"overflowing slope",
        [](ScheduleData* d) {
          d->samples[1].K_T(0, 0) = 1e308;

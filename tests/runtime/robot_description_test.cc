@@ -79,9 +79,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadRobot{"missing field", "\"ee_mass\": 20.0,", "", "robot: missing field 'ee_mass'"},
         BadRobot{"wrong type", "\"ee_mass\": 20.0", "\"ee_mass\": \"heavy\"",
-                 "robot.ee_mass: expected a positive number, got \"heavy\""},
+                 "robot.ee_mass: expected a number in [0.001, 1e+05] kg, got \"heavy\""},
         BadRobot{"negative mass", "\"ee_mass\": 20.0", "\"ee_mass\": -1",
-                 "robot.ee_mass: expected a positive number, got -1"},
+                 "robot.ee_mass: expected a number in [0.001, 1e+05] kg, got -1"},
         BadRobot{"NaN mass (not JSON)", "\"ee_mass\": 20.0", "\"ee_mass\": NaN",
                  "robot: invalid JSON: [json.exception.parse_error.101] parse error at line 6, "
                  "column 14: syntax error while parsing value - invalid literal; last read: "
@@ -94,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRobot{"duplicate anchors", "[-20.0, -15.0, 10.0]", "[20.0, 15.0, 10.0]",
                  "robot.anchors[2]: duplicates anchors[0]"},
         BadRobot{"zero stiffness", "\"EA\": 859200.0", "\"EA\": 0",
-                 "robot.cable.EA: expected a positive number, got 0"},
+                 "robot.cable.EA: expected a number in [100, 1e+11] N, got 0"},
         BadRobot{"zero elements", "\"elements_per_cable\": 5", "\"elements_per_cable\": 0",
                  "robot.elements_per_cable: expected an integer >= 1, got 0"},
         BadRobot{"fractional elements", "\"elements_per_cable\": 5", "\"elements_per_cable\": 2.5",
@@ -102,9 +102,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadRobot{"unknown mass model", "\"lumped\"", "\"diagonal\"",
                  "robot.mass_model: expected one of \"lumped\" | \"consistent\", got \"diagonal\""},
         BadRobot{"inverted tension limits", "\"min\": 10.0", "\"min\": 3000.0",
-                 "robot.tension_limits.max: expected a number greater than min = 3000, got 2000"},
+                 "robot.tension_limits.max: expected a number greater than min = 3000, got 2000.0"},
         BadRobot{"massless interior nodes", "\"rho\": 0.0419", "\"rho\": 0",
-                 "robot.cables[0].rho: rho = 0 needs elements_per_cable = 1 (massless interior "
+                 "robot.cable.rho: rho = 0 needs elements_per_cable = 1 (massless interior "
                  "nodes), got 5 elements"},
         BadRobot{"wrong format", "\"cdpm-robot\"", "\"cdpm-schedule\"",
                  "robot.format: expected \"cdpm-robot\", got \"cdpm-schedule\""},
@@ -114,7 +114,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "\"cable_overrides\": [null], \"elements_per_cable\"",
                  "robot.cable_overrides: expected an array of 4 entries, got an array [null]"},
         BadRobot{"negative damping", "\"beta\": 0.0", "\"beta\": -1e-5",
-                 "robot.rayleigh.beta: expected a non-negative number, got -1e-05"}));
+                 "robot.rayleigh.beta: expected a number in [0, 1] s, got -1e-05"}));
 
 TEST(RobotDescription, ValidateCatchesNaNBuiltInCode) {
   RobotDescription robot = PaperRobot();
@@ -123,7 +123,7 @@ TEST(RobotDescription, ValidateCatchesNaNBuiltInCode) {
     ValidateRobot(robot);
     FAIL() << "NaN mass accepted";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "robot.ee_mass: expected a positive number, got nan");
+    EXPECT_EQ(std::string(e.what()), "robot.ee_mass: expected a number in [0.001, 1e+05] kg, got nan");
   }
 }
 

@@ -30,16 +30,39 @@ struct RobotDescription {
   int num_cables() const { return static_cast<int>(anchors.size()); }
 };
 
+// The physically meaningful range of every numeric field (docs/robot-format.md, "Limits"). They
+// keep the model's numerics well inside double precision: a file outside them is refused on load
+// with the rule in the message, so no invariant of the FE model can break on input.
+struct RobotLimit {
+  double min, max;
+  const char* unit;
+};
+struct RobotLimits {
+  int max_cables = 12;              // N: 3 … 12 anchors
+  int max_elements_per_cable = 50;  // n: 1 … 50 (ndof = 3 (N (n − 1) + 1) <= 1767)
+  RobotLimit anchor_coordinate{-1e4, 1e4, "m"};
+  RobotLimit ee_mass{1e-3, 1e5, "kg"};
+  RobotLimit axial_stiffness{1e2, 1e11, "N"};  // EA
+  RobotLimit mass_per_length{1e-6, 1e3, "kg/m"};  // rho, or exactly 0 with n = 1
+  RobotLimit rayleigh_alpha{0.0, 1e3, "1/s"};
+  RobotLimit rayleigh_beta{0.0, 1.0, "s"};
+  RobotLimit tension{0.0, 1e8, "N"};  // tension_limits.min and .max
+  RobotLimit gravity{0.0, 100.0, "m/s^2"};
+};
+inline constexpr RobotLimits kRobotLimits{};
+
 // The seed's paper case (shared/docs/model.md §1): a 40 x 30 m box, anchors 10 m above the
 // circle's plane, m = 20 kg, EA = 859 200 N, rho = 0.0419 kg/m, n = 5, lumped masses.
 RobotDescription PaperRobot();
 
-// Parses and validates a robot description. Throws InputError naming the JSON path, the value
-// and the rule ("robot.anchors[2]: expected 3 numbers, got 2"). `where` prefixes every path.
+// Parses and validates a robot description. Throws InputError naming the JSON path as written
+// in the file, the value and the rule ("robot.cable.rho: expected a number in [1e-06, 1000]
+// kg/m, got 1e+308"); unknown and duplicate keys are errors. `where` prefixes every path.
 RobotDescription ParseRobotJson(const std::string& json_text, const std::string& where = "robot");
 RobotDescription LoadRobotFile(const std::string& path);
 
-// Validates a description built in code; same messages as the parser.
+// Validates a description built in code (same limits; per-cable paths are "cables[i]", and
+// elements_per_cable may reach twice the file's limit, for the validation's refined variant).
 void ValidateRobot(const RobotDescription& robot, const std::string& where = "robot");
 
 // The canonical JSON of the physics (per-cable properties resolved, sorted keys, shortest
