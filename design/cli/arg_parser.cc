@@ -1,6 +1,8 @@
 #include "arg_parser.h"
 
 #include <cerrno>
+#include <cfloat>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -82,47 +84,88 @@ std::string ArgParser::Choice(const std::string& name, const std::vector<std::st
   throw InputError(command_ + ": --" + name + " " + value + ": expected one of " + list);
 }
 
-double ArgParser::Number(const std::string& name) const {
-  const std::string text = String(name);
+namespace {
+
+std::string Shortest(double x) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
+}
+
+// Reads a whole number; the message says what is wrong ("" when it is a finite double).
+std::string ReadDouble(const std::string& text, double* x) {
   char* end = nullptr;
   errno = 0;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) {
-    throw InputError(command_ + ": --" + name + " " + text + ": expected a finite number");
+  *x = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || end == text.c_str()) return "expected a number";
+  if (!std::isfinite(*x)) return "expected a finite number";
+  if (errno == ERANGE && std::fabs(*x) < DBL_MIN && *x != 0.0) {
+    return "too small (a subnormal number, below 2.2e-308 in magnitude)";
+  }
+  if (errno == ERANGE && *x == 0.0) return "too small (rounds to 0, below 4.9e-324 in magnitude)";
+  if (errno == ERANGE) return "out of the range of a double";
+  return "";
+}
+
+}  // namespace
+
+double ArgParser::Number(const std::string& name) const {
+  const std::string text = String(name);
+  double x = 0.0;
+  const std::string problem = ReadDouble(text, &x);
+  if (!problem.empty()) throw InputError(command_ + ": --" + name + " " + text + ": " + problem);
+  return x;
+}
+
+double ArgParser::Number(const std::string& name, double min, double max,
+                         const std::string& unit) const {
+  const std::string text = String(name);
+  const std::string range = "[" + Shortest(min) + ", " + Shortest(max) + "]" + (unit.empty() ? "" : " " + unit);
+  double x = 0.0;
+  std::string problem = ReadDouble(text, &x);
+  if (!problem.empty() || !(x >= min && x <= max)) {
+    throw InputError(command_ + ": --" + name + " " + text + ": " + (problem.empty() ? "" : problem + "; ") +
+                     "expected a number in " + range);
   }
   return x;
 }
 
 int ArgParser::Integer(const std::string& name, int min_value) const {
+  return Integer(name, min_value, 1000000000);
+}
+
+int ArgParser::Integer(const std::string& name, int min_value, int max_value) const {
   const std::string text = String(name);
   char* end = nullptr;
   errno = 0;
-  const long x = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || x < min_value || x > 1000000000L) {
-    throw InputError(command_ + ": --" + name + " " + text + ": expected an integer >= " +
-                     std::to_string(min_value));
+  const long long x = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || x < min_value || x > max_value) {
+    const std::string rule = max_value == 1000000000 ? "an integer >= " + std::to_string(min_value)
+                                                     : "an integer in [" + std::to_string(min_value) +
+                                                           ", " + std::to_string(max_value) + "]";
+    throw InputError(command_ + ": --" + name + " " + text + ": expected " + rule);
   }
   return static_cast<int>(x);
 }
 
-Eigen::VectorXd ArgParser::Numbers(const std::string& name, int size) const {
+Eigen::VectorXd ArgParser::Numbers(const std::string& name, int size, double max_abs) const {
   const std::string text = String(name);
   Eigen::VectorXd v(size);
   std::stringstream in(text);
   std::string item;
   int count = 0;
   while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x) || count >= size) {
+    double x = 0.0;
+    if (!ReadDouble(item, &x).empty() || !(std::fabs(x) <= max_abs) || count >= size) {
       count = -1;
       break;
     }
     v[count++] = x;
   }
-  if (count != size) {
+  if (count != size || text.empty() || text.back() == ',') {
     throw InputError(command_ + ": --" + name + " " + text + ": expected " + std::to_string(size) +
-                     " comma-separated numbers");
+                     " comma-separated numbers" +
+                     (std::isfinite(max_abs) ? " in [" + Shortest(-max_abs) + ", " + Shortest(max_abs) + "]" : ""));
   }
   return v;
 }

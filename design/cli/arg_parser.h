@@ -2,6 +2,7 @@
 // Flags of a subcommand: `--name VALUE` or `--name=VALUE`, boolean `--name`; `--help` prints the
 // generated usage. Unknown flags, missing values and bad numbers throw InputError naming the flag.
 #include <Eigen/Core>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -25,9 +26,16 @@ class ArgParser final {
   bool Flag(const std::string& name) const;
   std::string String(const std::string& name) const;  // throws when absent and no default
   std::string Choice(const std::string& name, const std::vector<std::string>& choices) const;
-  double Number(const std::string& name) const;
+  double Number(const std::string& name) const;  // any finite number
+  // A number within [min, max] (the option's documented limits, `unit` for the message); else
+  // InputError "<command>: --<name> <text>: expected a number in [min, max] unit".
+  double Number(const std::string& name, double min, double max, const std::string& unit = "") const;
   int Integer(const std::string& name, int min_value) const;
-  Eigen::VectorXd Numbers(const std::string& name, int size) const;  // "X,Y,Z"
+  int Integer(const std::string& name, int min_value, int max_value) const;
+  // "X,Y,Z"; each entry within [-max_abs, max_abs] when given.
+  Eigen::VectorXd Numbers(const std::string& name, int size, double max_abs = HUGE_VAL) const;
+  // The command's name, for messages: "simulate".
+  const std::string& command() const { return command_; }
   std::string Usage() const;
 
  private:

@@ -7,6 +7,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "command.h"
+#include "option_limits.h"
 
 namespace cdpm::cli {
 namespace {
@@ -39,7 +40,7 @@ int RunEval(const std::vector<std::string>& args) {
   parser.AddFlag("json", "print JSON (keys s, s_used, range, clamped, K_T, K_L, lengths, tensions_ref, ee_position)");
   if (!parser.Parse(args)) return 0;
   const std::string path = parser.String("schedule");
-  const double s = parser.Number("s");
+  const double s = parser.Number("s", -kOptionLimits.max_scheduling_value, kOptionLimits.max_scheduling_value, "s");
   const GainSchedule schedule = LoadGainSchedule(path);
   ScheduleWorkspace workspace(schedule);
   ScheduleEvaluation e(schedule);

@@ -12,6 +12,7 @@
 #include "cdpm/design/modal_analysis.h"
 #include "cdpm/runtime/robot_description.h"
 #include "command.h"
+#include "option_limits.h"
 
 namespace cdpm::cli {
 namespace {
@@ -61,8 +62,8 @@ int RunModes(const std::vector<std::string>& args) {
     robot.mass_model = parser.Choice("mass", {"lumped", "consistent"}) == "lumped" ? MassModel::kLumped
                                                                                    : MassModel::kConsistent;
   }
-  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1);
-  const Eigen::Vector3d p = parser.Numbers("at", 3);
+  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1, kOptionLimits.max_elements);
+  const Eigen::Vector3d p = parser.Numbers("at", 3, kOptionLimits.max_position);
   const IkMethod method =
       parser.Choice("ik", {"massless", "sag"}) == "massless" ? IkMethod::kMassless : IkMethod::kSag;
 

@@ -19,6 +19,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "option_limits.h"
 
 namespace cdpm::cli {
 namespace {
@@ -86,7 +87,8 @@ int RunReport(const std::vector<std::string>& args) {
                  "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
   if (!parser.Parse(args)) return 0;
   const std::string out = parser.String("out");
-  const double duration = parser.Number("duration");
+  const double duration = parser.Number("duration", 0.0, kOptionLimits.max_duration, "s");
+  CheckOutputDirectory(out, "out");
   const auto start = Clock::now();
 
   const RobotDescription robot = PaperRobot();
@@ -125,7 +127,8 @@ int RunReport(const std::vector<std::string>& args) {
   //          validation (its closed-loop scan and its two simulations, with and without control).
   std::optional<GainSchedule> paper;
   std::string paper_error, paper_source;
-  const double paper_gain = parser.Number("paper-gain");
+  const double paper_gain =
+      parser.Number("paper-gain", -kOptionLimits.max_paper_gain, kOptionLimits.max_paper_gain, "m/N");
   SimulationResult uncontrolled_seed, paper_run;
   ScheduleScan paper_scan;
   double seed_lane = 0.0, ours_lane = 0.0;

@@ -1,4 +1,5 @@
 // cdpm-design simulate: the nonlinear FE model in time with a controller (docs/simulate-command.md).
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
@@ -10,6 +11,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "option_limits.h"
 
 namespace cdpm::cli {
 namespace {
@@ -65,7 +67,9 @@ int RunSimulate(const std::vector<std::string>& args) {
   parser.AddFlag("json", "print the summary JSON on stdout");
   if (!parser.Parse(args)) return 0;
 
+  const OptionLimits& lim = kOptionLimits;
   const std::string out_dir = parser.String("out");
+  CheckOutputDirectory(out_dir, "out");
   const std::string kind = parser.Choice("controller", {"none", "paper", "schedule"});
   SimulationOptions options;
   options.ik = parser.Choice("ik", {"sag", "massless"}) == "sag" ? IkMethod::kSag : IkMethod::kMassless;
@@ -73,13 +77,17 @@ int RunSimulate(const std::vector<std::string>& args) {
   options.integrator = parser.Choice("integrator", {"generalized-alpha", "rk4"}) == "rk4"
                            ? IntegratorKind::kRk4
                            : IntegratorKind::kGeneralizedAlpha;
-  options.rho_inf = parser.Number("rho-inf");
-  options.control_rate = parser.Number("control-rate");
-  options.steps_per_control_period = parser.Integer("steps-per-period", 1);
-  if (parser.Has("duration")) options.duration = parser.Number("duration");
-  if (parser.Has("winch-lag")) options.winch_lag = parser.Number("winch-lag");
-  if (parser.Has("output-interval")) options.output_interval = parser.Number("output-interval");
-  options.Validate();
+  options.rho_inf = parser.Number("rho-inf", 0.0, 1.0);
+  options.control_rate = parser.Number("control-rate", lim.min_control_rate, lim.max_control_rate, "Hz");
+  options.steps_per_control_period = parser.Integer("steps-per-period", 1, lim.max_steps_per_period);
+  if (parser.Has("duration")) options.duration = parser.Number("duration", 0.0, lim.max_duration, "s");
+  if (parser.Has("winch-lag")) options.winch_lag = parser.Number("winch-lag", 0.0, lim.max_winch_lag, "s");
+  if (parser.Has("output-interval")) options.output_interval = parser.Number("output-interval", 0.0, lim.max_duration, "s");
+  ValidateNamingFlags("simulate", [&] { options.Validate(); },
+                      {{"simulation.duration", "duration"}, {"simulation.control_rate", "control-rate"},
+                       {"simulation.steps_per_control_period", "steps-per-period"},
+                       {"simulation.rho_inf", "rho-inf"}, {"simulation.winch_lag", "winch-lag"},
+                       {"simulation.output_interval", "output-interval"}});
 
   std::optional<GainSchedule> schedule;
   if (parser.Has("schedule")) schedule = LoadGainSchedule(parser.String("schedule"));
@@ -89,20 +97,33 @@ int RunSimulate(const std::vector<std::string>& args) {
   RobotDescription robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot"))
                            : schedule          ? schedule->data().robot
                                                : PaperRobot();
-  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1);
-  if (parser.Has("beta")) robot.rayleigh_beta = parser.Number("beta");
+  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1, lim.max_elements);
+  if (parser.Has("beta")) robot.rayleigh_beta = parser.Number("beta", 0.0, lim.max_beta, "s");
   if (schedule && RobotFingerprint(robot) != schedule->fingerprint()) {
     std::fprintf(stderr, "simulate: note: the simulated robot differs from the schedule's (fingerprint %s, schedule %s)\n",
                  RobotFingerprint(robot).c_str(), schedule->fingerprint().c_str());
   }
   const Trajectory trajectory =
       parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
+  // Bounded work and memory: the number of steps and of time-series rows.
+  const double duration = options.duration > 0.0 ? options.duration : trajectory.duration();
+  const double steps = duration * options.control_rate * options.steps_per_control_period;
+  if (steps > lim.max_simulated_steps) {
+    throw InputError("simulate: " + std::to_string(static_cast<long long>(steps)) +
+                     " integration steps (duration x --control-rate x --steps-per-period), more "
+                     "than the limit of 10000000; shorten --duration or lower the rate");
+  }
+  const double row_interval = std::max(options.output_interval, 1.0 / options.control_rate);
+  if (duration / row_interval > lim.max_output_rows) {
+    throw InputError("simulate: " + std::to_string(static_cast<long long>(duration / row_interval)) +
+                     " time-series rows, more than the limit of 1000000; raise --output-interval");
+  }
   if (kind == "paper" && !schedule) {
-    const int samples = parser.Integer("paper-samples", 2);
+    const int samples = parser.Integer("paper-samples", 2, lim.max_samples);
     if (parser.Has("paper-gain")) {
       const int n = robot.num_cables();
       schedule = ConstantGainSchedule(robot, trajectory, options.ik, ActuatorKind::kLength, 0.0,
-                                      parser.Number("paper-gain") * Eigen::MatrixXd::Identity(n, n),
+                                      parser.Number("paper-gain", -lim.max_paper_gain, lim.max_paper_gain, "m/N") * Eigen::MatrixXd::Identity(n, n),
                                       Eigen::VectorXd::Zero(n), samples);
     } else {
       std::fprintf(stderr, "simulate: designing the paper controller (length synthesis, %s IK)...\n",

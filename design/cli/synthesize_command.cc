@@ -13,6 +13,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "option_limits.h"
 
 namespace cdpm::cli {
 namespace {
@@ -206,18 +207,21 @@ int RunSynthesize(const std::vector<std::string>& args) {
   parser.AddFlag("json", "print a JSON summary on stdout (the table goes to stderr)");
   if (!parser.Parse(args)) return 0;
   if (!parser.Has("out")) throw InputError("--out: required (the schedule file to write)");
+  const OptionLimits& lim = kOptionLimits;
+  const std::string out_path = parser.String("out");
+  CheckOutputFilePath(out_path, "out");  // before the work, not after it
 
   const RobotDescription robot =
       parser.Has("robot") ? LoadRobotFile(parser.String("robot")) : PaperRobot();
   const Trajectory trajectory =
       parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
   DesignOptions options;
-  options.samples = parser.Integer("samples", 2);
+  options.samples = parser.Integer("samples", 2, lim.max_samples);
   options.ik = parser.Choice("ik", {"sag", "massless"}) == "sag" ? IkMethod::kSag : IkMethod::kMassless;
   options.actuator.kind = parser.Choice("actuator", {"rate", "length"}) == "rate"
                               ? ActuatorKind::kRate
                               : ActuatorKind::kLength;
-  options.actuator.winch_lag = parser.Number("winch-lag");
+  options.actuator.winch_lag = parser.Number("winch-lag", 0.0, lim.max_winch_lag, "s");
   SynthesisOptions& synthesis = options.synthesis;
   synthesis.goal = ParseGoal(parser.Choice("goal", {"max-damping", "max-decay", "min-effort"}));
   synthesis.structure = parser.Choice("structure", {"full", "diagonal"}) == "full"
@@ -225,25 +229,49 @@ int RunSynthesize(const std::vector<std::string>& args) {
                             : GainStructure::kDiagonal;
   synthesis.solver = parser.Choice("solver", {"ipopt", "nlopt"}) == "ipopt" ? SolverBackend::kIpopt
                                                                             : SolverBackend::kNlopt;
-  synthesis.decay_min = parser.Number("decay-min");
-  synthesis.damping_target = parser.Number("damping-target");
-  synthesis.participation_min = parser.Number("participation-min");
-  synthesis.gain_bound = parser.Number("gain-bound");
-  synthesis.leak_min = parser.Number("leak-min");
-  synthesis.leak_max = parser.Number("leak-max");
-  synthesis.tie_tolerance = parser.Number("tie-tolerance");
-  synthesis.max_iterations = parser.Integer("max-iterations", 1);
-  if (parser.Has("beta")) options.structural_beta = parser.Number("beta");
+  synthesis.decay_min = parser.Number("decay-min", 0.0, lim.max_rate_gain, "1/s");
+  synthesis.damping_target = parser.Number("damping-target", 0.0, 1.0);
+  synthesis.participation_min = parser.Number("participation-min", 0.0, 1.0);
+  synthesis.gain_bound = parser.Number("gain-bound", 0.0, lim.max_gain_bound);
+  synthesis.leak_min = parser.Number("leak-min", 0.0, lim.max_rate_gain, "1/s");
+  synthesis.leak_max = parser.Number("leak-max", 0.0, lim.max_rate_gain, "1/s");
+  synthesis.tie_tolerance = parser.Number("tie-tolerance", 0.0, 1.0);
+  synthesis.max_iterations = parser.Integer("max-iterations", 1, lim.max_iterations);
+  if (parser.Has("beta")) options.structural_beta = parser.Number("beta", 0.0, lim.max_beta, "s");
   InterpolationFromName(parser.Choice("interpolation", {"pchip", "spline", "linear"}),
                         &options.interpolation);
   InterpolationFromName(parser.Choice("nominal-interpolation", {"spline", "pchip", "linear"}),
                         &options.nominal_interpolation);
   options.baseline = parser.Flag("baseline");
-  options.baseline_leak = parser.Number("baseline-leak");
-  options.threads = parser.Integer("threads", 1);
+  options.baseline_leak = parser.Number("baseline-leak", 0.0, lim.max_rate_gain, "1/s");
+  options.threads = parser.Integer("threads", 1, lim.max_threads);
   options.date = ProvenanceDate();
   const bool json = parser.Flag("json");
-  const std::string out_path = parser.String("out");
+  if (synthesis.leak_max < synthesis.leak_min) {
+    throw InputError("synthesize: --leak-max " + parser.String("leak-max") + ": must be >= --leak-min " +
+                     parser.String("leak-min"));
+  }
+  // Every option is checked before the first line of output, naming the flag.
+  ValidateNamingFlags(
+      "synthesize", [&] { options.Validate(); },
+      {{"actuator.winch_lag", "winch-lag"}, {"design.samples", "samples"}, {"design.threads", "threads"},
+       {"design.structural_beta", "beta"}, {"design.baseline_leak", "baseline-leak"},
+       {"synthesis.participation_min", "participation-min"}, {"synthesis.decay_min", "decay-min"},
+       {"synthesis.damping_target", "damping-target"}, {"synthesis.gain_bound", "gain-bound"},
+       {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
+       {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"}});
+  // Working memory: the linear models at the samples and between them (mass, stiffness,
+  // damping and their products, dense ndof x ndof).
+  const double ndof = 3.0 * (robot.num_cables() * (robot.elements_per_cable - 1) + 1);
+  const double memory = 2.0 * options.samples * 6.0 * ndof * ndof * sizeof(double);
+  if (memory > lim.max_memory_bytes) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "synthesize: --samples %d with %g degrees of freedom needs about %.1f GiB, more "
+                  "than the limit of 4 GiB; use fewer samples or elements",
+                  options.samples, ndof, memory / (1ull << 30));
+    throw InputError(message);
+  }
 
   std::fprintf(stderr, "synthesize: %s, trajectory %s (%s, %g s), %d samples, %s, %s actuator, "
                "goal %s, %s K_T, solver %s, %d thread(s)\n",

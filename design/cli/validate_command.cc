@@ -8,6 +8,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/robot_description.h"
 #include "command.h"
+#include "option_limits.h"
 
 namespace cdpm::cli {
 namespace {
@@ -33,6 +34,14 @@ int RunValidate(const std::vector<std::string>& args) {
   parser.AddFlag("json", "print the result as one JSON object instead of the table");
   if (!parser.Parse(args)) return 0;
 
+  const OptionLimits& lim = kOptionLimits;
+  // The options first, naming the flag, before any file is read.
+  ValidationOptions options;
+  options.points_between_samples = parser.Integer("between", 1, lim.max_between);
+  options.simulation_duration = parser.Number("duration", 0.0, lim.max_duration, "s");
+  options.robustness = !parser.Flag("no-robustness");
+  options.simulate = !parser.Flag("no-simulation");
+  options.threads = parser.Integer("threads", 0, lim.max_threads);
   const std::string path = parser.String("schedule");
   const std::string text = ReadScheduleFile(path);
   std::optional<RobotDescription> robot;
@@ -44,12 +53,6 @@ int RunValidate(const std::vector<std::string>& args) {
   double wall_time = 0.0;
   if (checks.front().passed) {
     const GainSchedule schedule = ParseGainSchedule(text, path);
-    ValidationOptions options;
-    options.points_between_samples = parser.Integer("between", 1);
-    options.simulation_duration = parser.Number("duration");
-    options.robustness = !parser.Flag("no-robustness");
-    options.simulate = !parser.Flag("no-simulation");
-    options.threads = parser.Integer("threads", 0);
     const ValidationReport report = ValidateSchedule(schedule, options);
     checks.insert(checks.end(), report.checks.begin(), report.checks.end());
     notes = report.context.notes;

@@ -698,7 +698,7 @@ NominalPoint ComputeNominalPoint(const FeModel& model, const TrajectoryPoint& po
                                        std::pair{eq.tension_anchor_end[i], "anchor"}}) {
       if (tension < robot.tension_min || tension > robot.tension_max) {
         throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
-                         "-end tension of " + Fixed(tension, 3) + " N, outside the limits [" +
+                         "-end tension of " + ShortestDouble(tension) + " N, outside the limits [" +
                          ShortestDouble(robot.tension_min) + ", " +
                          ShortestDouble(robot.tension_max) + "] N");
       }
