@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "cdpm/runtime/input_error.h"
 
@@ -163,6 +164,30 @@ TEST(Trajectory, ThreePointPeriodicSpline) {
   ExpectC2Interpolant(spline, {0.0, 1.0, 3.0}, {{0, 0, 0}, {1, 0, 0}, {0, 0, 0}});
 }
 
+// The spline's moments come from an O(n) banded solve: 50 000 waypoints (a dense system would
+// need 20 GB) build, hit their knots and are C2 there, for every end condition.
+TEST(Trajectory, LongWaypointListsSolveInLinearMemory) {
+  constexpr int kCount = 50000;
+  for (const SplineEnd end : {SplineEnd::kClamped, SplineEnd::kNatural, SplineEnd::kPeriodic}) {
+    std::vector<double> times(kCount);
+    std::vector<Eigen::Vector3d> points(kCount);
+    for (int k = 0; k < kCount; ++k) {
+      times[k] = 0.05 * k + 0.01 * std::sin(k);  // uneven spacing
+      const double phase = 2.0 * M_PI * k / (kCount - 1);  // whole cycles: periodic data
+      points[k] = Eigen::Vector3d(std::cos(7 * phase), std::sin(11 * phase), 0.1 * std::sin(300 * phase));
+    }
+    if (end == SplineEnd::kPeriodic) points.back() = points.front();
+    const Trajectory spline = Trajectory::Waypoints(times, points, end);
+    for (const int k : {1, 7, kCount / 2, kCount - 2}) {
+      EXPECT_LT((spline.Evaluate(times[k]).position - points[k]).norm(), 1e-9) << k;
+      const double e = 1e-7;
+      const TrajectoryPoint before = spline.Evaluate(times[k] - e), after = spline.Evaluate(times[k] + e);
+      EXPECT_LT((before.velocity - after.velocity).norm(), 1e-4) << SplineEndName(end) << " " << k;
+      EXPECT_LT((before.acceleration - after.acceleration).norm(), 1e-3) << SplineEndName(end) << " " << k;
+    }
+  }
+}
+
 TEST(Trajectory, JsonRoundTripsExactly) {
   const std::vector<Trajectory> all = {
       PaperCircle(), Trajectory::Circle({0.1, 0.2, -0.3}, 0.7, 3.3, 1.0 / 3.0, "c"),
@@ -222,7 +247,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "t.json.format: expected \"cdpm-trajectory\""},
         BadTrajectory{"type", "{" HEAD R"("type": "spiral"})", "t.json.type: expected one of"},
         BadTrajectory{"radius", "{" HEAD R"("type": "circle", "center": [0,0,0], "radius": -1, "period": 10})",
-                      "t.json.radius: expected a positive number, got -1"},
+                      "t.json.radius: expected a number in [1e-06, 10000] m, got -1"},
         BadTrajectory{"missing period", "{" HEAD R"("type": "circle", "center": [0,0,0], "radius": 1})",
                       "t.json: missing field 'period'"},
         BadTrajectory{"typo", "{" HEAD R"("type": "circle", "center": [0,0,0], "radius": 1, "period": 1, "phse": 0})",
@@ -230,7 +255,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrajectory{"center size", "{" HEAD R"("type": "circle", "center": [0,0], "radius": 1, "period": 1})",
                       "t.json.center: expected an array of 3 entries"},
         BadTrajectory{"line duration", "{" HEAD R"("type": "line", "start": [0,0,0], "end": [1,0,0], "duration": 0})",
-                      "t.json.duration: expected a positive number"},
+                      "t.json.duration: expected a number in [0.01, 3600] s, got 0"},
         BadTrajectory{"waypoint time", "{" HEAD R"("type": "waypoints", "waypoints": [{"t": 0, "p": [0,0,0]}, {"t": "x", "p": [1,0,0]}]})",
                       "t.json.waypoints[1].t: expected a finite number"},
         BadTrajectory{"decreasing", "{" HEAD R"("type": "waypoints", "waypoints": [{"t": 0, "p": [0,0,0]}, {"t": 2, "p": [1,0,0]}, {"t": 2, "p": [1,1,0]}]})",
@@ -242,7 +267,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrajectory{"open loop", "{" HEAD R"("type": "waypoints", "end_condition": "periodic", "waypoints": [{"t": 0, "p": [0,0,0]}, {"t": 1, "p": [1,0,0]}, {"t": 2, "p": [1,1,0]}]})",
                       "t.json.waypoints[2].p: a periodic spline must end at its first waypoint"},
         BadTrajectory{"waypoint field", "{" HEAD R"("type": "waypoints", "waypoints": [{"t": 0, "p": [0,0,0], "v": 1}, {"t": 1, "p": [1,0,0]}]})",
-                      "t.json.waypoints[0]: unknown field 'v'"}));
+                      "t.json.waypoints[0]: unknown field 'v'"},
+        BadTrajectory{"huge period", "{" HEAD R"("type": "circle", "center": [0,0,0], "radius": 1, "period": 1e308})",
+                      "t.json.period: expected a number in [0.01, 3600] s, got 1e+308"},
+        BadTrajectory{"far centre", "{" HEAD R"("type": "circle", "center": [0,0,1e300], "radius": 1, "period": 1})",
+                      "t.json.center: expected 3 numbers in [-10000, 10000] m, got (0, 0, 1e+300)"},
+        BadTrajectory{"close waypoints", "{" HEAD R"("type": "waypoints", "waypoints": [{"t": 0, "p": [0,0,0]}, {"t": 1e-9, "p": [1,0,0]}]})",
+                      "t.json.waypoints[1].t: at least 1e-06 s after the previous waypoint, got 1e-09 after 0"},
+        BadTrajectory{"long waypoints", "{" HEAD R"("type": "waypoints", "waypoints": [{"t": 0, "p": [0,0,0]}, {"t": 1e5, "p": [1,0,0]}]})",
+                      "t.json.waypoints[1].t: expected a number in [0.01, 3600] s, got 1e+05"}));
 #undef HEAD
 
 }  // namespace

@@ -43,12 +43,24 @@ using nlohmann::json;
 
 std::string Num(double x) { return ShortestDouble(x); }
 
+const TrajectoryLimits& kLim = kTrajectoryLimits;
+
 void RequireFinite(const Eigen::Vector3d& v, const std::string& where) {
-  if (!v.allFinite()) Fail(where, "expected 3 finite numbers");
+  if (!(v.allFinite() && v.cwiseAbs().maxCoeff() <= kLim.max_coordinate)) {
+    Fail(where, "expected 3 numbers in [" + Num(-kLim.max_coordinate) + ", " +
+                    Num(kLim.max_coordinate) + "] m, got (" + Num(v.x()) + ", " + Num(v.y()) +
+                    ", " + Num(v.z()) + ")");
+  }
 }
 
-void RequirePositive(double x, const std::string& where) {
-  if (!(std::isfinite(x) && x > 0.0)) Fail(where, "expected a positive number, got " + Num(x));
+void RequireInRange(double x, double min, double max, const char* unit, const std::string& where) {
+  if (!(std::isfinite(x) && x >= min && x <= max)) {
+    Fail(where, "expected a number in [" + Num(min) + ", " + Num(max) + "] " + unit + ", got " + Num(x));
+  }
+}
+
+void RequireDuration(double x, const std::string& where) {
+  RequireInRange(x, kLim.min_duration, kLim.max_duration, "s", where);
 }
 
 json VectorJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -165,36 +177,86 @@ class SplineCurve final : public TrajectoryCurve {
     const int unknowns = periodic ? m : m + 1;  // periodic: M_m = M_0
     auto h = [&](int k) { return times_[k + 1] - times_[k]; };
     auto slope = [&](int k) -> Eigen::RowVector3d { return (points_[k + 1] - points_[k]).transpose() / h(k); };
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(unknowns, unknowns);
+    // The bands (sub, diag, sup); periodic rows wrap, their corner entries are h_{m−1}.
+    std::vector<double> sub(unknowns, 0.0), diag(unknowns, 0.0), sup(unknowns, 0.0);
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
     for (int k = 1; k < m; ++k) {
-      a(k, k - 1) += h(k - 1);
-      a(k, k) += 2.0 * (h(k - 1) + h(k));
-      a(k, periodic ? (k + 1) % m : k + 1) += h(k);
+      sub[k] = h(k - 1);
+      diag[k] = 2.0 * (h(k - 1) + h(k));
+      sup[k] = h(k);
       rhs.row(k) = 6.0 * (slope(k) - slope(k - 1));
     }
     if (periodic) {  // the knot t_0 ≡ t_m, between segments m−1 and 0
-      a(0, m - 1) += h(m - 1);
-      a(0, 0) += 2.0 * (h(m - 1) + h(0));
-      a(0, 1 % m) += h(0);
+      diag[0] = 2.0 * (h(m - 1) + h(0));
+      sup[0] = h(0);
       rhs.row(0) = 6.0 * (slope(0) - slope(m - 1));
     } else if (end_ == SplineEnd::kNatural) {
-      a(0, 0) += 1.0;
-      a(m, m) += 1.0;
+      diag[0] = 1.0;
+      diag[m] = 1.0;
     } else {  // clamped, zero end velocities: ṗ(t_0) = slope_0 − h_0 (2 M_0 + M_1)/6 = 0, ...
-      a(0, 0) += 2.0 * h(0);
-      a(0, 1) += h(0);
+      diag[0] = 2.0 * h(0);
+      sup[0] = h(0);
       rhs.row(0) = 6.0 * slope(0);
-      a(m, m - 1) += h(m - 1);
-      a(m, m) += 2.0 * h(m - 1);
+      sub[m] = h(m - 1);
+      diag[m] = 2.0 * h(m - 1);
       rhs.row(m) = -6.0 * slope(m - 1);
     }
-    // Dense: waypoint lists are short, and the system is diagonally dominant (increasing times).
-    // Entries are summed: with m = 2 periodic segments, both neighbours of a knot are one unknown.
+    Eigen::Matrix2d a;  // periodic, m = 2: rows 0 and 1 of the wrapped system, entries summed
+    if (periodic && m == 2) a << diag[0], h(1) + h(0), h(0) + h(1), diag[1];
+    // O(n) in time and memory (thousands of waypoints): the system is tridiagonal, cyclic when
+    // periodic, and diagonally dominant for increasing times, so elimination needs no pivoting.
     Eigen::MatrixXd moments(m + 1, 3);
-    moments.topRows(unknowns) = a.partialPivLu().solve(rhs);
+    if (periodic && m == 2) {
+      // Both neighbours of a knot are the other unknown: a dense 2 × 2 system.
+      moments.topRows(2) = a.inverse() * rhs;
+    } else if (periodic) {
+      moments.topRows(m) = SolveCyclicTridiagonal(sub, diag, sup, h(m - 1), rhs);
+    } else {
+      moments = SolveTridiagonal(sub, diag, sup, rhs);
+    }
     if (periodic) moments.row(m) = moments.row(0);
     return moments;
+  }
+
+  // Thomas algorithm for sub[k] x[k−1] + diag[k] x[k] + sup[k] x[k+1] = rhs[k] (sub[0], sup[n−1]
+  // unused), three right-hand sides at once.
+  static Eigen::MatrixXd SolveTridiagonal(const std::vector<double>& sub, const std::vector<double>& diag,
+                                          const std::vector<double>& sup, Eigen::MatrixXd rhs) {
+    const int n = static_cast<int>(diag.size());
+    std::vector<double> c(n);
+    double pivot = diag[0];
+    c[0] = n > 1 ? sup[0] / pivot : 0.0;
+    rhs.row(0) /= pivot;
+    for (int k = 1; k < n; ++k) {
+      pivot = diag[k] - sub[k] * c[k - 1];
+      c[k] = k + 1 < n ? sup[k] / pivot : 0.0;
+      rhs.row(k) = (rhs.row(k) - sub[k] * rhs.row(k - 1)) / pivot;
+    }
+    for (int k = n - 2; k >= 0; --k) rhs.row(k) -= c[k] * rhs.row(k + 1);
+    return rhs;
+  }
+
+  // The same with the corner entries A(0, n−1) = A(n−1, 0) = corner (Sherman–Morrison, as in
+  // Press et al., "Numerical Recipes", §2.7), n >= 3.
+  static Eigen::MatrixXd SolveCyclicTridiagonal(const std::vector<double>& sub, std::vector<double> diag,
+                                                const std::vector<double>& sup, double corner,
+                                                const Eigen::MatrixXd& rhs) {
+    const int n = static_cast<int>(diag.size());
+    const double gamma = -diag[0];
+    diag[0] -= gamma;
+    diag[n - 1] -= corner * corner / gamma;
+    const Eigen::MatrixXd x = SolveTridiagonal(sub, diag, sup, rhs);
+    Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, 1);
+    u(0, 0) = gamma;
+    u(n - 1, 0) = corner;
+    const Eigen::MatrixXd z = SolveTridiagonal(sub, diag, sup, u);
+    const double denominator = 1.0 + z(0, 0) + corner * z(n - 1, 0) / gamma;
+    Eigen::MatrixXd result = x;
+    for (int j = 0; j < 3; ++j) {
+      const double factor = (x(0, j) + corner * x(n - 1, j) / gamma) / denominator;
+      result.col(j) -= factor * z.col(0);
+    }
+    return result;
   }
 
   std::vector<double> times_;
@@ -211,6 +273,12 @@ void RejectUnknownFields(const JsonField& field, const std::set<std::string>& al
 
 Eigen::Vector3d Vector3(const JsonField& field) { return field.Vector(3); }
 
+// A number of any value: the factories check the range and say it.
+double AnyNumber(const JsonField& field) {
+  if (!field.json().is_number()) field.FailExpected("a finite number");
+  return field.json().get<double>();
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -220,9 +288,10 @@ Trajectory::Trajectory(std::shared_ptr<const detail::TrajectoryCurve> curve)
 Trajectory Trajectory::Circle(const Eigen::Vector3d& center, double radius, double period,
                               double phase, std::string name, const std::string& where) {
   detail::RequireFinite(center, where + ".center");
-  detail::RequirePositive(radius, where + ".radius");
-  detail::RequirePositive(period, where + ".period");
-  if (!std::isfinite(phase)) detail::Fail(where + ".phase", "expected a finite number");
+  detail::RequireInRange(radius, detail::kLim.min_radius, detail::kLim.max_coordinate, "m",
+                         where + ".radius");
+  detail::RequireDuration(period, where + ".period");
+  detail::RequireInRange(phase, -detail::kLim.max_phase, detail::kLim.max_phase, "rad", where + ".phase");
   return Trajectory(
       std::make_shared<detail::CircleCurve>(std::move(name), center, radius, period, phase));
 }
@@ -231,7 +300,7 @@ Trajectory Trajectory::Line(const Eigen::Vector3d& start, const Eigen::Vector3d&
                             double duration, std::string name, const std::string& where) {
   detail::RequireFinite(start, where + ".start");
   detail::RequireFinite(end, where + ".end");
-  detail::RequirePositive(duration, where + ".duration");
+  detail::RequireDuration(duration, where + ".duration");
   return Trajectory(std::make_shared<detail::LineCurve>(std::move(name), start, end, duration));
 }
 
@@ -242,6 +311,10 @@ Trajectory Trajectory::Waypoints(std::vector<double> times, std::vector<Eigen::V
   if (times.size() != points.size()) {
     detail::Fail(path, std::to_string(times.size()) + " times for " +
                            std::to_string(points.size()) + " points");
+  }
+  if (points.size() > detail::kLim.max_waypoints) {
+    detail::Fail(path, std::to_string(points.size()) + " waypoints, more than the limit of " +
+                           std::to_string(detail::kLim.max_waypoints));
   }
   if (points.size() < min_points) {
     detail::Fail(path, "expected at least " + std::to_string(min_points) + " waypoints for a " +
@@ -258,7 +331,13 @@ Trajectory Trajectory::Waypoints(std::vector<double> times, std::vector<Eigen::V
       detail::Fail(entry + ".t", "times must increase strictly, got " + detail::Num(times[k]) +
                                      " after " + detail::Num(times[k - 1]));
     }
+    if (k > 0 && !(times[k] - times[k - 1] >= detail::kLim.min_time_step)) {
+      detail::Fail(entry + ".t", "at least " + detail::Num(detail::kLim.min_time_step) +
+                                     " s after the previous waypoint, got " + detail::Num(times[k]) +
+                                     " after " + detail::Num(times[k - 1]));
+    }
   }
+  detail::RequireDuration(times.back(), path + "[" + std::to_string(times.size() - 1) + "].t");
   if (end == SplineEnd::kPeriodic && points.back() != points.front()) {
     detail::Fail(path + "[" + std::to_string(points.size() - 1) + "].p",
                  "a periodic spline must end at its first waypoint");
@@ -314,14 +393,14 @@ Trajectory ParseTrajectoryJson(const std::string& json_text, const std::string& 
   if (type == "circle") {
     allow({"center", "radius", "period", "phase"});
     const auto phase = root.Optional("phase");
-    return Trajectory::Circle(detail::Vector3(root["center"]), root["radius"].PositiveNumber(),
-                              root["period"].PositiveNumber(), phase ? phase->Number() : 0.0,
-                              name, where);
+    return Trajectory::Circle(detail::Vector3(root["center"]), detail::AnyNumber(root["radius"]),
+                              detail::AnyNumber(root["period"]),
+                              phase ? detail::AnyNumber(*phase) : 0.0, name, where);
   }
   if (type == "line") {
     allow({"start", "end", "duration"});
     return Trajectory::Line(detail::Vector3(root["start"]), detail::Vector3(root["end"]),
-                            root["duration"].PositiveNumber(), name, where);
+                            detail::AnyNumber(root["duration"]), name, where);
   }
   allow({"waypoints", "end_condition"});
   SplineEnd end = SplineEnd::kClamped;
@@ -331,13 +410,17 @@ Trajectory ParseTrajectoryJson(const std::string& json_text, const std::string& 
   }
   const JsonField list = root["waypoints"];
   const std::size_t count = list.ArraySize();
+  if (count > kTrajectoryLimits.max_waypoints) {
+    list.Fail(std::to_string(count) + " waypoints, more than the limit of " +
+              std::to_string(kTrajectoryLimits.max_waypoints));
+  }
   std::vector<double> times(count);
   std::vector<Eigen::Vector3d> points(count);
   for (std::size_t k = 0; k < count; ++k) {
     const JsonField entry = list[k];
     entry.RequireObject();
     detail::RejectUnknownFields(entry, {"t", "p"});
-    times[k] = entry["t"].Number();
+    times[k] = detail::AnyNumber(entry["t"]);
     points[k] = detail::Vector3(entry["p"]);
   }
   return Trajectory::Waypoints(std::move(times), std::move(points), end, name, where);

@@ -23,6 +23,19 @@ enum class SplineEnd {
   kPeriodic,  // the last waypoint repeats the first; p, ṗ, p̈ continuous across the wrap
 };
 
+// The limits of every trajectory (docs/trajectory-format.md, "Limits"): the factories and the
+// file reader refuse values outside them, naming the field and the limit.
+struct TrajectoryLimits {
+  double max_coordinate = 1e4;    // |x|, |y|, |z| of centre, start, end, waypoints [m]
+  double min_radius = 1e-6;       // circle radius R [m], up to max_coordinate
+  double min_duration = 1e-2;     // period, duration, last waypoint time [s]
+  double max_duration = 3600.0;
+  double max_phase = 1e3;         // |phase| [rad]
+  double min_time_step = 1e-6;    // between consecutive waypoints [s]
+  std::size_t max_waypoints = 100000;  // O(n) spline: 100 000 waypoints take ~10 MB
+};
+inline constexpr TrajectoryLimits kTrajectoryLimits{};
+
 namespace detail {
 class TrajectoryCurve;  // the shape behind a Trajectory (trajectory.cc)
 }
