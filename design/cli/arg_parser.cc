@@ -97,8 +97,8 @@ std::string ReadDouble(const std::string& text, double* x) {
   char* end = nullptr;
   errno = 0;
   *x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || end == text.c_str()) return "expected a number";
-  if (!std::isfinite(*x)) return "expected a finite number";
+  if (text.empty() || *end != '\0' || end == text.c_str()) return "not a number";
+  if (!std::isfinite(*x)) return "not finite";
   if (errno == ERANGE && std::fabs(*x) < DBL_MIN && *x != 0.0) {
     return "too small (a subnormal number, below 2.2e-308 in magnitude)";
   }
@@ -113,7 +113,9 @@ double ArgParser::Number(const std::string& name) const {
   const std::string text = String(name);
   double x = 0.0;
   const std::string problem = ReadDouble(text, &x);
-  if (!problem.empty()) throw InputError(command_ + ": --" + name + " " + text + ": " + problem);
+  if (!problem.empty()) {
+    throw InputError(command_ + ": --" + name + " " + text + ": " + problem + ", expected a finite number");
+  }
   return x;
 }
 

@@ -41,6 +41,7 @@ void CheckOutputDirectory(const std::string& directory, const std::string& flag)
 }
 
 void CheckOutputFilePath(const std::string& path, const std::string& flag) {
+  if (path.empty()) throw InputError("--" + flag + ": empty path");
   try {
     detail::CheckOutputFile(path);
   } catch (const InputError& e) {

@@ -117,6 +117,9 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& where) 
     }
     return true;
   };
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    throw InputError(where + ": not a text file (a NUL byte at offset " + std::to_string(nul) + ")");
+  }
   try {
     return nlohmann::json::parse(text, callback);
   } catch (const nlohmann::json::exception& e) {

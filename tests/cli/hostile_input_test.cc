@@ -1,0 +1,155 @@
+// Hostile input to cdpm-design: malformed and extreme robot files, trajectory files and options
+// (the table tests/cli/hostile/cases.tsv), and a sweep of extreme values over every numeric robot
+// field. The rules: never a signal or an abort, one line on stderr that names the path or the
+// flag, no "nan" or "inf" in any message or output, and exit 0 only with finite figures.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_cdpm_design.h"
+
+namespace cdpm {
+namespace {
+
+using cdpm::testing::CommandRun;
+using cdpm::testing::RunCdpmDesign;
+
+const std::string kSource = CDPM_SOURCE_DIR;
+const std::string kData = kSource + "/tests/cli/hostile";
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+std::string FreshDirectory(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/hostile." + std::to_string(::getpid()) + "." + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+struct Case {
+  std::string name, arguments, expected_stderr;
+  int expected_exit = 0;
+};
+
+std::vector<Case> ReadCases() {
+  std::ifstream in(kData + "/cases.tsv");
+  std::vector<Case> cases;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> columns;
+    std::stringstream row(line);
+    std::string column;
+    while (std::getline(row, column, '\t')) columns.push_back(column);
+    if (columns.size() == 3) columns.emplace_back();  // an empty first line of stderr
+    EXPECT_EQ(columns.size(), 4u) << line;
+    if (columns.size() != 4) continue;
+    cases.push_back({columns[0], columns[1], columns[3], std::stoi(columns[2])});
+  }
+  return cases;
+}
+
+// "nan", "-nan", "inf", "-inf" as words, in any case.
+bool HasNonFiniteText(const std::string& text) {
+  static const std::regex pattern("(^|[^a-z0-9_])-?(nan|inf)([^a-z0-9_]|$)", std::regex::icase);
+  return std::regex_search(text, pattern);
+}
+
+TEST(HostileInput, EveryCaseOfTheTableFailsCleanlyWithItsMessage) {
+  const std::vector<Case> cases = ReadCases();
+  int robots = 0, trajectories = 0, options = 0;
+  for (const Case& c : cases) {
+    robots += c.name.rfind("robot-", 0) == 0;
+    trajectories += c.name.rfind("trajectory-", 0) == 0;
+    options += c.name.rfind("cli-", 0) == 0;
+  }
+  EXPECT_GE(robots, 40);
+  EXPECT_GE(trajectories, 30);
+  EXPECT_GE(options, 40);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name + ": cdpm-design " + c.arguments);
+    const std::string tmp = FreshDirectory(c.name);
+    auto expand = [&](const std::string& s) {
+      return Replace(Replace(Replace(s, "{DATA}", kData), "{SRC}", kSource), "{TMP}", tmp);
+    };
+    const CommandRun run = RunCdpmDesign(expand(c.arguments));
+    EXPECT_EQ(run.exit_code, c.expected_exit) << run.err;
+    EXPECT_EQ(FirstLine(run.err), expand(c.expected_stderr));
+    if (c.expected_exit != 0) {
+      // A refused command leaves nothing behind (no output file, no temporary).
+      EXPECT_TRUE(std::filesystem::is_empty(tmp)) << tmp;
+    }
+    std::filesystem::remove_all(tmp);
+  }
+}
+
+TEST(HostileInput, OutputToADeviceLeavesTheDeviceAlone) {
+  ASSERT_TRUE(std::filesystem::is_character_file("/dev/full"));
+  const CommandRun run = RunCdpmDesign("synthesize --samples 2 --out /dev/full");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));
+}
+
+// Every finite figure of a JSON document; false at the first null (nlohmann writes NaN as null).
+bool AllFinite(const nlohmann::json& value) {
+  if (value.is_null()) return false;
+  if (value.is_number()) return std::isfinite(value.get<double>());
+  if (value.is_array() || value.is_object()) {
+    for (const auto& item : value) {
+      if (!AllFinite(item)) return false;
+    }
+  }
+  return true;
+}
+
+TEST(HostileInput, ExtremeValuesOfEveryNumericRobotField) {
+  std::ifstream in(kSource + "/examples/robots/paper-case.json");
+  nlohmann::json base = nlohmann::json::parse(in);
+  base["cable_overrides"] = nlohmann::json::array({nullptr, {{"EA", 859200.0}, {"rho", 0.0419}}, nullptr, nullptr});
+  const std::vector<std::string> fields = {
+      "/anchors/0/0", "/anchors/0/1", "/anchors/0/2", "/ee_mass", "/cable/EA", "/cable/rho",
+      "/cable_overrides/1/EA", "/cable_overrides/1/rho", "/elements_per_cable", "/rayleigh/alpha",
+      "/rayleigh/beta", "/tension_limits/min", "/tension_limits/max", "/gravity"};
+  const std::vector<double> values = {1e-320, 1e-16, 1e308, 1.7e308, 0.0, -0.0, -1.0};
+  const std::string dir = FreshDirectory("sweep");
+  int accepted = 0;
+  for (const std::string& field : fields) {
+    for (const double value : values) {
+      nlohmann::json robot = base;
+      robot[nlohmann::json::json_pointer(field)] = value;
+      const std::string path = dir + "/robot.json";
+      std::ofstream(path) << robot.dump(2);
+      for (const std::string command : {"robot", "modes --json"}) {
+        SCOPED_TRACE(field + " = " + nlohmann::json(value).dump() + ": " + command);
+        const CommandRun run = RunCdpmDesign(command + " --robot " + path);
+        ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.exit_code << " " << run.err;
+        EXPECT_FALSE(HasNonFiniteText(run.err)) << run.err;
+        EXPECT_FALSE(HasNonFiniteText(run.out)) << run.out;
+        if (run.exit_code == 1) {
+          EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << "one line: " << run.err;
+        } else if (command != "robot") {
+          ++accepted;
+          EXPECT_TRUE(AllFinite(nlohmann::json::parse(run.out))) << run.out;
+        }
+      }
+    }
+  }
+  EXPECT_GT(accepted, 0);  // the sweep reaches the model (0 is a valid alpha, beta, gravity ...)
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cdpm
