@@ -3,6 +3,8 @@
 // field. The rules: never a signal or an abort, one line on stderr that names the path or the
 // flag, no "nan" or "inf" in any message or output, and exit 0 only with finite figures.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -101,6 +103,26 @@ TEST(HostileInput, OutputToADeviceLeavesTheDeviceAlone) {
   const CommandRun run = RunCdpmDesign("synthesize --samples 2 --out /dev/full");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));
+}
+
+// A crash between the write and the rename leaves "<file>.tmp.<pid>": the next write of the same
+// file removes it when that process is gone, and keeps those of live processes.
+TEST(HostileInput, StaleTemporariesOfDeadProcessesAreRemoved) {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // reaped: its pid names no process now
+  const std::string dir = FreshDirectory("stale");
+  const std::string dead = dir + "/summary.json.tmp." + std::to_string(child);
+  const std::string alive = dir + "/summary.json.tmp." + std::to_string(::getpid());
+  std::ofstream(dead) << "half";
+  std::ofstream(alive) << "in progress";
+  const CommandRun run = RunCdpmDesign("simulate --duration 0.01 --out " + dir);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(alive));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+  std::filesystem::remove_all(dir);
 }
 
 // Every finite figure of a JSON document; false at the first null (nlohmann writes NaN as null).

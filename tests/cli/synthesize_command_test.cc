@@ -79,7 +79,7 @@ TEST(SynthesizeCommand, LeakBoundsReachTheSynthesis) {
   std::remove(out.c_str());
   const CommandRun bad = Synthesize("--out " + out + kQuick + " --leak-min 3 --leak-max 1");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.err.find("synthesis.leak_max = 1"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--leak-max 1: must be >= --leak-min 3"), std::string::npos) << bad.err;
   EXPECT_FALSE(Exists(out));
 }
 
