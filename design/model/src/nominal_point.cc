@@ -24,7 +24,7 @@ void CheckTensionLimits(const FeModel& model, const Equilibrium& eq, const std::
                                        std::pair{eq.tension_anchor_end[i], "anchor"}}) {
       if (!TensionWithinLimits(tension, robot.tension_min, robot.tension_max)) {
         throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
-                         "-end tension of " + FormatFixed(tension, 3) + " N, outside the limits [" +
+                         "-end tension of " + FormatShortest(tension) + " N, outside the limits [" +
                          FormatShortest(robot.tension_min) + ", " +
                          FormatShortest(robot.tension_max) + "] N");
       }
