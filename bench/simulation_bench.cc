@@ -67,7 +67,7 @@ void Run(benchmark::State& state, ControllerKind kind) {
   state.counters["newton"] = static_cast<double>(s.newton_iterations) / s.steps;
   state.counters["factor"] = static_cast<double>(s.factorizations) / s.steps;
   state.counters["dofs"] = model.num_dofs();
-  state.counters["ok"] = s.status == "completed";
+  state.counters["ok"] = s.status == SimulationStatus::kCompleted;
 }
 
 void BM_PaperCircleScheduled(benchmark::State& state) { Run(state, ControllerKind::kSchedule); }
