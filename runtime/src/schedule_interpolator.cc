@@ -8,7 +8,12 @@
 namespace cdpm {
 
 ScheduleWorkspace::ScheduleWorkspace(const GainSchedule& schedule)
-    : packed(PackedSize(schedule.num_cables())) {}
+    : num_cables(schedule.num_cables()) {
+  const std::vector<double>& knots = schedule.tables().knots;
+  const double span = knots.back() - knots.front();
+  grid_origin = knots.front();
+  grid_scale = span > 0 ? static_cast<double>(knots.size() - 1) / span : 0.0;
+}
 
 ScheduleEvaluation::ScheduleEvaluation(const GainSchedule& schedule) {
   const int n = schedule.num_cables();
@@ -40,7 +45,9 @@ double MapIntoRange(const GainSchedule& schedule, double s, ScheduleRange* range
   }
   if (schedule.periodic()) {
     if (s >= s_min && s < s_max) return s;
-    double u = std::fmod(s - s_min, s_max - s_min);  // exact
+    const double period = s_max - s_min, d = s - s_min;
+    // The remainder, exact: within the next period d − period is (Sterbenz), else std::fmod.
+    double u = d >= period && d < 2 * period ? d - period : std::fmod(d, period);
     if (u < 0) u += s_max - s_min;
     // Rounding of s_min + u may step past s_max by an ulp; the seam value is the same there.
     return std::min(s_min + u, s_max);
@@ -56,81 +63,81 @@ double MapIntoRange(const GainSchedule& schedule, double s, ScheduleRange* range
   return s;
 }
 
-// k with knots[k] <= s <= knots[k + 1]; tries the hint and its successor before bisecting.
-int FindInterval(const std::vector<double>& knots, double s, int hint) {
+// k with knots[k] <= s <= knots[k + 1]: the hint and its successor (consecutive calls), then the
+// uniform-grid guess and its neighbours (random s), then bisection.
+int FindInterval(const std::vector<double>& knots, double s, const ScheduleWorkspace& workspace) {
   const int last = static_cast<int>(knots.size()) - 2;
   const auto inside = [&](int k) { return k >= 0 && k <= last && knots[k] <= s && (s < knots[k + 1] || k == last); };
+  const int hint = workspace.interval_hint;
   if (inside(hint)) return hint;
   if (inside(hint + 1)) return hint + 1;
+  const double u = (s - workspace.grid_origin) * workspace.grid_scale;  // s is finite
+  const int guess = u <= 0 ? 0 : u >= last ? last : static_cast<int>(u);
+  if (inside(guess)) return guess;
+  if (inside(guess + 1)) return guess + 1;
+  if (inside(guess - 1)) return guess - 1;
   const int k = static_cast<int>(std::upper_bound(knots.begin(), knots.end(), s) - knots.begin()) - 1;
   return std::clamp(k, 0, last);
 }
 
-// y0 + t (y1 − y0), or the cubic Hermite through y0, y1 with slopes m0, m1 (h00 = 1 − h01), on
-// whole columns or on row blocks of them. Written from y0 with differences: exact at t = 0 and on
-// flat stretches, free of cancellation between large values. (A template: on whole columns the
-// compiler keeps the fixed alignment, ~25 ns per step faster than row blocks.)
-template <typename Y, typename M, typename V>
-void Blend(bool cubic, const Y& y0, const Y& y1, const M& m0, const M& m1, double t, double h, V&& v) {
-  if (!cubic) {
-    v.noalias() = y0 + t * (y1 - y0);
+// Rows [first, first + count) of interval k's packed column (ScheduleTables) at t in [0, 1],
+// interval width h, into out[0, count): y0 + t (y1 − y0), or the cubic Hermite through y0, y1 with
+// slopes m0, m1 (h00 = 1 − h01). Written from y0 with differences: exact at t = 0 and on flat
+// stretches, free of cancellation between large values. At the interval's right knot (`at_end`)
+// the knot's values exactly.
+void BlendRows(Interpolation method, const ScheduleTables& tables, int k, double t, double h,
+               bool at_end, Eigen::Index first, Eigen::Index count, double* out) {
+  const Eigen::Index rows = tables.values.rows();
+  const double* y0 = tables.values.data() + k * rows + first;
+  const double* y1 = y0 + rows;
+  if (at_end) {
+    std::copy(y1, y1 + count, out);
     return;
   }
+  if (method == Interpolation::kLinear) {
+    for (Eigen::Index r = 0; r < count; ++r) out[r] = y0[r] + t * (y1[r] - y0[r]);
+    return;
+  }
+  const double* m0 = tables.slopes.data() + k * rows + first;
+  const double* m1 = m0 + rows;
   const double t2 = t * t, t3 = t2 * t;
   const double h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
-  v.noalias() = y0 + h01 * (y1 - y0) + (h10 * h) * m0 + (h11 * h) * m1;
-}
-
-// Rows [first, first + count) of interval k's packed column at t in [0, 1], interval width h.
-void InterpolateRows(Interpolation method, const ScheduleTables& tables, int k, double t, double h,
-                     Eigen::Index first, Eigen::Index count, Eigen::VectorXd* packed) {
-  const bool cubic = method != Interpolation::kLinear;
-  const auto y0 = tables.values.col(k).segment(first, count);
-  const auto y1 = tables.values.col(k + 1).segment(first, count);
-  // Linear rows never read slopes (the table may be empty): y0, y1 stand in for them.
-  Blend(cubic, y0, y1, cubic ? tables.slopes.col(k).segment(first, count) : y0,
-        cubic ? tables.slopes.col(k + 1).segment(first, count) : y1, t, h, packed->segment(first, count));
+  const double c0 = h10 * h, c1 = h11 * h;
+  for (Eigen::Index r = 0; r < count; ++r) out[r] = y0[r] + h01 * (y1[r] - y0[r]) + c0 * m0[r] + c1 * m1[r];
 }
 
 }  // namespace
 
 void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspace,
-              ScheduleEvaluation* out) noexcept {
+              ScheduleEvaluation* out, unsigned parts) noexcept {
   const int n = schedule.num_cables();
-  CDPM_DEMAND(workspace->packed.size() == PackedSize(n) && out->K_T.rows() == n &&
-              out->K_T.cols() == n && out->K_L.size() == n && out->lengths.size() == n &&
-              out->tensions_ref.size() == n);
+  CDPM_DEMAND(workspace->num_cables == n && out->K_T.rows() == n && out->K_T.cols() == n &&
+              out->K_L.size() == n && out->lengths.size() == n && out->tensions_ref.size() == n);
   const ScheduleTables& tables = schedule.tables();
   out->s_used = MapIntoRange(schedule, s, &out->range);
   out->clamped = out->range != ScheduleRange::kInside;
-  const int k = FindInterval(tables.knots, out->s_used, workspace->interval_hint);
+  const int k = FindInterval(tables.knots, out->s_used, *workspace);
   workspace->interval_hint = k;
   out->interval = k;
 
   const double h = tables.knots[k + 1] - tables.knots[k];
   const double t = std::clamp((out->s_used - tables.knots[k]) / h, 0.0, 1.0);
-  Eigen::VectorXd& v = workspace->packed;
-  if (out->s_used == tables.knots[k + 1]) {
-    v = tables.values.col(k + 1);  // the last knot, exactly
-  } else if (schedule.interpolation() == schedule.nominal_interpolation()) {
-    const bool cubic = schedule.interpolation() != Interpolation::kLinear;
-    const auto y0 = tables.values.col(k), y1 = tables.values.col(k + 1);
-    Blend(cubic, y0, y1, cubic ? tables.slopes.col(k) : y0, cubic ? tables.slopes.col(k + 1) : y1, t, h, v);
-  } else {
-    const Eigen::Index gains = GainRows(n);
-    InterpolateRows(schedule.interpolation(), tables, k, t, h, 0, gains, &v);
-    InterpolateRows(schedule.nominal_interpolation(), tables, k, t, h, gains, v.size() - gains, &v);
+  const bool at_end = out->s_used == tables.knots[k + 1];  // the last knot, exactly
+  const Interpolation gains = schedule.interpolation(), nominal = schedule.nominal_interpolation();
+  // The packed rows (ScheduleTables): K_T (N², column-major), K_L, lengths, tensions_ref (N each),
+  // ee_position (3).
+  const Eigen::Index nn = Eigen::Index(n) * n;
+  if (parts & kScheduleGains) {
+    BlendRows(gains, tables, k, t, h, at_end, 0, nn, out->K_T.data());
+    BlendRows(gains, tables, k, t, h, at_end, nn, n, out->K_L.data());
   }
-  int at = 0;
-  Eigen::Map<Eigen::VectorXd>(out->K_T.data(), n * n) = v.segment(at, n * n);
-  at += n * n;
-  out->K_L = v.segment(at, n);
-  at += n;
-  out->lengths = v.segment(at, n);
-  at += n;
-  out->tensions_ref = v.segment(at, n);
-  at += n;
-  out->ee_position = v.segment<3>(at);
+  if (parts & kScheduleLengths) BlendRows(nominal, tables, k, t, h, at_end, nn + n, n, out->lengths.data());
+  if (parts & kScheduleTensions) {
+    BlendRows(nominal, tables, k, t, h, at_end, nn + 2 * n, n, out->tensions_ref.data());
+  }
+  if (parts & kScheduleEePosition) {
+    BlendRows(nominal, tables, k, t, h, at_end, nn + 3 * n, 3, out->ee_position.data());
+  }
 }
 
 }  // namespace cdpm

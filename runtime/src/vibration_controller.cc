@@ -40,8 +40,11 @@ ControllerStatus VibrationController::Step(double s,
   CDPM_DEMAND(measured_tensions.size() == n && command.size() == n &&
               (length_offsets.size() == n || (!rate && length_offsets.size() == 0)));
   ControllerStatus status;
-  status.inputs_finite = std::isfinite(s) && measured_tensions.allFinite() &&
-                         (!rate || length_offsets.allFinite());
+  const double* measured = measured_tensions.data();
+  const double* offsets = length_offsets.data();
+  bool finite = std::isfinite(s);
+  for (int i = 0; i < n; ++i) finite &= std::isfinite(measured[i]) & (!rate || std::isfinite(offsets[i]));
+  status.inputs_finite = finite;
   if (!status.inputs_finite) {
     // A broken sensor or clock: command nothing rather than something computed from NaN.
     command.setZero();
@@ -49,18 +52,35 @@ ControllerStatus VibrationController::Step(double s,
     status.clamped = !std::isfinite(s);
     return status;
   }
-  Evaluate(schedule_, s, &workspace_, &evaluation_);
+  Evaluate(schedule_, s, &workspace_, &evaluation_, kScheduleGains | kScheduleTensions);
+  last_s_ = s;
+  evaluation_complete_ = false;
   status.range = evaluation_.range;
   status.clamped = evaluation_.clamped;
-  delta_tension_ = measured_tensions - evaluation_.tensions_ref;
-  command.noalias() = -evaluation_.K_T * delta_tension_;
-  if (rate) command -= evaluation_.K_L.cwiseProduct(length_offsets);
+  // Plain loops over the N entries (N is small: Eigen's general product costs more than the sum).
+  double* delta = delta_tension_.data();
+  const double* reference = evaluation_.tensions_ref.data();
+  for (int j = 0; j < n; ++j) delta[j] = measured[j] - reference[j];
+  const double* k_t = evaluation_.K_T.data();  // column-major
+  const double* k_l = evaluation_.K_L.data();
   for (int i = 0; i < n; ++i) {
-    const double u = std::clamp(command[i], options_.command_min, options_.command_max);
-    status.num_saturated += u != command[i];
-    command[i] = u;
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += k_t[j * n + i] * delta[j];
+    double u = -sum;
+    if (rate) u -= k_l[i] * offsets[i];
+    const double limited = std::clamp(u, options_.command_min, options_.command_max);
+    status.num_saturated += limited != u;
+    command[i] = limited;
   }
   return status;
+}
+
+const ScheduleEvaluation& VibrationController::last_evaluation() const noexcept {
+  if (!evaluation_complete_) {
+    Evaluate(schedule_, last_s_, &workspace_, &evaluation_, kScheduleLengths | kScheduleEePosition);
+    evaluation_complete_ = true;
+  }
+  return evaluation_;
 }
 
 }  // namespace cdpm

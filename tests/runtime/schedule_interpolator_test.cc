@@ -273,5 +273,47 @@ TEST(ScheduleInterpolator, GainsAndNominalConfigurationUseTheirOwnMethods) {
   }
 }
 
+// Each part alone is the full evaluation's, bit for bit, with fresh or warm workspaces, across
+// methods (gains and nominal configuration each their own), wraps and a non-uniform grid.
+TEST(ScheduleInterpolator, PartsAloneEqualTheFullEvaluation) {
+  for (const Interpolation gains : kMethods) {
+    for (const Interpolation nominal : kMethods) {
+      ScheduleData data = MakeSchedule(Knots(), Smooth, gains, /*periodic=*/true, 5.6);
+      data.nominal_interpolation = nominal;
+      const GainSchedule schedule = GainSchedule::FromData(data);
+      ScheduleWorkspace warm(schedule);
+      std::mt19937 random(7);
+      std::uniform_real_distribution<double> uniform(-3.0, 15.0);
+      for (int trial = 0; trial < 200; ++trial) {
+        const double s = trial % 3 == 0 ? Knots()[trial % Knots().size()] : uniform(random);
+        const Eigen::VectorXd full = At(schedule, s);
+        ScheduleEvaluation out(schedule);
+        out.K_T.setConstant(-1.0);
+        out.K_L.setConstant(-1.0);
+        out.lengths.setConstant(-1.0);
+        out.tensions_ref.setConstant(-1.0);
+        out.ee_position.setConstant(-1.0);
+        for (const unsigned part : {kScheduleGains, kScheduleLengths, kScheduleTensions, kScheduleEePosition}) {
+          Evaluate(schedule, s, &warm, &out, part);
+        }
+        EXPECT_EQ(Packed(out), full) << "s = " << s;
+      }
+    }
+  }
+}
+
+// Only the asked-for parts are written.
+TEST(ScheduleInterpolator, PartsLeaveTheOthersAlone) {
+  const GainSchedule schedule = GainSchedule::FromData(MakeSchedule(Knots(), Smooth, Interpolation::kPchip, false, 5.0));
+  ScheduleWorkspace workspace(schedule);
+  ScheduleEvaluation out(schedule);
+  out.lengths.setConstant(-7.0);
+  out.ee_position.setConstant(-7.0);
+  Evaluate(schedule, 1.1, &workspace, &out, kScheduleGains | kScheduleTensions);
+  EXPECT_EQ(out.lengths, Eigen::VectorXd::Constant(out.lengths.size(), -7.0));
+  EXPECT_EQ(out.ee_position, Eigen::Vector3d::Constant(-7.0));
+  EXPECT_NE(out.tensions_ref[0], 0.0);
+}
+
 }  // namespace
 }  // namespace cdpm

@@ -118,5 +118,24 @@ TEST(VibrationController, OptionsAreValidated) {
   EXPECT_THROW(options.Validate(), InputError);
 }
 
+// Step interpolates only the law's parts; last_evaluation() still gives the whole schedule at s.
+TEST(VibrationController, LastEvaluationIsTheWholeSchedule) {
+  VibrationController controller(Example(ActuatorKind::kRate));
+  ScheduleWorkspace workspace(controller.schedule());
+  ScheduleEvaluation expected(controller.schedule());
+  Eigen::Vector4d command;
+  for (const double s : {0.37, 4.2, 23.9}) {
+    controller.Step(s, Eigen::Vector4d(100, 110, 120, 130), Eigen::Vector4d::Zero(), command);
+    Evaluate(controller.schedule(), s, &workspace, &expected);
+    const ScheduleEvaluation& last = controller.last_evaluation();
+    EXPECT_EQ(last.K_T, expected.K_T) << s;
+    EXPECT_EQ(last.K_L, expected.K_L) << s;
+    EXPECT_EQ(last.lengths, expected.lengths) << s;
+    EXPECT_EQ(last.tensions_ref, expected.tensions_ref) << s;
+    EXPECT_EQ(last.ee_position, expected.ee_position) << s;
+    EXPECT_EQ(last.s_used, expected.s_used) << s;
+  }
+}
+
 }  // namespace
 }  // namespace cdpm

@@ -16,7 +16,7 @@ class ScheduleLengths final : public LengthProgram {
   explicit ScheduleLengths(const GainSchedule& schedule)
       : schedule_(schedule), workspace_(schedule), evaluation_(schedule) {}
   void Lengths(double t, Eigen::VectorXd* L) override {
-    Evaluate(schedule_, t, &workspace_, &evaluation_);
+    Evaluate(schedule_, t, &workspace_, &evaluation_, kScheduleLengths);
     *L = evaluation_.lengths;
   }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Evaluation of a gain schedule at s (shared/docs/model.md §7): K_T(s), K_L(s), L(s), T_ref(s) and
+// Evaluation of a gain schedule at s (docs/model.md §7): K_T(s), K_L(s), L(s), T_ref(s) and
 // the nominal EE position, by linear, PCHIP or spline interpolation between the samples (the gains
 // and the nominal configuration each with their own method), with periodic wrap-around or clamping to the range (always reported). The hot path: noexcept, no heap
 // allocation, everything preallocated in a workspace and an output sized from the schedule.
@@ -9,11 +9,25 @@
 
 namespace cdpm {
 
-// Scratch space of Evaluate, sized from one schedule (or any schedule with the same N).
+// Scratch space of Evaluate, built from one schedule (usable with any schedule with the same N:
+// the search guesses below are only guesses, every interval found is checked against the knots).
 struct ScheduleWorkspace {
   explicit ScheduleWorkspace(const GainSchedule& schedule);
-  Eigen::VectorXd packed;  // PackedSize(N): the interpolated column of ScheduleTables
+  int num_cables = 0;
   int interval_hint = 0;   // last interval used: consecutive calls with nearby s skip the search
+  // The interval guess for a random s: floor((s − grid_origin) · grid_scale), exact on a uniform
+  // grid of knots and close on a near-uniform one; a miss falls back to bisection.
+  double grid_origin = 0.0;
+  double grid_scale = 0.0;
+};
+
+// The parts of the schedule Evaluate writes (bit flags; the others keep their previous values).
+enum SchedulePart : unsigned {
+  kScheduleGains = 1u,        // K_T and K_L
+  kScheduleLengths = 2u,      // lengths
+  kScheduleTensions = 4u,     // tensions_ref
+  kScheduleEePosition = 8u,   // ee_position
+  kScheduleAll = 15u,
 };
 
 // Where the requested s fell.
@@ -39,10 +53,12 @@ struct ScheduleEvaluation {
   int interval = 0;              // k such that knots[k] <= s_used <= knots[k + 1]
 };
 
-// Writes the schedule at s to *out. noexcept and allocation-free; `workspace` and `out` must have
-// been built for a schedule with the same N (CDPM_DEMAND otherwise). Knots are reproduced exactly.
-// Periodic schedules wrap s into [s_min, s_max) (period s_max − s_min); others clamp.
+// Writes the schedule at s to *out: the `parts` asked for (a combination of SchedulePart; s_used,
+// range, clamped and interval always). noexcept and allocation-free; `workspace` and `out` must
+// have been built for a schedule with the same N (CDPM_DEMAND otherwise). Knots are reproduced
+// exactly. Periodic schedules wrap s into [s_min, s_max) (period s_max − s_min); others clamp.
+// Each value does not depend on which other parts were asked for (bit for bit).
 void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspace,
-              ScheduleEvaluation* out) noexcept;
+              ScheduleEvaluation* out, unsigned parts = kScheduleAll) noexcept;
 
 }  // namespace cdpm

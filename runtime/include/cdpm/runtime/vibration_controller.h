@@ -1,5 +1,5 @@
 #pragma once
-// The vibration controller of shared/docs/model.md §5 with gains scheduled along s (§7).
+// The vibration controller of docs/model.md §5 with gains scheduled along s (§7).
 // With ΔT = T_measured − T_ref(s) (N EE-end tensions [N]) and the winch offsets ΔL = L − L(s) [m]:
 //   rate:   u = ΔL̇ = −K_T(s) ΔT − diag(K_L(s)) ΔL     [m/s]
 //   length: u = ΔL  = −K_T(s) ΔT                       [m]
@@ -45,14 +45,19 @@ class VibrationController final {
   const GainSchedule& schedule() const { return schedule_; }
   const ControllerOptions& options() const { return options_; }
   int num_cables() const { return schedule_.num_cables(); }
-  // The schedule evaluated by the last Step (K_T(s), T_ref(s), ...).
-  const ScheduleEvaluation& last_evaluation() const { return evaluation_; }
+  // The schedule evaluated by the last Step (K_T(s), T_ref(s), ...). Step interpolates only what
+  // the law needs (the gains and T_ref); the first call after a Step completes the rest (L(s), the
+  // nominal EE position) with the same values Evaluate gives. noexcept and allocation-free.
+  const ScheduleEvaluation& last_evaluation() const noexcept;
 
  private:
   GainSchedule schedule_;
   ControllerOptions options_;
-  ScheduleWorkspace workspace_;
-  ScheduleEvaluation evaluation_;
+  // Mutable: last_evaluation() completes the parts Step left out.
+  mutable ScheduleWorkspace workspace_;
+  mutable ScheduleEvaluation evaluation_;
+  mutable bool evaluation_complete_ = true;
+  double last_s_ = 0.0;  // the s of the last evaluation
   Eigen::VectorXd delta_tension_;  // N
 };
 
