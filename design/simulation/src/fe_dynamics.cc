@@ -1,5 +1,6 @@
 #include "fe_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cdpm/design/cable_element.h"
@@ -84,6 +85,8 @@ FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
   mass_base_ -= mass_per_length_.rowwise().sum();
   gravity_base_ -= gravity_per_length_.rowwise().sum();
   L_ = ones;
+  terms_lengths_ = Eigen::VectorXd::Constant(num_cables, NAN);
+  gravity_.setZero(ndof);
   stiffness_ = pattern_;
   mass_ = pattern_;
   product_.setZero(ndof);
@@ -101,13 +104,24 @@ void FeDynamics::AssembleMass(const Eigen::VectorXd& L, Eigen::SparseMatrix<doub
   values.noalias() += mass_per_length_ * L;
 }
 
+void FeDynamics::UpdateLengthTerms(const Eigen::VectorXd& L) {
+  // Bitwise comparison: the same lengths give the same terms, exactly.
+  if (L == terms_lengths_) return;
+  AssembleMass(L, &mass_);
+  gravity_ = gravity_base_;
+  gravity_.noalias() += gravity_per_length_ * L;
+  terms_lengths_ = L;
+}
+
 void FeDynamics::Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L,
-                          Eigen::VectorXd* force, Eigen::SparseMatrix<double>* stiffness) {
+                          Eigen::VectorXd* force, Eigen::SparseMatrix<double>* stiffness,
+                          const Eigen::VectorXd* velocity) {
   const int n = model_.elements_per_cable();
   if (force) {
-    *force = gravity_base_;
-    force->noalias() += gravity_per_length_ * L;
+    UpdateLengthTerms(L);
+    *force = gravity_;
   }
+  const bool damp = force && velocity && beta_ > 0;
   double* kv = nullptr;
   if (stiffness) {
     CDPM_DEMAND(stiffness->nonZeros() == pattern_.nonZeros());
@@ -123,7 +137,13 @@ void FeDynamics::Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L,
       element_tension_(i, k - 1) = s.tension;
       if (s.slack) continue;  // zero force, zero stiffness (the pattern keeps its zeros)
       if (force) {
-        const Eigen::Vector3d f = s.tension * s.direction;
+        Eigen::Vector3d f = s.tension * s.direction;
+        // −β K ẋ: the element's K_e (ẋ_b − ẋ_a) acts like −(the elastic force on b).
+        if (damp) {
+          const Eigen::Vector3d dv = a >= 0 ? Eigen::Vector3d(velocity->segment<3>(b) - velocity->segment<3>(a))
+                                            : Eigen::Vector3d(velocity->segment<3>(b));
+          f += beta_ * (s.stiffness * dv);
+        }
         if (a >= 0) force->segment<3>(a) += f;
         force->segment<3>(b) -= f;
       }
@@ -148,32 +168,33 @@ void FeDynamics::Evaluate(double t, const Eigen::VectorXd& x, const Eigen::Vecto
                           Eigen::SparseMatrix<double>* damping) {
   lengths_->Lengths(t, &L_);
   const bool damped = has_damping();
-  Eigen::SparseMatrix<double>* k = stiffness ? stiffness : (beta_ > 0 ? &stiffness_ : nullptr);
-  Assemble(x, L_, f, k);
+  // F − β K ẋ element by element; K assembled only when asked for.
+  Assemble(x, L_, f, stiffness, damped ? &v : nullptr);
   if (!damped) {
     if (damping) damping->coeffs().setZero();
     return;
   }
-  AssembleMass(L_, &mass_);
-  // f −= (α M + β K) v.
+  UpdateLengthTerms(L_);
+  // f −= α M ẋ.
   if (alpha_ > 0) {
     product_.noalias() = mass_ * v;
     *f -= alpha_ * product_;
   }
-  if (beta_ > 0) {
-    product_.noalias() = *k * v;
-    *f -= beta_ * product_;
-  }
   if (damping) {
     Eigen::Map<Eigen::VectorXd> c(damping->valuePtr(), damping->nonZeros());
     c = alpha_ * Eigen::Map<const Eigen::VectorXd>(mass_.valuePtr(), mass_.nonZeros());
-    if (beta_ > 0) c += beta_ * Eigen::Map<const Eigen::VectorXd>(k->valuePtr(), k->nonZeros());
+    if (beta_ > 0) {
+      CDPM_DEMAND(stiffness != nullptr);  // C = α M + β K needs the tangent
+      c += beta_ * Eigen::Map<const Eigen::VectorXd>(stiffness->valuePtr(), stiffness->nonZeros());
+    }
   }
 }
 
 void FeDynamics::Mass(double t, Eigen::SparseMatrix<double>* mass) {
   lengths_->Lengths(t, &L_);
-  AssembleMass(L_, mass);
+  UpdateLengthTerms(L_);
+  CDPM_DEMAND(mass->nonZeros() == mass_.nonZeros());
+  std::copy(mass_.valuePtr(), mass_.valuePtr() + mass_.nonZeros(), mass->valuePtr());
 }
 
 }  // namespace cdpm::detail

@@ -38,8 +38,10 @@ class FeDynamics final : public SecondOrderSystem {
   bool mass_is_diagonal() const override;
 
   // F(x, L) and K for given lengths (no damping), into the fixed pattern. Allocation-free.
+  // With `velocity` (and force), also subtracts the stiffness-proportional damping β K(x) ẋ,
+  // formed element by element (K itself need not be assembled for it).
   void Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L, Eigen::VectorXd* force,
-                Eigen::SparseMatrix<double>* stiffness);
+                Eigen::SparseMatrix<double>* stiffness, const Eigen::VectorXd* velocity = nullptr);
   // M(L) values into a matrix of pattern(). Allocation-free.
   void AssembleMass(const Eigen::VectorXd& L, Eigen::SparseMatrix<double>* mass) const;
 
@@ -60,6 +62,11 @@ class FeDynamics final : public SecondOrderSystem {
   Eigen::MatrixXd mass_per_length_;   // nnz × N: M_i values
   Eigen::VectorXd gravity_base_;      // ndof
   Eigen::MatrixXd gravity_per_length_;  // ndof × N
+  // The lengths-only parts, kept for the lengths they were formed at (a step's Newton iterations
+  // all evaluate at the same t, so at the same lengths): M(L) values and the gravity forces.
+  void UpdateLengthTerms(const Eigen::VectorXd& L);
+  Eigen::VectorXd terms_lengths_;  // N: the lengths of mass_ and gravity_ (NaN: none yet)
+  Eigen::VectorXd gravity_;        // ndof
   // Scratch.
   Eigen::VectorXd L_;
   Eigen::SparseMatrix<double> stiffness_, mass_;

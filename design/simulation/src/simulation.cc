@@ -155,7 +155,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   const bool controlled = controller.kind != ControllerKind::kNone;
   detail::Winch winch(actuator, lag, num_cables);
   const detail::Winch* machine_winch = controlled ? &winch : nullptr;
-  detail::MachineLengths lengths(nominal.get(), machine_winch);
+  detail::MachineLengths lengths(nominal.get(), machine_winch, num_cables);
   detail::FeDynamics dynamics(model, &lengths);
 
   Eigen::VectorXd x0, v0 = Eigen::VectorXd::Zero(ndof);

@@ -74,12 +74,18 @@ inline void SampleWinch(const Winch* winch, double t, Eigen::VectorXd* offset, E
 }
 
 // The machine's unstressed lengths: the nominal program plus the winch offsets (none without a
-// winch). Both not owned.
+// winch). Both not owned. The nominal program depends on t only: its value is kept for the last t
+// (a step's Newton iterations all ask for the same t).
 class MachineLengths final : public LengthProgram {
  public:
-  MachineLengths(LengthProgram* nominal, const Winch* winch) : nominal_(nominal), winch_(winch) {}
+  MachineLengths(LengthProgram* nominal, const Winch* winch, int num_cables)
+      : nominal_(nominal), winch_(winch), nominal_at_(num_cables) {}
   void Lengths(double t, Eigen::VectorXd* L) override {
-    nominal_->Lengths(t, L);
+    if (!(t == nominal_t_)) {
+      nominal_->Lengths(t, &nominal_at_);
+      nominal_t_ = t;
+    }
+    *L = nominal_at_;
     if (winch_ == nullptr) return;
     for (int i = 0; i < L->size(); ++i) (*L)[i] += winch_->Offset(t, i);
   }
@@ -87,6 +93,8 @@ class MachineLengths final : public LengthProgram {
  private:
   LengthProgram* nominal_;
   const Winch* winch_;
+  Eigen::VectorXd nominal_at_;  // N: the nominal lengths at nominal_t_
+  double nominal_t_ = NAN;
 };
 
 }  // namespace cdpm::detail
