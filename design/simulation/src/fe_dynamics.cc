@@ -55,9 +55,11 @@ FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
   pattern_.makeCompressed();
   pattern_.coeffs().setZero();
   scatter_.resize(num_cables * n);
+  element_dofs_.resize(num_cables * n);
   for (int i = 0; i < num_cables; ++i) {
     for (int k = 1; k <= n; ++k) {
       const int a = model.NodeDof(i, k - 1), b = model.NodeDof(i, k);
+      element_dofs_[i * n + k - 1] = {a, b};
       std::array<int, 36>& s = scatter_[i * n + k - 1];
       const int rows[4] = {b, a, a, b}, cols[4] = {b, a, b, a};
       for (int blk = 0; blk < 4; ++blk) {
@@ -128,12 +130,15 @@ void FeDynamics::Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L,
     stiffness->coeffs().setZero();
     kv = stiffness->valuePtr();
   }
+  CDPM_DEMAND(x.size() == model_.num_dofs());
   for (int i = 0; i < model_.num_cables(); ++i) {
     const double l = model_.ElementLength(L, i), ea = model_.axial_stiffness(i);
+    const Eigen::Vector3d& anchor = model_.anchor(i);
     for (int k = 1; k <= n; ++k) {
-      const int a = model_.NodeDof(i, k - 1), b = model_.NodeDof(i, k);
-      const CableElementState s = EvaluateCableElement(model_.NodePosition(x, i, k - 1),
-                                                       model_.NodePosition(x, i, k), l, ea);
+      // The element's nodes as FeModel::NodePosition gives them (the dofs kept from construction).
+      const auto [a, b] = element_dofs_[i * n + k - 1];
+      const CableElementState s = EvaluateCableElement(
+          a >= 0 ? Eigen::Vector3d(x.segment<3>(a)) : anchor, x.segment<3>(b), l, ea);
       element_tension_(i, k - 1) = s.tension;
       if (s.slack) continue;  // zero force, zero stiffness (the pattern keeps its zeros)
       if (force) {

@@ -58,6 +58,7 @@ class FeDynamics final : public SecondOrderSystem {
   // Per element (cable-major, element k = 1..n): value positions of the blocks bb, aa, ab, ba
   // (9 each, column-major within the block; −1 where the anchor side has no dof).
   std::vector<std::array<int, 36>> scatter_;
+  std::vector<std::array<int, 2>> element_dofs_;  // per element: the dofs of a and b (−1: anchor)
   Eigen::VectorXd mass_base_;         // nnz: M_0 values
   Eigen::MatrixXd mass_per_length_;   // nnz × N: M_i values
   Eigen::VectorXd gravity_base_;      // ndof
