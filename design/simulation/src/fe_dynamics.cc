@@ -1,5 +1,6 @@
 #include "fe_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cdpm/design/cable_element.h"
@@ -54,9 +55,11 @@ FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
   pattern_.makeCompressed();
   pattern_.coeffs().setZero();
   scatter_.resize(num_cables * n);
+  element_dofs_.resize(num_cables * n);
   for (int i = 0; i < num_cables; ++i) {
     for (int k = 1; k <= n; ++k) {
       const int a = model.NodeDof(i, k - 1), b = model.NodeDof(i, k);
+      element_dofs_[i * n + k - 1] = {a, b};
       std::array<int, 36>& s = scatter_[i * n + k - 1];
       const int rows[4] = {b, a, a, b}, cols[4] = {b, a, b, a};
       for (int blk = 0; blk < 4; ++blk) {
@@ -84,6 +87,8 @@ FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
   mass_base_ -= mass_per_length_.rowwise().sum();
   gravity_base_ -= gravity_per_length_.rowwise().sum();
   L_ = ones;
+  terms_lengths_ = Eigen::VectorXd::Constant(num_cables, NAN);
+  gravity_.setZero(ndof);
   stiffness_ = pattern_;
   mass_ = pattern_;
   product_.setZero(ndof);
@@ -101,29 +106,49 @@ void FeDynamics::AssembleMass(const Eigen::VectorXd& L, Eigen::SparseMatrix<doub
   values.noalias() += mass_per_length_ * L;
 }
 
+void FeDynamics::UpdateLengthTerms(const Eigen::VectorXd& L) {
+  // Bitwise comparison: the same lengths give the same terms, exactly.
+  if (L == terms_lengths_) return;
+  AssembleMass(L, &mass_);
+  gravity_ = gravity_base_;
+  gravity_.noalias() += gravity_per_length_ * L;
+  terms_lengths_ = L;
+}
+
 void FeDynamics::Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L,
-                          Eigen::VectorXd* force, Eigen::SparseMatrix<double>* stiffness) {
+                          Eigen::VectorXd* force, Eigen::SparseMatrix<double>* stiffness,
+                          const Eigen::VectorXd* velocity) {
   const int n = model_.elements_per_cable();
   if (force) {
-    *force = gravity_base_;
-    force->noalias() += gravity_per_length_ * L;
+    UpdateLengthTerms(L);
+    *force = gravity_;
   }
+  const bool damp = force && velocity && beta_ > 0;
   double* kv = nullptr;
   if (stiffness) {
     CDPM_DEMAND(stiffness->nonZeros() == pattern_.nonZeros());
     stiffness->coeffs().setZero();
     kv = stiffness->valuePtr();
   }
+  CDPM_DEMAND(x.size() == model_.num_dofs());
   for (int i = 0; i < model_.num_cables(); ++i) {
     const double l = model_.ElementLength(L, i), ea = model_.axial_stiffness(i);
+    const Eigen::Vector3d& anchor = model_.anchor(i);
     for (int k = 1; k <= n; ++k) {
-      const int a = model_.NodeDof(i, k - 1), b = model_.NodeDof(i, k);
-      const CableElementState s = EvaluateCableElement(model_.NodePosition(x, i, k - 1),
-                                                       model_.NodePosition(x, i, k), l, ea);
+      // The element's nodes as FeModel::NodePosition gives them (the dofs kept from construction).
+      const auto [a, b] = element_dofs_[i * n + k - 1];
+      const CableElementState s = EvaluateCableElement(
+          a >= 0 ? Eigen::Vector3d(x.segment<3>(a)) : anchor, x.segment<3>(b), l, ea);
       element_tension_(i, k - 1) = s.tension;
       if (s.slack) continue;  // zero force, zero stiffness (the pattern keeps its zeros)
       if (force) {
-        const Eigen::Vector3d f = s.tension * s.direction;
+        Eigen::Vector3d f = s.tension * s.direction;
+        // −β K ẋ: the element's K_e (ẋ_b − ẋ_a) acts like −(the elastic force on b).
+        if (damp) {
+          const Eigen::Vector3d dv = a >= 0 ? Eigen::Vector3d(velocity->segment<3>(b) - velocity->segment<3>(a))
+                                            : Eigen::Vector3d(velocity->segment<3>(b));
+          f += beta_ * (s.stiffness * dv);
+        }
         if (a >= 0) force->segment<3>(a) += f;
         force->segment<3>(b) -= f;
       }
@@ -148,32 +173,33 @@ void FeDynamics::Evaluate(double t, const Eigen::VectorXd& x, const Eigen::Vecto
                           Eigen::SparseMatrix<double>* damping) {
   lengths_->Lengths(t, &L_);
   const bool damped = has_damping();
-  Eigen::SparseMatrix<double>* k = stiffness ? stiffness : (beta_ > 0 ? &stiffness_ : nullptr);
-  Assemble(x, L_, f, k);
+  // F − β K ẋ element by element; K assembled only when asked for.
+  Assemble(x, L_, f, stiffness, damped ? &v : nullptr);
   if (!damped) {
     if (damping) damping->coeffs().setZero();
     return;
   }
-  AssembleMass(L_, &mass_);
-  // f −= (α M + β K) v.
+  UpdateLengthTerms(L_);
+  // f −= α M ẋ.
   if (alpha_ > 0) {
     product_.noalias() = mass_ * v;
     *f -= alpha_ * product_;
   }
-  if (beta_ > 0) {
-    product_.noalias() = *k * v;
-    *f -= beta_ * product_;
-  }
   if (damping) {
     Eigen::Map<Eigen::VectorXd> c(damping->valuePtr(), damping->nonZeros());
     c = alpha_ * Eigen::Map<const Eigen::VectorXd>(mass_.valuePtr(), mass_.nonZeros());
-    if (beta_ > 0) c += beta_ * Eigen::Map<const Eigen::VectorXd>(k->valuePtr(), k->nonZeros());
+    if (beta_ > 0) {
+      CDPM_DEMAND(stiffness != nullptr);  // C = α M + β K needs the tangent
+      c += beta_ * Eigen::Map<const Eigen::VectorXd>(stiffness->valuePtr(), stiffness->nonZeros());
+    }
   }
 }
 
 void FeDynamics::Mass(double t, Eigen::SparseMatrix<double>* mass) {
   lengths_->Lengths(t, &L_);
-  AssembleMass(L_, mass);
+  UpdateLengthTerms(L_);
+  CDPM_DEMAND(mass->nonZeros() == mass_.nonZeros());
+  std::copy(mass_.valuePtr(), mass_.valuePtr() + mass_.nonZeros(), mass->valuePtr());
 }
 
 }  // namespace cdpm::detail
