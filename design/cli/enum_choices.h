@@ -40,11 +40,6 @@ struct EnumChoices {
   }
 };
 
-// The runtime names ActuatorKind but reads it back only from a schedule file.
-inline bool ActuatorKindFromName(const std::string& name, ActuatorKind* out) {
-  return EnumFromName(name, {ActuatorKind::kRate, ActuatorKind::kLength}, &ActuatorKindName, out);
-}
-
 inline const EnumChoices<IkMethod> kIkChoices{
     {IkMethod::kSag, IkMethod::kMassless}, &IkMethodName, &IkMethodFromName};
 inline const EnumChoices<ActuatorKind> kActuatorChoices{

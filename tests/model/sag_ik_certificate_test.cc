@@ -18,7 +18,7 @@
 namespace cdpm {
 namespace {
 
-using test::MatricesNear;
+using testing::MatricesNear;
 
 RobotDescription Example(const std::string& name) {
   return LoadRobotFile(std::string(CDPM_SOURCE_DIR) + "/examples/robots/" + name + ".json");
