@@ -187,7 +187,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   summary.integrator = IntegratorKindName(options.integrator);
   summary.start = initial_state ? "given" : StartStateName(options.start);
   summary.ik = controller.kind == ControllerKind::kSchedule ? "schedule" : IkMethodName(options.ik);
-  summary.actuator = controlled ? ActuatorKindName(actuator) : "";
+  if (controlled) summary.actuator = actuator;
   summary.rho_inf = options.integrator == IntegratorKind::kGeneralizedAlpha ? options.rho_inf : 0.0;
   summary.control_rate_hz = options.control_rate;
   summary.elements_per_cable = n;

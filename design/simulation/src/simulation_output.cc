@@ -31,11 +31,11 @@ std::string SimulationSummaryToJson(const SimulationSummary& s) {
   j["slack_events_per_cable"] = s.slack_events_per_cable;
   j["slack_cables"] = s.slack_cables;
   j["winch_command_peak"] = s.winch_command_peak;
-  j["winch_command_unit"] = s.actuator == "length" ? "m" : "m/s";
+  j["winch_command_unit"] = s.actuator == ActuatorKind::kLength ? "m" : "m/s";
   j["winch_offset_peak_mm"] = kMm * s.winch_offset_peak_m;
   j["winch_rate_peak_mm_s"] = kMm * s.winch_rate_peak_m_s;
   j["controller"] = s.controller;
-  j["actuator"] = s.actuator;
+  j["actuator"] = s.actuator ? ActuatorKindName(*s.actuator) : "";
   j["integrator"] = s.integrator;
   j["rho_inf"] = s.rho_inf;
   j["start"] = s.start;

@@ -22,6 +22,7 @@
 //  - kRk4: classical explicit Runge–Kutta with a step below its stability limit on the model's
 //    highest frequency (Gershgorin bound), for cross-checking.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -135,7 +136,7 @@ struct SimulationSummary {
   double winch_rate_peak_m_s = 0.0;
   // Run.
   std::string controller, integrator, start, ik;  // names (ControllerKindName, ...)
-  std::string actuator;                           // "rate" | "length" | "" (no controller)
+  std::optional<ActuatorKind> actuator;            // empty: no controller
   SimulationStatus status = SimulationStatus::kCompleted;  // as SimulationStatusName in JSON
   std::string message;                                     // the failure (empty: completed)
   double rho_inf = 0.0, control_rate_hz = 0.0;
