@@ -1,4 +1,4 @@
-// Speed of the FE model (issue 2 §7): the paper case's modes, and statics + linearisation + all
+// Speed of the FE model: the paper case's modes, and statics + linearisation + all
 // modes for N = 4, n = 50. `make bench` runs it; docs/modes-command.md records the figures.
 #include <benchmark/benchmark.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// The runtime's hot path and its loader (issue 3 targets on this machine: evaluate + controller
+// The runtime's hot path and its loader (targets on this machine: evaluate + controller
 // step for N = 4 with 64 samples < 100 ns per call; loading a 1000-sample schedule < 50 ms).
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// The nonlinear simulation (issue 5 §6): 10 s of the paper case (circle, from rest) with the
+// The nonlinear simulation: 10 s of the paper case (circle, from rest) with the
 // scheduled controller (target < 1 s wall), and how the cost grows with the elements per cable
 // n = 5, 10, 20, 40. Counters: rtf = simulated / wall time of the integration loop, newton =
 // Newton iterations per step, factor = Jacobian factorisations per step, setup_s = IK table,

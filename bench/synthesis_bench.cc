@@ -1,4 +1,4 @@
-// The paper case's whole schedule synthesis (issue 4 §6: 40 samples, rate, defaults; target
+// The paper case's whole schedule synthesis (40 samples, rate, defaults; target
 // < 10 s wall on 2 cores) and the plain baseline, with the damping they reach as counters:
 //   min_zeta / max_zeta: range over the samples of the min EE damping ratio,
 //   min_sigma: smallest min EE decay rate [1/s], mid_min_zeta: min EE damping between samples

@@ -1,4 +1,4 @@
-// The seed's paper case (shared/docs/model.md §1) at the circle's centre (0, 0, 0).
+// The seed's paper case (docs/model.md §1) at the circle's centre (0, 0, 0).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>

@@ -1,4 +1,5 @@
-// The sag-compensated IK against independent computations on heavy-cable robots (issue 9):
+// The sag-compensated IK against independent computations on heavy-cable robots
+// (docs/modes-command.md, "How it is computed"):
 // re-solved FE statics from straight chords with the returned lengths, the tension criterion
 // re-solved by ADMM (Boyd et al. 2011, §5) for the re-solved equilibrium's last-element
 // directions, symmetric points, active bounds with round-off, and workspace grids.
@@ -77,7 +78,7 @@ void ExpectCertified(const FeModel& model, const Eigen::Vector3d& p, const IkRes
   }
 }
 
-// The user's report (issue 9): at (30, −20, 10) the previous IK returned cable 1 at 283.8 m for a
+// A reported failure: at (30, −20, 10) the previous IK returned cable 1 at 283.8 m for a
 // 224 m chord, hanging, with ΣT² = 1.993e8 N² from the tensions (9475, 1766, 9058, 4941) N.
 TEST(SagIkCertificate, LongSpanUserPointIsTautWithLowerSumOfSquares) {
   const FeModel model(Example("long-span"));
@@ -99,7 +100,7 @@ TEST(SagIkCertificate, LongSpanCentreHasFourEqualTensions) {
   ExpectCertified(model, Eigen::Vector3d::Zero(), ik, "long-span centre");
   const Eigen::VectorXd& T = ik.equilibrium.tension_ee_end;
   for (int i = 1; i < 4; ++i) EXPECT_NEAR(T[i], T[0], 1e-9 * T[0]);
-  // Sag ratio of the heavy cables: well above the 2 % of issue 9's robot class.
+  // Sag ratio of the heavy cables: well above 2 % (the long heavy-cable class).
   EXPECT_GT(ik.certificate.length_to_chord[0], 1.005);
 }
 

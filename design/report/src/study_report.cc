@@ -129,7 +129,7 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
   doc.Paragraph(
       "Reductions are relative to the uncontrolled run of the same inverse kinematics and start: "
       "the seed's set-up uses its massless IK (so its EE error includes the static sag offset), ours "
-      "the sag-compensated IK. Target of issue 5: at least 80 % on every axis, max and mean, and better "
+      "the sag-compensated IK. The original target: at least 80 % on every axis, max and mean, and better "
       "than the seed's reductions.");
 
   // Every run in full.

@@ -1,5 +1,5 @@
 #pragma once
-// The FE model of shared/docs/model.md §2 as a SecondOrderSystem for the integrators:
+// The FE model of docs/model.md §2 as a SecondOrderSystem for the integrators:
 //   M(L(t)) ẍ = F(x, L(t)) − C_d ẋ,   C_d = α M + β K(x)   (Rayleigh, with the current tangent).
 // The element law is the model's (EvaluateCableElement); this class only assembles it into the
 // fixed sparse pattern of ComputeForcesSparse through a precomputed scatter map, so the step loop

@@ -1,5 +1,5 @@
 /* The runtime library's C API: load a gain schedule (docs/schedule-format.md), evaluate it, run
- * the vibration controller of shared/docs/model.md §5. For C controllers and other languages.
+ * the vibration controller of docs/model.md §5. For C controllers and other languages.
  *
  * Conventions: N = number of cables. Matrices are row-major: K_T[i * N + j] is row i (cable i's
  * command), column j (per newton of ΔT_j). Functions that create something return NULL on

@@ -51,7 +51,7 @@ struct RobotLimits {
 };
 inline constexpr RobotLimits kRobotLimits{};
 
-// The seed's paper case (shared/docs/model.md §1): a 40 x 30 m box, anchors 10 m above the
+// The seed's paper case (docs/model.md §1): a 40 x 30 m box, anchors 10 m above the
 // circle's plane, m = 20 kg, EA = 859 200 N, rho = 0.0419 kg/m, n = 5, lumped masses.
 RobotDescription PaperRobot();
 

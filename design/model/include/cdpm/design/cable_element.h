@@ -1,5 +1,5 @@
 #pragma once
-// The two-node cable element of shared/docs/model.md §2: tension-only, linear elastic.
+// The two-node cable element of docs/model.md §2: tension-only, linear elastic.
 #include <Eigen/Core>
 
 namespace cdpm {

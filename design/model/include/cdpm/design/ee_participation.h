@@ -1,5 +1,5 @@
 #pragma once
-// EE participation of a mode (shared/docs/model.md §6):
+// EE participation of a mode (docs/model.md §6):
 //   π = Σ_{EE dofs} m_j |v_j|² / Σ_{all dofs} m_j |v_j|²
 // over the displacement part v (ndof entries) of a real or complex mode shape.
 #include <Eigen/Core>

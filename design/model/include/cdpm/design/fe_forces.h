@@ -1,5 +1,5 @@
 #pragma once
-// The nonlinear FE model (shared/docs/model.md §2). x: free coordinates (ndof) [m];
+// The nonlinear FE model (docs/model.md §2). x: free coordinates (ndof) [m];
 // L: N unstressed cable lengths [m], every element of cable i has l_i = L_i/n.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

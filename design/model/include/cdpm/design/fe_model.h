@@ -1,5 +1,5 @@
 #pragma once
-// The finite-element model of a point-mass CDPM with heavy cables (shared/docs/model.md §1–2).
+// The finite-element model of a point-mass CDPM with heavy cables (docs/model.md §1–2).
 // Immutable once built from a robot; the dof map and per-cable data are derived here.
 //
 // Dof order: cable 0 nodes 1..n-1, cable 1 nodes 1..n-1, ..., then the EE (3 each, x y z):

@@ -1,5 +1,5 @@
 #pragma once
-// The linearisation of the FE model about an equilibrium (x*, L*), shared/docs/model.md §4:
+// The linearisation of the FE model about an equilibrium (x*, L*), docs/model.md §4:
 //   M Δẍ + C_d Δẋ + K Δx = B ΔL,      y = ΔT_ee = C Δx + D ΔL,
 // with ndof free coordinates (interior nodes of every cable, then the EE) and N cables.
 // Shared contract of the model (which fills it) and the synthesis and validation (which read it).

@@ -1,5 +1,5 @@
 #pragma once
-// The linearisation of shared/docs/model.md §4 about an equilibrium.
+// The linearisation of docs/model.md §4 about an equilibrium.
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/linear_model.h"
 #include "cdpm/design/static_equilibrium.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Static equilibrium of the FE model for given unstressed lengths (shared/docs/model.md §3).
+// Static equilibrium of the FE model for given unstressed lengths (docs/model.md §3).
 #include <Eigen/Core>
 
 #include "cdpm/design/fe_model.h"

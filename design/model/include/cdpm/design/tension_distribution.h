@@ -1,5 +1,5 @@
 #pragma once
-// The tension distribution of the seed's inverse kinematics (shared/docs/model.md §3):
+// The tension distribution of the seed's inverse kinematics (docs/model.md §3):
 //   minimise Σ T_i²  subject to  W·T = w,  T_min <= T_i <= T_max,
 // solved exactly (active-set enumeration by increasing number of active bounds; the first KKT
 // point found is the unique optimum of this strictly convex QP).

@@ -1,6 +1,6 @@
 #pragma once
 // The nonlinear FE model in time with a vibration controller from the runtime library
-// (shared/docs/model.md §8, docs/simulate-command.md).
+// (docs/model.md §8, docs/simulate-command.md).
 //
 // Unstressed lengths L(t) = L_nom(s(t)) + ΔL(t), s = t (the schedules' variable "time").
 //  - L_nom: from the gain schedule (controller kSchedule), otherwise from the inverse kinematics

@@ -1,5 +1,5 @@
 #pragma once
-// The actuator model of a design run (shared/docs/model.md §5): what the controller commands
+// The actuator model of a design run (docs/model.md §5): what the controller commands
 // (winch length or winch rate) and an optional first-order lag between command and winch.
 #include <string>
 

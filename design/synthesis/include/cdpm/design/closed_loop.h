@@ -1,6 +1,6 @@
 #pragma once
 // The closed loop of the linearised FE model with the vibration controller
-// (shared/docs/model.md §4–6): the state matrix for each actuator model and its spectrum.
+// (docs/model.md §4–6): the state matrix for each actuator model and its spectrum.
 #include <complex>
 #include <vector>
 

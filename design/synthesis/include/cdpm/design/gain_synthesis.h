@@ -1,6 +1,6 @@
 #pragma once
 // Synthesis of static output-feedback gains for one linearised configuration
-// (shared/docs/model.md §5–6). See docs/synthesis.md for the formulation, the handling of the
+// (docs/model.md §5–6). See docs/synthesis.md for the formulation, the handling of the
 // non-smooth min-over-modes objectives, and the defaults.
 #include <string>
 

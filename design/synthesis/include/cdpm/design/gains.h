@@ -1,5 +1,5 @@
 #pragma once
-// Static output-feedback gains of the vibration controller (shared/docs/model.md §5):
+// Static output-feedback gains of the vibration controller (docs/model.md §5):
 //   rate:   ΔL̇ (commanded) = −K_T ΔT − K_L ΔL,     length: ΔL (commanded) = −K_T ΔT,
 // ΔT = EE-end tension variations [N], ΔL = winch length variations [m].
 // Sign: D_ii = ∂T_i/∂L_i < 0, so the tension feedback that damps (pay cable out when its tension

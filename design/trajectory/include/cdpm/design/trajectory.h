@@ -73,7 +73,7 @@ class Trajectory final {
   std::shared_ptr<const detail::TrajectoryCurve> curve_;
 };
 
-// The seed's circle (shared/docs/model.md §1): centre (0, 0, 0), R = 1 m, period 10 s.
+// The seed's circle (docs/model.md §1): centre (0, 0, 0), R = 1 m, period 10 s.
 Trajectory PaperCircle();
 
 // Parses and validates a trajectory file; InputError names the JSON path ("trajectory.radius:
