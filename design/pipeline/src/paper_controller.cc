@@ -1,5 +1,6 @@
 // The seed's controller through the schedule pipeline, and fixed-gain schedules (paper_controller.h).
 #include "cdpm/design/paper_controller.h"
+#include "cdpm/design/nominal_point.h"
 
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/schedule_synthesis.h"
@@ -65,11 +66,13 @@ GainSchedule ConstantGainSchedule(const RobotDescription& robot, const Trajector
   Equilibrium previous;
   for (double s : SampleTimes(trajectory, samples)) {
     const TrajectoryPoint point = trajectory.Evaluate(s);
+    const std::string label = "trajectory at t = " + FormatShortest(s) + " s";
     try {
       previous = SolveInverseKinematics(model, point.position, point.acceleration, ik, warm);
     } catch (const InputError& e) {
-      throw InputError("trajectory at t = " + FormatShortest(s) + " s: " + e.what());
+      throw InputError(label + ": " + e.what());
     }
+    CheckTensionLimits(model, previous, label);  // the same limits as every designed schedule
     warm = &previous;
     ScheduleSample sample;
     sample.s = s;
