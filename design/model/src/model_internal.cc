@@ -3,6 +3,7 @@
 #include "cdpm/design/number_format.h"
 
 #include "cdpm/runtime/demand.h"
+#include "cdpm/runtime/input_error.h"
 
 namespace cdpm::detail {
 
@@ -29,6 +30,12 @@ double EeNodeWeight(const FeModel& model, const Eigen::VectorXd& L) {
   }
   return mass * model.gravity();
 }
+
+void Unreachable(const Eigen::Vector3d& p, const std::string& why) {
+  throw InputError("inverse kinematics: p = " + FormatVector(p) + " m is unreachable: " + why);
+}
+
+std::string CableName(int i) { return "cable " + std::to_string(i); }
 
 std::string FormatNumber(double v) { return FormatSignificant(v, 6); }
 

@@ -18,6 +18,10 @@ Eigen::VectorXd StateFromChains(const FeModel& model, const std::vector<CableCha
 // Weight of the EE node [N, > 0 downwards]: (m + Σ ρ_i·l_i/2)·g.
 double EeNodeWeight(const FeModel& model, const Eigen::VectorXd& L);
 
+// Throws InputError "inverse kinematics: p = (x, y, z) m is unreachable: <why>".
+[[noreturn]] void Unreachable(const Eigen::Vector3d& p, const std::string& why);
+std::string CableName(int i);  // "cable i"
+
 std::string FormatVector(const Eigen::Vector3d& v);  // "(x, y, z)" with 6 significant digits
 std::string FormatNumber(double v);                   // 6 significant digits
 
