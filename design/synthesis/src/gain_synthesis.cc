@@ -1,3 +1,5 @@
+// The gain synthesis driver: setup, the optimiser runs (reduced, then full model), the result and
+// the baseline's decentralised gain scan, which shares the setup and the result (one concept).
 #include "cdpm/design/gain_synthesis.h"
 
 #include <algorithm>
@@ -5,67 +7,19 @@
 #include <cstdio>
 #include <sstream>
 
-#include "cdpm/design/enum_names.h"
 #include "cdpm/runtime/demand.h"
-#include "cdpm/runtime/input_error.h"
 #include "first_order_plant.h"
 #include "nlp.h"
 #include "spectrum.h"
+#include "synthesis_option_check.h"
 #include "synthesis_problem.h"
 
 namespace cdpm {
-
 namespace {
 
 // Independent-check tolerance on the floors (the optimiser meets them to 1e-8 on its model;
 // this absorbs the modal truncation's error before the full model is used).
 constexpr double kCheckTolerance = 1e-6;
-
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (ok) return;
-  std::ostringstream out;
-  out << "synthesis." << field << " = " << value << ": " << rule;
-  throw InputError(out.str());
-}
-
-
-}  // namespace
-
-void SynthesisOptions::Validate() const {
-  auto finite = [](double x) { return std::isfinite(x); };
-  Require(finite(participation_min) && participation_min > 0.0 && participation_min <= 1.0,
-          "participation_min", participation_min, "must be in (0, 1]");
-  Require(finite(decay_min) && decay_min >= 0.0, "decay_min", decay_min, "must be >= 0 [1/s]");
-  Require(finite(damping_target) && damping_target > 0.0 && damping_target <= 1.0,
-          "damping_target", damping_target, "must be in (0, 1]");
-  Require(finite(stability_margin) && stability_margin >= 0.0, "stability_margin",
-          stability_margin, "must be >= 0 [1/s]");
-  Require(finite(gain_bound) && gain_bound > 0.0, "gain_bound", gain_bound, "must be > 0");
-  Require(finite(leak_min) && leak_min >= 0.0, "leak_min", leak_min, "must be >= 0 [1/s]");
-  Require(finite(leak_max) && leak_max >= leak_min, "leak_max", leak_max,
-          "must be finite and >= leak_min");
-  Require(finite(tie_tolerance) && tie_tolerance >= 0.0, "tie_tolerance", tie_tolerance,
-          "must be >= 0");
-  Require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
-  Require(finite(tolerance) && tolerance > 0.0 && tolerance < 1.0, "tolerance", tolerance,
-          "must be in (0, 1)");
-  Require(finite(modal_cutoff_hz) && modal_cutoff_hz >= 0.0, "modal_cutoff_hz", modal_cutoff_hz,
-          "must be >= 0 [Hz] (0: full model)");
-  Require(finite(modal_coupling_min) && modal_coupling_min >= 0.0, "modal_coupling_min",
-          modal_coupling_min, "must be >= 0");
-}
-
-const char* ToString(SynthesisStatus status) {
-  switch (status) {
-    case SynthesisStatus::kConverged: return "converged";
-    case SynthesisStatus::kMaxIterations: return "max-iterations";
-    case SynthesisStatus::kInfeasible: return "infeasible";
-    case SynthesisStatus::kFailed: return "failed";
-  }
-  return "?";
-}
-
-namespace {
 
 using detail::GainLayout;
 using detail::NlpCode;
@@ -447,14 +401,11 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   return result;
 }
 
-}  // namespace cdpm
-
-namespace cdpm {
-
 SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorModel& actuator,
                                       const SynthesisOptions& options, double leak) {
   Setup setup = MakeSetup(model, actuator, options);
-  Require(std::isfinite(leak) && leak >= 0.0, "leak", leak, "must be >= 0 [1/s]");
+  detail::RequireSynthesisOption(std::isfinite(leak) && leak >= 0.0, "leak", leak,
+                                 "must be >= 0 [1/s]");
   setup.layout.structure = GainStructure::kDiagonal;
   setup.layout.leak_free = false;
   setup.layout.leak_fixed = actuator.kind == ActuatorKind::kRate ? leak : 0.0;
@@ -470,36 +421,6 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
                 setup.layout.leak_fixed);
   run.outcome.message = text;
   return Finish(setup, run, scan.evaluations, "scan");
-}
-
-const char* SynthesisGoalName(SynthesisGoal goal) {
-  switch (goal) {
-    case SynthesisGoal::kMaxDamping: return "max-damping";
-    case SynthesisGoal::kMaxDecay: return "max-decay";
-    case SynthesisGoal::kMinEffort: return "min-effort";
-  }
-  return "?";
-}
-
-const char* SolverBackendName(SolverBackend solver) {
-  return solver == SolverBackend::kIpopt ? "ipopt" : "nlopt";
-}
-
-const char* GainStructureName(GainStructure structure) {
-  return structure == GainStructure::kFull ? "full" : "diagonal";
-}
-
-bool SynthesisGoalFromName(const std::string& name, SynthesisGoal* out) {
-  return EnumFromName(name, {SynthesisGoal::kMaxDamping, SynthesisGoal::kMaxDecay, SynthesisGoal::kMinEffort},
-                      &SynthesisGoalName, out);
-}
-
-bool SolverBackendFromName(const std::string& name, SolverBackend* out) {
-  return EnumFromName(name, {SolverBackend::kIpopt, SolverBackend::kNlopt}, &SolverBackendName, out);
-}
-
-bool GainStructureFromName(const std::string& name, GainStructure* out) {
-  return EnumFromName(name, {GainStructure::kFull, GainStructure::kDiagonal}, &GainStructureName, out);
 }
 
 }  // namespace cdpm
