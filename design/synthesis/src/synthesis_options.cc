@@ -25,26 +25,30 @@ using detail::RequireSynthesisOption;
 
 void SynthesisOptions::Validate() const {
   auto finite = [](double x) { return std::isfinite(x); };
-  RequireSynthesisOption(finite(participation_min) && participation_min > 0.0 && participation_min <= 1.0,
-          "participation_min", participation_min, "must be in (0, 1]");
-  RequireSynthesisOption(finite(decay_min) && decay_min >= 0.0, "decay_min", decay_min, "must be >= 0 [1/s]");
+  RequireSynthesisOption(
+      finite(participation_min) && participation_min > 0.0 && participation_min <= 1.0,
+      "participation_min", participation_min, "must be in (0, 1]");
+  RequireSynthesisOption(finite(decay_min) && decay_min >= 0.0, "decay_min", decay_min,
+                         "must be >= 0 [1/s]");
   RequireSynthesisOption(finite(damping_target) && damping_target > 0.0 && damping_target <= 1.0,
-          "damping_target", damping_target, "must be in (0, 1]");
+                         "damping_target", damping_target, "must be in (0, 1]");
   RequireSynthesisOption(finite(stability_margin) && stability_margin >= 0.0, "stability_margin",
-          stability_margin, "must be >= 0 [1/s]");
-  RequireSynthesisOption(finite(gain_bound) && gain_bound > 0.0, "gain_bound", gain_bound, "must be > 0");
-  RequireSynthesisOption(finite(leak_min) && leak_min >= 0.0, "leak_min", leak_min, "must be >= 0 [1/s]");
+                         stability_margin, "must be >= 0 [1/s]");
+  RequireSynthesisOption(finite(gain_bound) && gain_bound > 0.0, "gain_bound", gain_bound,
+                         "must be > 0");
+  RequireSynthesisOption(finite(leak_min) && leak_min >= 0.0, "leak_min", leak_min,
+                         "must be >= 0 [1/s]");
   RequireSynthesisOption(finite(leak_max) && leak_max >= leak_min, "leak_max", leak_max,
-          "must be finite and >= leak_min");
-  RequireSynthesisOption(finite(tie_tolerance) && tie_tolerance >= 0.0, "tie_tolerance", tie_tolerance,
-          "must be >= 0");
+                         "must be finite and >= leak_min");
+  RequireSynthesisOption(finite(tie_tolerance) && tie_tolerance >= 0.0, "tie_tolerance",
+                         tie_tolerance, "must be >= 0");
   RequireSynthesisOption(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
-  RequireSynthesisOption(finite(tolerance) && tolerance > 0.0 && tolerance < 1.0, "tolerance", tolerance,
-          "must be in (0, 1)");
-  RequireSynthesisOption(finite(modal_cutoff_hz) && modal_cutoff_hz >= 0.0, "modal_cutoff_hz", modal_cutoff_hz,
-          "must be >= 0 [Hz] (0: full model)");
-  RequireSynthesisOption(finite(modal_coupling_min) && modal_coupling_min >= 0.0, "modal_coupling_min",
-          modal_coupling_min, "must be >= 0");
+  RequireSynthesisOption(finite(tolerance) && tolerance > 0.0 && tolerance < 1.0, "tolerance",
+                         tolerance, "must be in (0, 1)");
+  RequireSynthesisOption(finite(modal_cutoff_hz) && modal_cutoff_hz >= 0.0, "modal_cutoff_hz",
+                         modal_cutoff_hz, "must be >= 0 [Hz] (0: full model)");
+  RequireSynthesisOption(finite(modal_coupling_min) && modal_coupling_min >= 0.0,
+                         "modal_coupling_min", modal_coupling_min, "must be >= 0");
 }
 
 const char* ToString(SynthesisStatus status) {
