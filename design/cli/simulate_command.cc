@@ -13,6 +13,7 @@
 #include "command.h"
 #include "enum_choices.h"
 #include "option_limits.h"
+#include "schedule_context_flags.h"
 
 namespace cdpm::cli {
 namespace {
@@ -46,13 +47,16 @@ int RunSimulate(const std::vector<std::string>& args) {
       "controller (none, the seed's `paper` length feedback, or a gain schedule) and writes\n"
       "DIR/timeseries.csv and DIR/summary.json (docs/simulate-command.md).");
   parser.AddOption("robot", "FILE", "robot file; default: the schedule's robot, else the paper case");
-  parser.AddOption("trajectory", "FILE", "trajectory file; default: the paper circle");
+  parser.AddOption("trajectory", "FILE",
+                   "trajectory file; default: the schedule's design.trajectory, else the paper circle\n"
+                   "(refused when it contradicts the schedule's)");
   parser.AddOption("controller", "KIND", "none | paper | schedule", "none");
   parser.AddOption("schedule", "FILE",
                    "gain schedule (schedule controller; for paper: a length schedule, default: "
                    "designed now by the length synthesis)");
-  parser.AddOption("ik", "METHOD", "nominal lengths for none and paper: " + kIkChoices.List(),
-                   IkMethodName(IkMethod::kSag));
+  parser.AddOption("ik", "METHOD",
+                   "nominal lengths for none and paper: " + kIkChoices.List() +
+                       "; default: the schedule's design.ik, else " + IkMethodName(IkMethod::kSag));
   parser.AddOption("duration", "S", "simulated time [s]; default: the trajectory's duration");
   parser.AddOption("start", "STATE", "rest (static equilibrium at the start) | moving", "rest");
   parser.AddOption("integrator", "NAME", "generalized-alpha | rk4", "generalized-alpha");
@@ -76,7 +80,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   CheckOutputDirectory(out_dir, "out");
   const std::string kind = parser.Choice("controller", {"none", "paper", "schedule"});
   SimulationOptions options;
-  options.ik = kIkChoices.Parse(parser, "ik");
+  if (parser.Has("ik")) kIkChoices.Parse(parser, "ik");  // a bad name before any file is read
   options.start = parser.Choice("start", {"rest", "moving"}) == "rest" ? StartState::kRest : StartState::kMoving;
   options.integrator = parser.Choice("integrator", {"generalized-alpha", "rk4"}) == "rk4"
                            ? IntegratorKind::kRk4
@@ -107,8 +111,20 @@ int RunSimulate(const std::vector<std::string>& args) {
     std::fprintf(stderr, "simulate: note: the simulated robot differs from the schedule's (fingerprint %s, schedule %s)\n",
                  RobotFingerprint(robot).c_str(), schedule->fingerprint().c_str());
   }
-  const Trajectory trajectory =
-      parser.Has("trajectory") ? LoadTrajectoryFile(parser.String("trajectory")) : PaperCircle();
+  // The trajectory and IK: the flags, else the schedule's design record, else the paper circle
+  // and sag (noted).
+  const RunContext context = ContextFromSchedule(parser, schedule ? &*schedule : nullptr);
+  for (const auto& note : context.notes) std::fprintf(stderr, "simulate: note: %s\n", note.c_str());
+  if (context.assumed_beta && !parser.Has("beta") &&
+      (*context.assumed_alpha != robot.rayleigh_alpha || *context.assumed_beta != robot.rayleigh_beta)) {
+    std::fprintf(stderr,
+                 "simulate: note: simulating the robot's own damping (alpha = %.4g 1/s, beta = %.4g s); the "
+                 "design assumed alpha = %.4g 1/s, beta = %.4g s (provenance.structural_damping; --beta to "
+                 "simulate with it)\n",
+                 robot.rayleigh_alpha, robot.rayleigh_beta, *context.assumed_alpha, *context.assumed_beta);
+  }
+  const Trajectory& trajectory = context.trajectory;
+  options.ik = context.ik;
   // Bounded work and memory: the number of steps and of time-series rows.
   const double duration = options.duration > 0.0 ? options.duration : trajectory.duration();
   const double steps = duration * options.control_rate * options.steps_per_control_period;
