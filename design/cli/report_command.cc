@@ -21,6 +21,7 @@
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
 #include "option_limits.h"
+#include "schedule_context_flags.h"
 
 namespace cdpm::cli {
 namespace {
@@ -103,6 +104,16 @@ int RunReport(const std::vector<std::string>& args) {
     in.schedule_source = "synthesized now with the defaults (" + schedule_path + " does not exist)";
   }
   std::fprintf(stderr, "report: our schedule: %s\n", in.schedule_source.c_str());
+  // Its context (the validation's reader, whose notes the page shows): the study is the circle,
+  // so a schedule whose design record names another trajectory is refused.
+  if (ours && ours->data().design) {
+    const ScheduleContext context = ReadScheduleContext(*ours);
+    if (context.trajectory.ToJson() != trajectory.ToJson()) {
+      throw InputError("report: --schedule " + schedule_path + " was designed along its design.trajectory (" +
+                       DescribeTrajectory(context.trajectory) + "), which contradicts the report's trajectory (" +
+                       DescribeTrajectory(trajectory) + "); give a schedule designed along the paper circle");
+    }
+  }
 
   // Two lanes at once (the machine has two cores):
   //  seed's: its controller (simulation.h: the `length` synthesis along the circle on the seed's
@@ -193,8 +204,11 @@ int RunReport(const std::vector<std::string>& args) {
   in.paper_damping = paper_scan.min_ee_damping;
   in.uncontrolled_seed = {"no control (massless IK)", "#999999", true, std::move(uncontrolled_seed)};
   in.paper = {"seed's controller (length, massless IK)", "#D55E00", false, std::move(paper_run)};
-  in.uncontrolled_ours = {"no control (sag IK)", "#000000", false, std::move(report.uncontrolled)};
-  in.ours = {"our schedule (rate, sag IK)", "#0072B2", false, std::move(report.scheduled)};
+  in.uncontrolled_ours = {std::string("no control (") + IkMethodName(report.context.ik) + " IK)", "#000000", false,
+                          std::move(report.uncontrolled)};
+  in.ours = {std::string("our schedule (") + ActuatorKindName(ours->data().actuator) + ", " +
+                 IkMethodName(report.context.ik) + " IK)",
+             "#0072B2", false, std::move(report.scheduled)};
   in.timings_s.push_back({"total", Since(start)});
 
   const std::string index = WriteStudyReport(out, in);

@@ -93,3 +93,18 @@ TEST(ContextFromSchedule, SimulateWithoutARecordAssumesThePaperCircleAndSaysSo) 
 }
 
 }  // namespace
+
+namespace {
+
+// The report studies the paper circle: a schedule recorded along another trajectory is refused
+// (before any of the study runs), naming both.
+TEST(ContextFromSchedule, ReportRefusesAScheduleDesignedAlongAnotherTrajectory) {
+  const CommandRun run = RunCdpmDesign("report --schedule " + LineSchedule() + " --out " + kScratch + ".report");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("design.trajectory (diagonal-line, 8 s), which contradicts the report's trajectory "
+                         "(paper-circle, 10 s periodic)"),
+            std::string::npos)
+      << run.err;
+}
+
+}  // namespace
