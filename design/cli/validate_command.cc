@@ -8,7 +8,9 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/robot_description.h"
 #include "command.h"
+#include "enum_choices.h"
 #include "option_limits.h"
+#include "schedule_context_flags.h"
 
 namespace cdpm::cli {
 namespace {
@@ -26,6 +28,11 @@ int RunValidate(const std::vector<std::string>& args) {
   parser.AddOption("robot", "FILE",
                    "the robot it will run on; default: the embedded paper robot when the schedule's\n"
                    "robot is named like it, else the schedule's own robot (integrity only)");
+  parser.AddOption("trajectory", "FILE",
+                   "the trajectory it runs along; default: the schedule's design.trajectory (refused\n"
+                   "when it contradicts it), else as docs/validate-command.md says");
+  parser.AddOption("ik", "METHOD", "the nominal configuration's IK: " + kIkChoices.List() +
+                                       "; default: the schedule's design.ik, else as the docs say");
   parser.AddOption("between", "P", "evaluation points between neighbouring samples", "4");
   parser.AddOption("duration", "S", "simulated time [s]; 0: the schedule's range (one period)", "0");
   parser.AddFlag("no-robustness", "skip (c), the robustness variants");
@@ -42,6 +49,7 @@ int RunValidate(const std::vector<std::string>& args) {
   options.robustness = !parser.Flag("no-robustness");
   options.simulate = !parser.Flag("no-simulation");
   options.threads = parser.Integer("threads", 0, lim.max_threads);
+  if (parser.Has("ik")) options.ik = kIkChoices.Parse(parser, "ik");
   const std::string path = parser.String("schedule");
   const std::string text = ReadScheduleFile(path);
   std::optional<RobotDescription> robot;
@@ -53,6 +61,12 @@ int RunValidate(const std::vector<std::string>& args) {
   double wall_time = 0.0;
   if (checks.front().passed) {
     const GainSchedule schedule = ParseGainSchedule(text, path);
+    // A given trajectory must agree with the design record; without a record it replaces the
+    // reconstructed one (ReadScheduleContext's notes say what is assumed otherwise).
+    if (parser.Has("trajectory")) {
+      const RunContext given = ContextFromSchedule(parser, &schedule);
+      if (!schedule.data().design) options.trajectory = given.trajectory;
+    }
     const ValidationReport report = ValidateSchedule(schedule, options);
     checks.insert(checks.end(), report.checks.begin(), report.checks.end());
     notes = report.context.notes;

@@ -108,3 +108,35 @@ TEST(ContextFromSchedule, ReportRefusesAScheduleDesignedAlongAnotherTrajectory) 
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ContextFromSchedule, ValidateRefusesAContradictingTrajectoryNamingBoth) {
+  const CommandRun run =
+      RunCdpmDesign("validate --schedule " + LineSchedule() + " --trajectory " + kCircle + " --no-robustness");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find("validate: --trajectory " + kCircle + " (paper-circle, 10 s periodic) contradicts the "
+                         "schedule's design.trajectory (diagonal-line, 8 s)"),
+            std::string::npos)
+      << run.err;
+  EXPECT_TRUE(run.out.empty()) << run.out;
+}
+
+// Without a record, a given trajectory replaces the reconstructed one (and the note says so).
+TEST(ContextFromSchedule, ValidateTakesAGivenTrajectoryForAScheduleWithoutARecord) {
+  std::ifstream in(LineSchedule());
+  nlohmann::json schedule = nlohmann::json::parse(in);
+  schedule.erase("design");
+  const std::string legacy = kScratch + ".legacy-line.json";
+  std::ofstream(legacy) << schedule.dump(2);
+  const CommandRun run = RunCdpmDesign("validate --schedule " + legacy + " --trajectory " + kLine +
+                                       " --no-robustness --no-simulation");
+  EXPECT_NE(run.out.find("trajectory: diagonal-line (given)"), std::string::npos) << run.out << run.err;
+  // Along the line the recorded lengths are the recomputed ones at the samples.
+  EXPECT_NE(run.out.find("nominal.lengths_at_samples"), std::string::npos);
+  const auto row = run.out.substr(run.out.find("nominal.lengths_at_samples"));
+  EXPECT_NE(row.substr(0, row.find('\n')).find("PASS"), std::string::npos) << row;
+}
+
+}  // namespace

@@ -88,6 +88,14 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
   const auto start = std::chrono::steady_clock::now();
   ValidationReport report;
   report.context = ReadScheduleContext(schedule);
+  if (options.trajectory) {
+    report.context.trajectory = *options.trajectory;
+    report.context.notes.push_back("trajectory: " + options.trajectory->name() + " (given)");
+  }
+  if (options.ik) {
+    report.context.ik = *options.ik;
+    report.context.notes.push_back(std::string("IK: ") + IkMethodName(*options.ik) + " (given)");
+  }
   const int threads = options.threads > 0
                           ? options.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

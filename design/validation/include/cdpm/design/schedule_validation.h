@@ -9,6 +9,7 @@
 //  (c) robustness: EE mass ±20 %, winch lag 10 and 20 ms, twice the elements per cable;
 //  (d) a nonlinear simulation of the trajectory with the schedule against the same run without
 //      control: completed, no slack element, smaller EE error (max and mean, every axis).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,10 @@ struct ValidationOptions {
   // errors over the whole run are reported as notes.
   double residual_from_fraction = 0.5;
   int threads = 0;                  // 0: std::thread::hardware_concurrency()
+  // Given context (the validate command's --trajectory, --ik): replaces what ReadScheduleContext
+  // read or assumed, with a note. The caller refuses a trajectory that contradicts the record.
+  std::optional<Trajectory> trajectory;
+  std::optional<IkMethod> ik;
 
   void Validate() const;  // throws InputError naming the field
 };
