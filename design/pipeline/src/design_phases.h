@@ -10,7 +10,7 @@ namespace cdpm::detail {
 // coefficients, --beta, or kAssumedStructuralBeta for a rate actuator on a robot with none;
 // stated in design.notes (nominal_synthesis.cc).
 void ChooseStructuralDamping(DesignState* state);
-// 1. Nominal configurations and linearisations at every sample and mid time (nominal_synthesis.cc).
+// 1. Nominal configurations and linearisations at every sample and every time between samples (nominal_synthesis.cc).
 void ComputeNominals(DesignState* state);
 // 2. The gains at every sample: the baseline scan, or the synthesis along the chain plan
 // (nominal_synthesis.cc).
@@ -22,7 +22,7 @@ bool SmoothingPass(DesignState* state);
 void FillSchedule(DesignState* state);
 // 5. Every figure recomputed from scratch, at the samples and between them (schedule_check.cc).
 void Check(DesignState* state);
-// 5b. One repair round of the intervals found unstable by Check; false when nothing changed
+// 5b. One repair round of the intervals Check found failing the criteria between samples; false when nothing changed
 // (schedule_repair.cc).
 bool RepairIntervals(DesignState* state);
 // 6. Failures, notes, and the recomputed figures into the schedule (schedule_check.cc).
@@ -32,7 +32,10 @@ void FillProvenance(DesignState* state);
 
 // The schedule data of the current gains (figures zero until Judge).
 ScheduleData BuildScheduleData(const DesignState& state);
-// The closed loop at mid time k with the gains `schedule` interpolates there.
-ClosedLoopFigures MidpointFigures(const DesignState& state, const GainSchedule& schedule, int k);
+// The closed loop at plan.between_times[i] with the gains `schedule` interpolates there.
+ClosedLoopFigures BetweenFigures(const DesignState& state, const GainSchedule& schedule, int i);
+// Whether every point between samples k and k+1 meets the criteria (closed_loop_criteria.h) with
+// the gains `schedule` interpolates there.
+bool IntervalPasses(const DesignState& state, const GainSchedule& schedule, int k);
 
 }  // namespace cdpm::detail

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "design_criteria.h"
@@ -49,7 +50,7 @@ struct DesignState {
   const DesignOptions& options;
   ProgressReporter progress;
   const SamplePlan plan;
-  std::vector<NominalPoint> nominal, mid_nominal;  // at plan.times, plan.mid_times
+  std::vector<NominalPoint> nominal, between_nominal;  // at plan.times, plan.between_times
   std::vector<SynthesisResult> results;            // the current gains of every sample
   std::vector<bool> smoothed;                      // replaced by smoothing or repair
   // Where the structural damping came from: "robot", "given", "assumed" or "none"
@@ -61,6 +62,11 @@ struct DesignState {
   Eigen::VectorXd Normalized(int k) const { return NormalizedGains(Linear(k), results[k].gains); }
   bool Valid(const SynthesisResult& r) const {
     return Usable(r) && ConstraintViolation(options.synthesis, r.figures).empty();
+  }
+  // What every point of the schedule must meet (closed_loop_criteria.h): the design's targets,
+  // as the schedule's design record states them to the validation.
+  ClosedLoopTargets Targets() const {
+    return ClosedLoopTargets{options.synthesis.damping_target, options.synthesis.decay_min};
   }
   double Goal(int k, const SynthesisResult& r) const {
     return GoalValue(options.synthesis, r.figures, NormalizedGainNorm(Linear(k), r.gains));

@@ -58,19 +58,20 @@ void ChooseStructuralDamping(DesignState* state) {
   }
 }
 
-// Every sample and every mid time, independent.
+// Every sample and every time between samples, independent.
 void ComputeNominals(DesignState* state) {
   const SamplePlan& plan = state->plan;
-  const int count = plan.count, num_midpoints = plan.num_midpoints();
+  const int count = plan.count, num_between = plan.num_between();
   state->nominal.resize(count);
-  state->mid_nominal.resize(num_midpoints);
-  state->progress.Start("nominal", count + num_midpoints);
-  ParallelFor(count + num_midpoints, state->options.threads, [&](int task) {
-    const bool mid = task >= count;
-    const int k = mid ? task - count : task;
-    const double t = mid ? plan.mid_times[k] : plan.times[k];
-    const std::string label = mid ? MidpointLabel(plan, k) : SampleLabel(k, t);
-    (mid ? state->mid_nominal[k] : state->nominal[k]) = NominalAt(*state, state->trajectory.Evaluate(t), label);
+  state->between_nominal.resize(num_between);
+  state->progress.Start("nominal", count + num_between);
+  ParallelFor(count + num_between, state->options.threads, [&](int task) {
+    const bool between = task >= count;
+    const int k = between ? task - count : task;
+    const double t = between ? plan.between_times[k] : plan.times[k];
+    const std::string label = between ? BetweenLabel(plan, k) : SampleLabel(k, t);
+    (between ? state->between_nominal[k] : state->nominal[k]) =
+        NominalAt(*state, state->trajectory.Evaluate(t), label);
     state->progress.Tick();
   });
 }

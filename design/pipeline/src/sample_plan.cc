@@ -1,5 +1,6 @@
 #include "sample_plan.h"
 
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/runtime/demand.h"
@@ -23,10 +24,13 @@ SamplePlan MakeSamplePlan(const Trajectory& trajectory, int count) {
   plan.periodic = trajectory.periodic();
   plan.duration = trajectory.duration();
   plan.times = SampleTimes(trajectory, count);
-  const int num_midpoints = plan.periodic ? count : count - 1;
-  for (int k = 0; k < num_midpoints; ++k) {
+  plan.num_intervals = plan.periodic ? count : count - 1;
+  for (int k = 0; k < plan.num_intervals; ++k) {
     const double next = k + 1 < count ? plan.times[k + 1] : plan.duration;
-    plan.mid_times.push_back(0.5 * (plan.times[k] + next));
+    for (double t : PointsBetween(plan.times[k], next, kPointsBetweenSamples)) {
+      plan.between_times.push_back(t);
+      plan.interval_of.push_back(k);
+    }
   }
   return plan;
 }
@@ -66,8 +70,9 @@ std::string SampleLabel(int k, double s) {
   return "trajectory at t = " + TimeText(s) + " s (sample " + std::to_string(k) + ")";
 }
 
-std::string MidpointLabel(const SamplePlan& plan, int k) {
-  return "trajectory at t = " + TimeText(plan.mid_times[k]) + " s (between samples " +
+std::string BetweenLabel(const SamplePlan& plan, int i) {
+  const int k = plan.interval_of[i];
+  return "trajectory at t = " + TimeText(plan.between_times[i]) + " s (between samples " +
          std::to_string(k) + " and " + std::to_string((k + 1) % plan.count) + ")";
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Where the design samples the trajectory and in which order it solves them (docs/model.md §7):
-// the sample times, the mid times checked between samples, the warm-start chains, and the
+// the sample times, the times checked between samples, the warm-start chains, and the
 // neighbours and colours of the smoothing passes. All fixed by K and periodicity alone, never by
 // the thread count.
 #include <string>
@@ -15,9 +15,14 @@ struct SamplePlan {
   bool periodic = false;          // the trajectory's; the last interval then wraps to sample 0
   double duration = 0.0;          // the trajectory's [s]
   std::vector<double> times;      // SampleTimes: K values [s]
-  std::vector<double> mid_times;  // between samples k and k+1 (wrapping when periodic) [s]
+  // The closed loop is checked between samples k and k+1 (wrapping when periodic) at
+  // PointsBetween(times[k], times[k+1], kPointsBetweenSamples), the points the validation scans
+  // (closed_loop_criteria.h); all intervals' points in order, interval_of telling whose each is.
+  int num_intervals = 0;          // K − 1, or K when periodic
+  std::vector<double> between_times;  // [s]
+  std::vector<int> interval_of;       // interval k of between_times[i]
 
-  int num_midpoints() const { return static_cast<int>(mid_times.size()); }
+  int num_between() const { return static_cast<int>(between_times.size()); }
   // The samples next to k: both (wrapping) on a periodic trajectory, one at an open end.
   std::vector<int> Neighbours(int k) const;
   // The smoothing colour of sample k: no two neighbours share one (red-black; a periodic plan
@@ -40,7 +45,7 @@ ChainPlan MakeChainPlan(int count, bool periodic);
 std::string TimeText(double t);
 // "trajectory at t = 2.5 s (sample 10)", the label of an error at a sample.
 std::string SampleLabel(int k, double s);
-// "trajectory at t = 2.5 s (between samples 10 and 11)".
-std::string MidpointLabel(const SamplePlan& plan, int k);
+// "trajectory at t = 2.5 s (between samples 10 and 11)", for between_times[i].
+std::string BetweenLabel(const SamplePlan& plan, int i);
 
 }  // namespace cdpm::detail

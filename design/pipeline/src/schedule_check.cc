@@ -1,5 +1,6 @@
 // Phases 4–6 of DesignSchedule (design_phases.h): the schedule of the current gains, every figure
 // recomputed from scratch at and between the samples, and the verdict.
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/runtime/schedule_interpolator.h"
@@ -60,32 +61,43 @@ void FillSchedule(DesignState* state) {
   }
 }
 
-ClosedLoopFigures MidpointFigures(const DesignState& state, const GainSchedule& schedule, int k) {
+ClosedLoopFigures BetweenFigures(const DesignState& state, const GainSchedule& schedule, int i) {
   ScheduleWorkspace workspace(schedule);
   ScheduleEvaluation evaluation(schedule);
-  Evaluate(schedule, state.plan.mid_times[k], &workspace, &evaluation);
-  return AnalyzeClosedLoop(state.mid_nominal[k].linear, state.options.actuator,
+  Evaluate(schedule, state.plan.between_times[i], &workspace, &evaluation);
+  return AnalyzeClosedLoop(state.between_nominal[i].linear, state.options.actuator,
                            Gains{evaluation.K_T, evaluation.K_L},
                            state.options.synthesis.participation_min);
+}
+
+bool IntervalPasses(const DesignState& state, const GainSchedule& schedule, int k) {
+  const SamplePlan& plan = state.plan;
+  for (int i = 0; i < plan.num_between(); ++i) {
+    if (plan.interval_of[i] != k) continue;
+    if (!ClosedLoopShortfall(BetweenFigures(state, schedule, i), state.Targets()).empty()) return false;
+  }
+  return true;
 }
 
 // At the samples, and between them with the gains the runtime interpolates there.
 void Check(DesignState* state) {
   ScheduleDesign& design = state->design;
   const GainSchedule interpolated = GainSchedule::FromData(design.schedule);
-  const int count = state->plan.count, num_midpoints = state->plan.num_midpoints();
+  const int count = state->plan.count, num_between = state->plan.num_between();
   const double participation_min = state->options.synthesis.participation_min;
-  design.midpoints.resize(num_midpoints);
-  state->progress.Start("validation", count + num_midpoints);
-  ParallelFor(count + num_midpoints, state->options.threads, [&](int task) {
+  design.midpoints.resize(num_between);
+  state->progress.Start("validation", count + num_between);
+  ParallelFor(count + num_between, state->options.threads, [&](int task) {
     if (task < count) {
       SampleDesign& out = design.samples[task];
       out.figures = AnalyzeClosedLoop(state->Linear(task), state->options.actuator, out.gains,
                                       participation_min);
     } else {
-      const int k = task - count;
-      design.midpoints[k].s = state->plan.mid_times[k];
-      design.midpoints[k].figures = MidpointFigures(*state, interpolated, k);
+      const int i = task - count;
+      MidpointCheck& out = design.midpoints[i];
+      out.s = state->plan.between_times[i];
+      out.interval = state->plan.interval_of[i];
+      out.figures = BetweenFigures(*state, interpolated, i);
     }
     state->progress.Tick();
   });
@@ -104,6 +116,8 @@ void Judge(DesignState* state) {
       design.failures.push_back(where + ": synthesis " + ToString(out.status) + ": " + out.message);
     } else if (const std::string v = ConstraintViolation(synthesis, out.figures); !v.empty()) {
       design.failures.push_back(where + ": " + v);
+    } else if (const std::string c = ClosedLoopShortfall(out.figures, state->Targets()); !c.empty()) {
+      design.failures.push_back(where + ": " + c);
     } else if (out.status == SynthesisStatus::kMaxIterations) {
       design.notes.push_back(where + ": iteration limit reached (constraints met): " + out.message);
     }
@@ -116,16 +130,13 @@ void Judge(DesignState* state) {
                              "% of the gain norm");
     }
   }
-  // Between samples: instability is a failure; a floor missed by the interpolated gains is a
-  // note (the optimiser never saw these points; more samples bring them closer).
+  // Between samples: the validation's criteria at the validation's points (closed_loop_criteria.h),
+  // so a schedule without failures passes its closed-loop scan.
   for (const MidpointCheck& mid : design.midpoints) {
-    const std::string where = "between samples at t = " + TimeText(mid.s) + " s: ";
-    if (!mid.figures.stable) {
-      design.failures.push_back(where + "the interpolated gains are not strictly stable "
-                                "(spectral abscissa " +
-                                FormatSignificant(mid.figures.spectral_abscissa, 3) + " 1/s)");
-    } else if (const std::string v = ConstraintViolation(synthesis, mid.figures); !v.empty()) {
-      design.notes.push_back(where + "with the interpolated gains, " + v);
+    if (const std::string c = ClosedLoopShortfall(mid.figures, state->Targets()); !c.empty()) {
+      design.failures.push_back("between samples " + std::to_string(mid.interval) + " and " +
+                                std::to_string((mid.interval + 1) % count) + " at t = " +
+                                TimeText(mid.s) + " s: with the interpolated gains, " + c);
     }
   }
 }

@@ -1,11 +1,12 @@
-// Phase 5b of DesignSchedule (design_phases.h): repair. An interval whose interpolated gains are
-// not strictly stable gets one of its two samples re-solved from the other's gains (so the pair
-// lies on one branch). A new solution is kept if it is valid and every mid-time check it affects
-// (PCHIP: the two intervals on each side of the sample) is then strictly stable; of the two, the
-// better goal value. Intervals are visited in order, so the result does not depend on the thread
+// Phase 5b of DesignSchedule (design_phases.h): repair. An interval whose interpolated gains miss
+// the criteria at one of its points between samples (closed_loop_criteria.h) gets one of its two
+// samples re-solved from the other's gains (so the pair lies on one branch). A new solution is
+// kept if it is valid and every interval it affects (PCHIP: the two on each side of the sample)
+// then meets the criteria at all its points; of the two, the better goal value. Intervals are visited in order, so the result does not depend on the thread
 // count.
 #include <cmath>
 
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/parallel_for.h"
 #include "design_phases.h"
 
@@ -15,14 +16,18 @@ bool RepairIntervals(DesignState* state) {
   const SamplePlan& plan = state->plan;
   const DesignOptions& options = state->options;
   std::vector<SynthesisResult>& results = state->results;
-  const int count = plan.count, num_midpoints = plan.num_midpoints();
+  const int count = plan.count, num_intervals = plan.num_intervals;
   struct Task {
     int interval, sample, from;
     SynthesisResult result;
   };
+  std::vector<bool> failing(num_intervals, false);
+  for (const MidpointCheck& mid : state->design.midpoints) {
+    if (!ClosedLoopShortfall(mid.figures, state->Targets()).empty()) failing[mid.interval] = true;
+  }
   std::vector<Task> tasks;
-  for (int k = 0; k < num_midpoints; ++k) {
-    if (state->design.midpoints[k].figures.stable) continue;
+  for (int k = 0; k < num_intervals; ++k) {
+    if (!failing[k]) continue;
     const int next = (k + 1) % count;
     tasks.push_back({k, next, k, {}});
     tasks.push_back({k, k, next, {}});
@@ -45,13 +50,13 @@ bool RepairIntervals(DesignState* state) {
       results[task.sample] = task.result;
       const GainSchedule trial = GainSchedule::FromData(BuildScheduleData(*state));
       results[task.sample] = std::move(saved);
-      bool stable = true;
-      for (int d = -2; d <= 1 && stable; ++d) {
+      bool passes = true;
+      for (int d = -2; d <= 1 && passes; ++d) {
         const int m = plan.periodic ? (task.sample + d + count) % count : task.sample + d;
-        if (m >= 0 && m < num_midpoints) stable = MidpointFigures(*state, trial, m).stable;
+        if (m >= 0 && m < num_intervals) passes = IntervalPasses(*state, trial, m);
       }
       const double value = state->Goal(task.sample, task.result);
-      if (stable && value > chosen_value) {
+      if (passes && value > chosen_value) {
         chosen = static_cast<int>(c);
         chosen_value = value;
       }

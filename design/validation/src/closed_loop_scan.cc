@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/linearization.h"
@@ -36,9 +37,8 @@ EvaluationPoints SamplesAndBetween(const GainSchedule& schedule, int between) {
     const double s1 = k + 1 < K ? data.samples[k + 1].s : (data.periodic ? data.s_max + data.samples[0].s - data.s_min : s0);
     points.s.push_back(s0);
     points.at_sample.push_back(true);
-    if (s1 == s0) continue;
-    for (int j = 1; j <= between; ++j) {
-      points.s.push_back(s0 + (s1 - s0) * j / (between + 1));
+    for (double s : PointsBetween(s0, s1, between)) {  // the design's points (closed_loop_criteria.h)
+      points.s.push_back(s);
       points.at_sample.push_back(false);
     }
   }
@@ -159,13 +159,22 @@ void CheckNominalClosedLoop(const GainSchedule& schedule, const EvaluationPoints
                              std::string("recomputed ") + IkMethodName(context.ik) + " IK vs recorded, worst " + AtS(s_len)));
   checks.push_back(MakeCheck("nominal.lengths_interpolated", w.length_error, R::kLessEqual, kLengthInterpolationLimit, "m",
                              "runtime's L(s) vs recomputed IK over " + over + ", worst " + Where(w, w.s_length)));
-  checks.push_back(MakeCheck("closed_loop.spectral_abscissa", w.abscissa, R::kLess, 0.0, "1/s",
-                             "strict stability over " + over + ", worst " + Where(w, w.s_abscissa)));
-  checks.push_back(MakeCheck("closed_loop.min_ee_damping", w.damping, R::kGreaterEqual, targets.min_ee_damping, "",
-                             "limit: " + targets.damping_source + "; worst " + Where(w, w.s_damping)));
-  checks.push_back(MakeCheck("closed_loop.min_ee_decay", w.decay,
-                             targets.min_ee_decay > 0 ? R::kGreaterEqual : R::kGreater, targets.min_ee_decay, "1/s",
-                             "limit: " + targets.decay_source + "; worst " + Where(w, w.s_decay)));
+  // The criteria the design applied before writing the schedule (closed_loop_criteria.h), on the
+  // worst figures: each is a threshold, so the worst passes exactly when every point does.
+  const ClosedLoopTargets limits{targets.min_ee_damping, targets.min_ee_decay};
+  ValidationCheck abscissa = MakeCheck("closed_loop.spectral_abscissa", w.abscissa, R::kLess, 0.0, "1/s",
+                                       "strict stability over " + over + ", worst " + Where(w, w.s_abscissa));
+  abscissa.passed = MeetsStability(w.abscissa);
+  ValidationCheck damping = MakeCheck("closed_loop.min_ee_damping", w.damping, R::kGreaterEqual, targets.min_ee_damping, "",
+                                      "limit: " + targets.damping_source + "; worst " + Where(w, w.s_damping));
+  damping.passed = MeetsDamping(w.damping, limits);
+  ValidationCheck decay = MakeCheck("closed_loop.min_ee_decay", w.decay,
+                                    targets.min_ee_decay > 0 ? R::kGreaterEqual : R::kGreater, targets.min_ee_decay, "1/s",
+                                    "limit: " + targets.decay_source + "; worst " + Where(w, w.s_decay));
+  decay.passed = MeetsDecay(w.decay, limits);
+  checks.push_back(std::move(abscissa));
+  checks.push_back(std::move(damping));
+  checks.push_back(std::move(decay));
   checks.push_back(MakeCheck("closed_loop.recorded_damping_reproduced", damping_diff, R::kLessEqual, kReproductionTolerance, "",
                              "max |zeta recomputed - recorded| at the samples, worst " + AtS(s_damp)));
   checks.push_back(MakeCheck("closed_loop.recorded_abscissa_reproduced", abscissa_diff, R::kLessEqual, kReproductionTolerance, "",

@@ -97,22 +97,25 @@ struct SampleDesign {
   double change_to_next = 0.0;    // ‖K̂_{k+1} − K̂_k‖ / max(‖K̂_k‖, ‖K̂_{k+1}‖) (next wraps if periodic)
 };
 
-// The check between samples k and k+1 (wrapping when periodic): the gains the runtime
-// interpolates at the mid time, on the linearisation at the trajectory's point there.
+// One check between samples k and k+1 (wrapping when periodic), at one of the
+// kPointsBetweenSamples points the validation scans there (closed_loop_criteria.h): the gains
+// the runtime interpolates at s, on the linearisation at the trajectory's point there.
 struct MidpointCheck {
   double s = 0.0;
+  int interval = 0;  // k
   ClosedLoopFigures figures;
 };
 
 struct ScheduleDesign {
   ScheduleData schedule;                   // ready for GainSchedule::FromData, all fields set
   std::vector<SampleDesign> samples;
-  std::vector<MidpointCheck> midpoints;
+  std::vector<MidpointCheck> midpoints;    // every interval's points, in order of s
   double structural_alpha = 0.0;           // C_d used [1/s]
   double structural_beta = 0.0;            // [s]
   bool structural_damping_assumed = false;  // β = kAssumedStructuralBeta was assumed
-  // Every sample (or midpoint) that breaks the goal's constraints or is not strictly stable, one
-  // line each naming the sample and s. A schedule with failures must not be used.
+  // Every sample that breaks the goal's constraints, and every sample or point between samples
+  // that misses the criteria the validation checks (closed_loop_criteria.h), one line each naming
+  // the sample or interval and s. A schedule with failures must not be used.
   std::vector<std::string> failures;
   std::vector<std::string> notes;          // assumptions and flagged gain jumps, one line each
   struct Timing {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
@@ -40,7 +41,7 @@ struct ValidationCheck {
 };
 
 struct ValidationOptions {
-  int points_between_samples = 4;   // >= 1 evaluation points strictly between neighbours
+  int points_between_samples = kPointsBetweenSamples;  // >= 1 points strictly between neighbours (the design's)
   double ee_mass_variation = 0.2;   // robustness: EE mass × (1 ± this)
   std::vector<double> winch_lags = {0.01, 0.02};  // robustness: τ [s] (rate actuator only)
   int element_factor = 2;           // robustness: elements per cable × this
