@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cdpm/design/closed_loop.h"
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/version.h"
 #include "cdpm/runtime/gain_schedule.h"
@@ -79,7 +80,8 @@ TEST_F(PaperCaseDesign, MeetsTheGoalsConstraintsAtAndBetweenSamples) {
   const ScheduleDesign& d = *design_;
   for (const std::string& f : d.failures) ADD_FAILURE() << f;
   ASSERT_EQ(d.samples.size(), 6u);
-  ASSERT_EQ(d.midpoints.size(), 6u);  // periodic: the last interval wraps to sample 0
+  // The validation's points in every interval; periodic: the last interval wraps to sample 0.
+  ASSERT_EQ(d.midpoints.size(), 6u * kPointsBetweenSamples);
   for (const SampleDesign& s : d.samples) {
     EXPECT_TRUE(s.figures.stable) << s.s;
     EXPECT_LT(s.figures.spectral_abscissa, 0.0) << s.s;
