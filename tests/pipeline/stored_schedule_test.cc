@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cdpm/design/closed_loop.h"
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/runtime/gain_schedule.h"
@@ -90,7 +91,8 @@ TEST(StoredSchedule, StillMeetsItsRecordedFigures) {
 }
 
 // Between samples, the gains the runtime interpolates keep every mode strictly stable and the
-// EE modes above the decay floor (recomputed at the mid times from a fresh linearisation).
+// EE modes above the decay floor (recomputed at the validation's points between samples from a
+// fresh linearisation).
 TEST(StoredSchedule, InterpolatedGainsAreStableBetweenSamples) {
   const GainSchedule schedule = LoadGainSchedule(kStored);
   const ScheduleData& data = schedule.data();
@@ -107,18 +109,19 @@ TEST(StoredSchedule, InterpolatedGainsAreStableBetweenSamples) {
   double min_damping = 1.0;
   for (int k = 0; k < schedule.num_samples(); ++k) {
     const double next = k + 1 < schedule.num_samples() ? data.samples[k + 1].s : data.s_max;
-    const double s = 0.5 * (data.samples[k].s + next);
-    Evaluate(schedule, s, &workspace, &evaluation);
-    const TrajectoryPoint point = trajectory.Evaluate(s);
-    const NominalPoint fresh = ComputeNominalPoint(
-        model, point.position, point.acceleration, ik,
-        StructuralDamping{prov.structural_alpha, prov.structural_beta}, "mid");
-    const ClosedLoopFigures f = AnalyzeClosedLoop(
-        fresh.linear, actuator, Gains{evaluation.K_T, evaluation.K_L},
-        designed.participation_min);
-    EXPECT_TRUE(f.stable) << "s = " << s << ": spectral abscissa " << f.spectral_abscissa;
-    EXPECT_GE(f.min_ee_decay, designed.decay_min) << "s = " << s;
-    min_damping = std::min(min_damping, f.min_ee_damping);
+    for (const double s : PointsBetween(data.samples[k].s, next, kPointsBetweenSamples)) {
+      Evaluate(schedule, s, &workspace, &evaluation);
+      const TrajectoryPoint point = trajectory.Evaluate(s);
+      const NominalPoint fresh = ComputeNominalPoint(
+          model, point.position, point.acceleration, ik,
+          StructuralDamping{prov.structural_alpha, prov.structural_beta}, "between");
+      const ClosedLoopFigures f = AnalyzeClosedLoop(
+          fresh.linear, actuator, Gains{evaluation.K_T, evaluation.K_L},
+          designed.participation_min);
+      EXPECT_TRUE(f.stable) << "s = " << s << ": spectral abscissa " << f.spectral_abscissa;
+      EXPECT_GE(f.min_ee_decay, designed.decay_min) << "s = " << s;
+      min_damping = std::min(min_damping, f.min_ee_damping);
+    }
   }
   EXPECT_NEAR(min_damping, std::stod(prov.extras.at("between_samples_min_ee_damping")), 1e-6);
 }
