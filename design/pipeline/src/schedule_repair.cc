@@ -2,8 +2,8 @@
 // the criteria at one of its points between samples (closed_loop_criteria.h) gets one of its two
 // samples re-solved from the other's gains (so the pair lies on one branch). A new solution is
 // kept if it is valid and every interval it affects (PCHIP: the two on each side of the sample)
-// then meets the criteria at all its points; of the two, the better goal value. Intervals are visited in order, so the result does not depend on the thread
-// count.
+// then meets the criteria at all its points; of the two, the better goal value. Intervals are
+// visited in order, so the result does not depend on the thread count.
 #include <cmath>
 
 #include "cdpm/design/closed_loop_criteria.h"
