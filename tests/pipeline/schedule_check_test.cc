@@ -94,7 +94,7 @@ TEST(ClosedLoopCriteria, PointsAndThresholdsAreTheValidations) {
   f.spectral_abscissa = -1.0;
   f.min_ee_damping = 0.65;
   f.min_ee_decay = 1.0;
-  EXPECT_EQ(ClosedLoopShortfall(f, targets), "min EE damping 0.6500 < 0.7000");
+  EXPECT_EQ(ClosedLoopShortfall(f, targets), "min EE damping 0.65 < 0.7");
   f.min_ee_damping = 0.8;
   EXPECT_EQ(ClosedLoopShortfall(f, targets), "");
 }

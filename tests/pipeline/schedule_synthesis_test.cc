@@ -254,8 +254,10 @@ TEST(ScheduleSynthesis, UnmetDampingTargetIsAFailureNamingTheSample) {
   options.synthesis.max_iterations = 30;  // infeasible either way; keeps the test short
   const ScheduleDesign d = DesignSchedule(PaperRobot(), PaperCircle(), options);
   EXPECT_FALSE(d.ok());
-  ASSERT_EQ(d.failures.size(), 3u);
+  // The 3 samples, then every point between them (the target is missed there too).
+  ASSERT_EQ(d.failures.size(), 3u + 3u * kPointsBetweenSamples);
   EXPECT_EQ(d.failures[0].rfind("sample 0 (t = 0 s): ", 0), 0u) << d.failures[0];
+  EXPECT_EQ(d.failures[3].rfind("between samples 0 and 1 at t = ", 0), 0u) << d.failures[3];
   EXPECT_NE(d.failures[0].find("damping_target 0.7"), std::string::npos) << d.failures[0];
   for (const SampleDesign& s : d.samples) EXPECT_LT(s.figures.min_ee_damping, 0.7);
 }

@@ -30,12 +30,12 @@ std::string ClosedLoopShortfall(const ClosedLoopFigures& f, const ClosedLoopTarg
            " 1/s)";
   }
   if (!MeetsDamping(f.min_ee_damping, targets)) {
-    return "min EE damping " + FormatFixed(f.min_ee_damping, 4) + " < " +
-           FormatFixed(targets.min_ee_damping, 4);
+    return "min EE damping " + FormatSignificant(f.min_ee_damping, 7) + " < " +
+           FormatSignificant(targets.min_ee_damping, 7);
   }
   if (!MeetsDecay(f.min_ee_decay, targets)) {
-    return "min EE decay " + FormatSignificant(f.min_ee_decay, 3) + " 1/s " +
-           (targets.min_ee_decay > 0.0 ? "< " : "<= ") + FormatSignificant(targets.min_ee_decay, 3) +
+    return "min EE decay " + FormatSignificant(f.min_ee_decay, 7) + " 1/s " +
+           (targets.min_ee_decay > 0.0 ? "< " : "<= ") + FormatSignificant(targets.min_ee_decay, 7) +
            " 1/s";
   }
   return {};

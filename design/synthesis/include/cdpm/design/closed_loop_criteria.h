@@ -32,7 +32,8 @@ bool MeetsDamping(double min_ee_damping, const ClosedLoopTargets& targets);
 bool MeetsDecay(double min_ee_decay, const ClosedLoopTargets& targets);
 
 // Empty when `figures` meet all three; else the first criterion missed, one line, e.g.
-// "not strictly stable (spectral abscissa 0.00762 1/s)" or "min EE damping 0.6500 < 0.7000".
+// "not strictly stable (spectral abscissa 0.00762 1/s)" or "min EE damping 0.6999998 < 0.7"
+// (7 significant digits: a figure a hair below its target shows it).
 std::string ClosedLoopShortfall(const ClosedLoopFigures& figures, const ClosedLoopTargets& targets);
 
 }  // namespace cdpm
