@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cdpm/design/closed_loop.h"
+#include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/version.h"
 #include "cdpm/runtime/gain_schedule.h"
@@ -79,7 +80,8 @@ TEST_F(PaperCaseDesign, MeetsTheGoalsConstraintsAtAndBetweenSamples) {
   const ScheduleDesign& d = *design_;
   for (const std::string& f : d.failures) ADD_FAILURE() << f;
   ASSERT_EQ(d.samples.size(), 6u);
-  ASSERT_EQ(d.midpoints.size(), 6u);  // periodic: the last interval wraps to sample 0
+  // The validation's points in every interval; periodic: the last interval wraps to sample 0.
+  ASSERT_EQ(d.midpoints.size(), 6u * kPointsBetweenSamples);
   for (const SampleDesign& s : d.samples) {
     EXPECT_TRUE(s.figures.stable) << s.s;
     EXPECT_LT(s.figures.spectral_abscissa, 0.0) << s.s;
@@ -252,8 +254,10 @@ TEST(ScheduleSynthesis, UnmetDampingTargetIsAFailureNamingTheSample) {
   options.synthesis.max_iterations = 30;  // infeasible either way; keeps the test short
   const ScheduleDesign d = DesignSchedule(PaperRobot(), PaperCircle(), options);
   EXPECT_FALSE(d.ok());
-  ASSERT_EQ(d.failures.size(), 3u);
+  // The 3 samples, then every point between them (the target is missed there too).
+  ASSERT_EQ(d.failures.size(), 3u + 3u * kPointsBetweenSamples);
   EXPECT_EQ(d.failures[0].rfind("sample 0 (t = 0 s): ", 0), 0u) << d.failures[0];
+  EXPECT_EQ(d.failures[3].rfind("between samples 0 and 1 at t = ", 0), 0u) << d.failures[3];
   EXPECT_NE(d.failures[0].find("damping_target 0.7"), std::string::npos) << d.failures[0];
   for (const SampleDesign& s : d.samples) EXPECT_LT(s.figures.min_ee_damping, 0.7);
 }
