@@ -86,9 +86,13 @@ TEST(ClosedLoopCriteria, PointsAndThresholdsAreTheValidations) {
   const ClosedLoopTargets targets{0.7, 0.5};
   EXPECT_FALSE(MeetsStability(0.0));
   EXPECT_TRUE(MeetsStability(-1e-12));
+  // Targets hold within kTargetRelativeTolerance (an optimiser's active constraint), not beyond.
   EXPECT_TRUE(MeetsDamping(0.7, targets));
-  EXPECT_FALSE(MeetsDamping(0.7 - 1e-12, targets));
+  EXPECT_TRUE(MeetsDamping(0.7 * (1 - 0.5 * kTargetRelativeTolerance), targets));
+  EXPECT_FALSE(MeetsDamping(0.7 * (1 - 2 * kTargetRelativeTolerance), targets));
   EXPECT_TRUE(MeetsDecay(0.5, targets));
+  EXPECT_TRUE(MeetsDecay(0.5 * (1 - 0.5 * kTargetRelativeTolerance), targets));
+  EXPECT_FALSE(MeetsDecay(0.5 * (1 - 2 * kTargetRelativeTolerance), targets));
   EXPECT_FALSE(MeetsDecay(0.0, ClosedLoopTargets{0.7, 0.0}));  // σ > 0 without a floor
   ClosedLoopFigures f;
   f.spectral_abscissa = -1.0;

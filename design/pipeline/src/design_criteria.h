@@ -7,14 +7,11 @@
 
 #include "cdpm/design/closed_loop.h"
 #include "cdpm/design/gain_synthesis.h"
+#include "cdpm/design/closed_loop_criteria.h"  // kTargetRelativeTolerance
 #include "cdpm/design/gains.h"
 #include "cdpm/design/linear_model.h"
 
 namespace cdpm::detail {
-
-// A relative figure is compared with a target the optimiser holds as an active constraint with
-// its own tolerance (1e-8); stability is never given any tolerance.
-constexpr double kTargetRelativeTolerance = 1e-6;
 
 // The gains in the synthesis' normalised units, stacked: [vec(K_T)·d_ref; K_L] (N² + N),
 // d_ref = mean_i |D_ii| of `model`.

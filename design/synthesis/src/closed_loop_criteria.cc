@@ -16,12 +16,13 @@ std::vector<double> PointsBetween(double s0, double s1, int between) {
 bool MeetsStability(double spectral_abscissa) { return spectral_abscissa < 0.0; }
 
 bool MeetsDamping(double min_ee_damping, const ClosedLoopTargets& targets) {
-  return min_ee_damping >= targets.min_ee_damping;
+  return min_ee_damping >= targets.min_ee_damping * (1.0 - kTargetRelativeTolerance);
 }
 
 bool MeetsDecay(double min_ee_decay, const ClosedLoopTargets& targets) {
-  return targets.min_ee_decay > 0.0 ? min_ee_decay >= targets.min_ee_decay
-                                    : min_ee_decay > targets.min_ee_decay;
+  return targets.min_ee_decay > 0.0
+             ? min_ee_decay >= targets.min_ee_decay * (1.0 - kTargetRelativeTolerance)
+             : min_ee_decay > 0.0;
 }
 
 std::string ClosedLoopShortfall(const ClosedLoopFigures& f, const ClosedLoopTargets& targets) {

@@ -25,8 +25,14 @@ struct ClosedLoopTargets {
   double min_ee_decay = 0.0;    // [1/s]
 };
 
+// A damping or decay target is met within this relative tolerance: the optimiser holds a target as
+// an active constraint with its own tolerance (1e-8 on the normalised constraints), so a design
+// that sits on its target reads 0.69999999... for 0.7. The same tolerance everywhere (design and
+// validation; docs/synthesis.md). Stability never has one.
+constexpr double kTargetRelativeTolerance = 1e-6;
+
 // The three criteria, each on one figure (so a worst figure over many points passes exactly when
-// every point does). No tolerance: the limits are the targets themselves.
+// every point does).
 bool MeetsStability(double spectral_abscissa);  // Re λ < 0 for every eigenvalue
 bool MeetsDamping(double min_ee_damping, const ClosedLoopTargets& targets);
 bool MeetsDecay(double min_ee_decay, const ClosedLoopTargets& targets);
