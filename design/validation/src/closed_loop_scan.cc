@@ -60,19 +60,25 @@ std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const Schedul
       const TrajectoryPoint tp = context.trajectory.Evaluate(points[k]);
       Evaluate(schedule, points[k], &workspace, &evaluation);
       try {
-        Equilibrium eq;
+        const StructuralDamping damping{context.structural_alpha, context.structural_beta};
+        NominalPoint nominal;
         if (variant.recompute_ik) {
-          eq = SolveInverseKinematics(model, tp.position, tp.acceleration, context.ik,
-                                      have_previous ? &previous : nullptr);
+          // The design's nominal point (IK, tension limits, linearisation, assumed damping).
+          nominal = ComputeNominalPoint(model, tp.position, tp.acceleration, context.ik, damping,
+                                        "recomputed nominal configuration",
+                                        have_previous ? &previous : nullptr);
         } else {
           EquilibriumOptions eo;
           eo.ee_force = -variant.robot.ee_mass * tp.acceleration;
-          eq = SolveEquilibrium(model, evaluation.lengths, eo, have_previous ? &previous.x : nullptr);
+          nominal.equilibrium =
+              SolveEquilibrium(model, evaluation.lengths, eo, have_previous ? &previous.x : nullptr);
+          nominal.linear = Linearize(model, nominal.equilibrium);
+          ApplyStructuralDamping(damping, &nominal.linear);
         }
+        const Equilibrium& eq = nominal.equilibrium;
+        const LinearModel& linear = nominal.linear;
         previous = eq;
         have_previous = true;
-        LinearModel linear = Linearize(model, eq);
-        ApplyStructuralDamping(StructuralDamping{context.structural_alpha, context.structural_beta}, &linear);
         r.length_error = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
         r.figures = AnalyzeClosedLoop(linear, variant.actuator, Gains{evaluation.K_T, evaluation.K_L},
                                       context.targets.participation_min);
