@@ -198,7 +198,8 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
 
   // Scratch (the loop below does not allocate).
   Eigen::VectorXd tension_ee(num_cables), offset(num_cables), rate(num_cables),
-      command = Eigen::VectorXd::Zero(num_cables), previous_offset(num_cables);
+      command = Eigen::VectorXd::Zero(num_cables), previous_offset(num_cables),
+      length_check(num_cables);
   const detail::SimulationRecorder::Instant now{integrator->x(), integrator->v(), tension_ee,
                                                 dynamics.element_tensions(), offset, rate, command};
 
@@ -206,6 +207,20 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   // command is held from t on. `offset` and `rate` end as the winch state recorded at t: sampled
   // after the hold when `after_hold` and whenever the offsets jump (the rate is then the
   // difference quotient over the control period).
+  // A winch command that drives an unstressed length to zero (or beyond any number) has left the
+  // model's domain (docs/model.md §2): the run diverged, which is a status, not an internal error.
+  auto lengths_valid = [&](double t) {
+    lengths.Lengths(t, &length_check);
+    for (int i = 0; i < num_cables; ++i) {
+      if (std::isfinite(length_check[i]) && length_check[i] > 0.0) continue;
+      result.status = SimulationStatus::kDiverged;
+      result.message = "diverged at t = " + Num(t) + " s: the winch command drives cable " +
+                       std::to_string(i) + "'s unstressed length to " + Num(length_check[i]) + " m";
+      return false;
+    }
+    return true;
+  };
+
   auto control_instant = [&](double t, bool after_hold) {
     detail::SampleWinch(machine_winch, t, &offset, &rate);
     previous_offset = offset;
@@ -214,6 +229,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
     if (controlled) {
       vibration_controller->Step(t, tension_ee, offset, command);
       winch.Hold(t, command);
+      if (!lengths_valid(t)) return;
       // The offsets step to the command now: the integrator's stored force must see them.
       if (jumps) integrator->ForcingJumped();
     }
@@ -231,6 +247,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
     const double t0 = period * control_period;
     for (int sub = 0; sub < substeps; ++sub) {
       const double t_end = t0 + (sub + 1) * h;
+      if (!lengths_valid(t_end)) break;
       result.status = integrator->Step(t_end, h, &summary, &result.message);
       if (result.status != SimulationStatus::kCompleted) break;
       ++summary.steps;
