@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <string>
 
 #include "cdpm/design/closed_loop.h"
@@ -21,8 +20,8 @@ namespace {
 
 const std::string kStored = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
 
-// What the stored schedule was designed for: its design record, or for a file written before the
-// record existed, the provenance extras the synthesis wrote then.
+// What the stored schedule was designed for: its design record (the file is regenerated with
+// one; a stored file without it is itself a failure).
 struct DesignedFor {
   Trajectory trajectory;
   IkMethod ik = IkMethod::kSag;
@@ -31,18 +30,15 @@ struct DesignedFor {
 };
 
 DesignedFor ReadDesignedFor(const ScheduleData& data) {
-  if (data.design) {
-    const ScheduleDesignRecord& record = *data.design;
-    IkMethod ik = IkMethod::kSag;
-    EXPECT_TRUE(IkMethodFromName(record.ik, &ik)) << record.ik;
-    return {ParseTrajectoryJson(record.trajectory_json), ik, record.participation_min,
-            record.decay_min};
+  if (!data.design) {
+    ADD_FAILURE() << "schedules/paper-circle.json has no design record: regenerate it";
+    return {PaperCircle()};
   }
-  const std::map<std::string, std::string>& extras = data.provenance.extras;
+  const ScheduleDesignRecord& record = *data.design;
   IkMethod ik = IkMethod::kSag;
-  EXPECT_TRUE(IkMethodFromName(extras.at("ik"), &ik)) << extras.at("ik");
-  return {ParseTrajectoryJson(extras.at("trajectory_json")), ik,
-          std::stod(extras.at("participation_min")), std::stod(extras.at("decay_min"))};
+  EXPECT_TRUE(IkMethodFromName(record.ik, &ik)) << record.ik;
+  return {ParseTrajectoryJson(record.trajectory_json), ik, record.participation_min,
+          record.decay_min};
 }
 
 TEST(StoredSchedule, IsForTheCurrentPaperRobot) {
@@ -72,11 +68,10 @@ TEST(StoredSchedule, StillMeetsItsRecordedFigures) {
   ASSERT_EQ(model.elements_per_cable(), prov.elements_per_cable);
   for (int k = 0; k < schedule.num_samples(); ++k) {
     const ScheduleSample& sample = data.samples[k];
-    const NominalPoint fresh =
-        ComputeNominalPoint(model, trajectory.Evaluate(sample.s).position,
-                            trajectory.Evaluate(sample.s).acceleration, ik,
-                            StructuralDamping{prov.structural_alpha, prov.structural_beta},
-                            "sample " + std::to_string(k));
+    const TrajectoryPoint point = trajectory.Evaluate(sample.s);
+    const NominalPoint fresh = ComputeNominalPoint(
+        model, point.position, point.acceleration, ik,
+        StructuralDamping{prov.structural_alpha, prov.structural_beta}, "sample " + std::to_string(k));
     EXPECT_LT((fresh.equilibrium.L - sample.lengths).norm(), 1e-9) << k;
     EXPECT_LT((fresh.equilibrium.tension_ee_end - sample.tensions_ref).norm(), 1e-6) << k;
     const ClosedLoopFigures f = AnalyzeClosedLoop(fresh.linear, actuator,
@@ -86,7 +81,7 @@ TEST(StoredSchedule, StillMeetsItsRecordedFigures) {
     EXPECT_NEAR(f.spectral_abscissa, sample.spectral_abscissa,
                 1e-6 * std::fabs(sample.spectral_abscissa))
         << k;
-    EXPECT_GE(f.min_ee_decay, decay_min * (1 - 1e-6)) << k;
+    EXPECT_TRUE(MeetsDecay(f.min_ee_decay, ClosedLoopTargets{0.0, decay_min})) << k;
   }
 }
 
