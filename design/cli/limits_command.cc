@@ -115,7 +115,7 @@ int RunLimits(const std::vector<std::string>& args) {
   const NominalPoint nominal = ComputeNominalPoint(model, position, acceleration, ik, damping, "limits: " + where);
   const ModeLimitsReport report =
       AnalyzeModeLimits(model, nominal.equilibrium, nominal.linear, actuator, gains ? &*gains : nullptr, options);
-  const VibrationLqrReference vib = ComputeVibrationLqr(nominal.linear, actuator);
+  const VibrationLqrReference& vib = report.vibration;
 
   if (parser.Flag("json")) {
     nlohmann::json out = nlohmann::json::parse(ModeLimitsJson(report));

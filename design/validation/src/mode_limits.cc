@@ -13,6 +13,7 @@
 
 #include "cdpm/design/closed_loop.h"
 #include "cdpm/design/lqr.h"
+#include "cdpm/design/lqr_reference.h"
 #include "cdpm/design/modal_analysis.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
@@ -72,6 +73,54 @@ double MaxNodeDisplacement(const Eigen::VectorXd& phi) {
   return largest;
 }
 
+struct MatchedMode {
+  double damping = NAN, frequency_hz = NAN, share = NAN;
+};
+
+// For each mode of `below`, the eigenvalue of the closed-loop matrix `a_cl` (state starting with
+// Δx, ndof) whose eigenvector's displacement part x has the largest mass-weighted share
+// |φᵀ M x|² / (xᴴ M x) of the mode, assigned one-to-one greedily by share (Im λ >= 0 only).
+std::vector<MatchedMode> MatchModes(const Eigen::MatrixXd& a_cl, const LinearModel& linear, const Modes& modes,
+                                    const std::vector<ModeLimit>& below) {
+  const int ndof = linear.num_dofs();
+  const Eigen::EigenSolver<Eigen::MatrixXd> eigen(a_cl, /*computeEigenvectors=*/true);
+  CDPM_DEMAND(eigen.info() == Eigen::Success);
+  const Eigen::VectorXcd lambda = eigen.eigenvalues();
+  std::vector<int> candidates;
+  for (int k = 0; k < lambda.size(); ++k) {
+    if (lambda(k).imag() >= 0.0) candidates.push_back(k);
+  }
+  const int nm = static_cast<int>(below.size()), nc = static_cast<int>(candidates.size());
+  Eigen::MatrixXd share(nm, nc);
+  const Eigen::MatrixXcd mass = linear.mass.cast<Complex>();
+  for (int c = 0; c < nc; ++c) {
+    const Eigen::VectorXcd x = eigen.eigenvectors().col(candidates[c]).head(ndof);
+    const Eigen::VectorXcd Mx = mass * x;
+    const double norm = x.dot(Mx).real();
+    for (int i = 0; i < nm; ++i) {
+      const Complex p = modes.shapes.col(below[i].index - 1).cast<Complex>().dot(Mx);
+      share(i, c) = norm > 0.0 ? std::norm(p) / norm : 0.0;
+    }
+  }
+  std::vector<MatchedMode> out(nm);
+  std::vector<bool> mode_done(nm, false), candidate_used(nc, false);
+  for (int assigned = 0; assigned < std::min(nm, nc); ++assigned) {
+    double best = -1.0;
+    int bi = -1, bc = -1;
+    for (int i = 0; i < nm; ++i) {
+      if (mode_done[i]) continue;
+      for (int c = 0; c < nc; ++c) {
+        if (!candidate_used[c] && share(i, c) > best) best = share(i, c), bi = i, bc = c;
+      }
+    }
+    if (bi < 0) break;
+    mode_done[bi] = candidate_used[bc] = true;
+    const Complex l = lambda(candidates[bc]);
+    out[bi] = {Damping(l), l.imag() / (2.0 * M_PI), best};
+  }
+  return out;
+}
+
 // Peak winch command max_t max_i |u_i(t)| of ṡ = F s, u = −K s from s₀, sampled exactly
 // (e^{F h} once) at 64 points per period of the mode over 6 periods (the peak comes first).
 double PeakCommand(const Eigen::MatrixXd& F, const Eigen::MatrixXd& K, const Eigen::VectorXd& s0,
@@ -120,7 +169,6 @@ void ModeLimitsOptions::Validate() const {
 ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equilibrium,
                                    const LinearModel& linear, const ActuatorModel& actuator,
                                    const Gains* gains, const ModeLimitsOptions& options) {
-  using Complex = std::complex<double>;
   options.Validate();
   actuator.Validate();
   const int N = linear.num_cables(), ndof = linear.num_dofs();
@@ -181,45 +229,23 @@ ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equi
     }
   }
 
-  // With the gains: the closed-loop eigenvalue that each mode became.
+  // With the gains, and with the vibration LQR: the closed-loop eigenvalue that each mode became.
   if (gains && !report.modes.empty()) {
-    const Eigen::MatrixXd a_cl = ClosedLoopMatrix(linear, actuator, *gains);
-    const Eigen::EigenSolver<Eigen::MatrixXd> eigen(a_cl, /*computeEigenvectors=*/true);
-    CDPM_DEMAND(eigen.info() == Eigen::Success);
-    const Eigen::VectorXcd lambda = eigen.eigenvalues();
-    std::vector<int> candidates;
-    for (int k = 0; k < lambda.size(); ++k) {
-      if (lambda(k).imag() >= 0.0) candidates.push_back(k);
+    const std::vector<detail::MatchedMode> matched =
+        detail::MatchModes(ClosedLoopMatrix(linear, actuator, *gains), linear, modes, report.modes);
+    for (std::size_t i = 0; i < matched.size(); ++i) {
+      report.modes[i].scheduled_damping = matched[i].damping;
+      report.modes[i].scheduled_frequency_hz = matched[i].frequency_hz;
+      report.modes[i].scheduled_shape_share = matched[i].share;
     }
-    // share(i, c) = |φ_iᵀ M x_c|² / (x_cᴴ M x_c) over the displacement part x_c.
-    const int nm = static_cast<int>(report.modes.size()), nc = static_cast<int>(candidates.size());
-    Eigen::MatrixXd share(nm, nc);
-    for (int c = 0; c < nc; ++c) {
-      const Eigen::VectorXcd x = eigen.eigenvectors().col(candidates[c]).head(ndof);
-      const Eigen::VectorXcd Mx = linear.mass.cast<Complex>() * x;
-      const double norm = x.dot(Mx).real();
-      for (int i = 0; i < nm; ++i) {
-        const Complex p = modes.shapes.col(report.modes[i].index - 1).cast<Complex>().dot(Mx);
-        share(i, c) = norm > 0.0 ? std::norm(p) / norm : 0.0;
-      }
-    }
-    std::vector<bool> mode_done(nm, false), candidate_used(nc, false);
-    for (int assigned = 0; assigned < std::min(nm, nc); ++assigned) {
-      double best = -1.0;
-      int bi = -1, bc = -1;
-      for (int i = 0; i < nm; ++i) {
-        if (mode_done[i]) continue;
-        for (int c = 0; c < nc; ++c) {
-          if (!candidate_used[c] && share(i, c) > best) best = share(i, c), bi = i, bc = c;
-        }
-      }
-      if (bi < 0) break;
-      mode_done[bi] = candidate_used[bc] = true;
-      const Complex l = lambda(candidates[bc]);
-      report.modes[bi].scheduled_damping = detail::Damping(l);
-      report.modes[bi].scheduled_frequency_hz = l.imag() / (2.0 * M_PI);
-      report.modes[bi].scheduled_shape_share = best;
-    }
+  }
+  report.vibration = ComputeVibrationLqr(linear, actuator, options.vibration);
+  if (report.vibration.lqr.solved() && !report.modes.empty()) {
+    Eigen::MatrixXd A, B;
+    OpenLoopPlant(linear, actuator, &A, &B);
+    const std::vector<detail::MatchedMode> matched =
+        detail::MatchModes(A - B * report.vibration.lqr.K, linear, modes, report.modes);
+    for (std::size_t i = 0; i < matched.size(); ++i) report.modes[i].vibration_lqr_damping = matched[i].damping;
   }
 
   // Full-state LQR aimed at each mode alone, effort swept.
@@ -274,7 +300,7 @@ std::string ModeLimitsTable(const ModeLimitsReport& report) {
   std::ostringstream out;
   out << "mode  f [Hz]    pi      EE  zeta open  ";
   if (report.with_gains) out << "zeta sched  (f [Hz], shape)  ";
-  out << "zeta LQR best  (r, effort)         zeta LQR r_min  controllab.";
+  out << "zeta LQR best  (r, effort)         zeta LQR r_min  zeta vib-LQR  controllab.";
   for (std::size_t k = 0; k < report.sensor_set_names.size(); ++k) out << "  observ. S" << k + 1;
   out << "\n";
   for (const ModeLimit& m : report.modes) {
@@ -289,9 +315,10 @@ std::string ModeLimitsTable(const ModeLimitsReport& report) {
       out << s;
     }
     char l[128];
-    std::snprintf(l, sizeof(l), "%13s  (%8s, %8s)  %14s  %11.3e", Format(m.lqr_best_damping, "%.4f").c_str(),
+    std::snprintf(l, sizeof(l), "%13s  (%8s, %8s)  %14s  %12s  %11.3e", Format(m.lqr_best_damping, "%.4f").c_str(),
                   Format(m.lqr_best_effort_weight, "%.0e").c_str(), Format(m.lqr_best_effort, "%.2e").c_str(),
-                  Format(m.lqr_max_effort_damping, "%.4f").c_str(), m.controllability);
+                  Format(m.lqr_max_effort_damping, "%.4f").c_str(), Format(m.vibration_lqr_damping, "%.4f").c_str(),
+                  m.controllability);
     out << l;
     for (double o : m.observability) {
       char s[32];
@@ -319,6 +346,7 @@ std::string ModeLimitsJson(const ModeLimitsReport& report) {
                         {"lqr_best_effort_weight", Number(m.lqr_best_effort_weight)},
                         {"lqr_best_effort", Number(m.lqr_best_effort)},
                         {"lqr_max_effort_damping", Number(m.lqr_max_effort_damping)},
+                        {"vibration_lqr_damping", Number(m.vibration_lqr_damping)},
                         {"controllability", m.controllability},
                         {"observability", m.observability}};
     if (report.with_gains) {

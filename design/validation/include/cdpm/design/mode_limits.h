@@ -13,6 +13,7 @@
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/gains.h"
 #include "cdpm/design/linear_model.h"
+#include "cdpm/design/lqr_reference.h"
 #include "cdpm/design/sensor_outputs.h"
 #include "cdpm/design/static_equilibrium.h"
 
@@ -36,6 +37,8 @@ struct ModeLimitsOptions {
   // The sweep keeps only gains whose effort figure is at most this [m/s for rate, m for length]:
   // beyond it the "damping" is bought with winch speeds no real winch has.
   double max_effort = 1.0;
+  // Weights of the vibration LQR reference (lqr_reference.h), whose closed loop gives a column.
+  VibrationLqrOptions vibration;
   // The sensor sets of the observability columns, in order.
   std::vector<SensorSet> sensor_sets = {SensorSet{true, false, false}, SensorSet{true, true, false},
                                         SensorSet{true, true, true}};
@@ -59,6 +62,9 @@ struct ModeLimit {
   // sweep was within max_effort.
   double lqr_best_damping = NAN, lqr_best_effort_weight = NAN, lqr_best_effort = NAN;
   double lqr_max_effort_damping = NAN;  // ζ at the smallest r of the sweep that solved, effort unbounded
+  // ζ of the mode (matched as scheduled_damping) in the closed loop of the vibration LQR
+  // reference (EE displacement and winch offsets weighted; NaN if it did not solve).
+  double vibration_lqr_damping = NAN;
   // Controllability of the winches: κ = ‖φᵀ B‖² / (ω² · mean_i |D_ii|), the mode's static share of
   // the cables' axial stiffness seen from the winches (dimensionless; the EE modes of the paper case
   // have κ ~ 0.1–1). A mode with κ ≪ 1 needs winch motions ≫ its own amplitude to be damped.
@@ -75,6 +81,7 @@ struct ModeLimitsReport {
   std::vector<std::string> sensor_set_names;
   bool with_gains = false;       // the scheduled_* columns are filled
   int lqr_solves = 0, lqr_failures = 0;  // Riccati solves of the sweep, and those not solved
+  VibrationLqrReference vibration;       // the vibration LQR reference at this point
   std::vector<std::string> notes;
 };
 
