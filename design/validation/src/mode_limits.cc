@@ -239,7 +239,16 @@ ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equi
       report.modes[i].scheduled_shape_share = matched[i].share;
     }
   }
-  report.vibration = ComputeVibrationLqr(linear, actuator, options.vibration);
+  const int plant_states = ClosedLoopStateCount(ndof, N, actuator);
+  if (plant_states <= options.max_vibration_lqr_states) {
+    report.vibration = ComputeVibrationLqr(linear, actuator, options.vibration);
+  } else {
+    report.vibration.lqr.message = "not solved: " + std::to_string(plant_states) + " states > " +
+                                   std::to_string(options.max_vibration_lqr_states);
+    report.vibration.h2_cost = NAN;
+    report.vibration.impulse_cost = {NAN, NAN, NAN};
+    report.notes.push_back("the vibration LQR reference was skipped: " + report.vibration.lqr.message);
+  }
   if (report.vibration.lqr.solved() && !report.modes.empty()) {
     Eigen::MatrixXd A, B;
     OpenLoopPlant(linear, actuator, &A, &B);

@@ -44,7 +44,7 @@ struct LqrSolution {
 // A: n × n, B: n × m, Q: n × n symmetric positive semidefinite, R: m × m symmetric positive
 // definite. Throws InputError for mismatched sizes, non-finite entries, a non-symmetric Q or R, or
 // an R that is not positive definite. Cost: one complex Schur decomposition of size 2n, O(n³)
-// (≈ 0.3 s for the paper case's 106 states).
+// (a fraction of a second for the paper case's 106 states).
 LqrSolution SolveLqr(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::MatrixXd>& B,
                      const Eigen::Ref<const Eigen::MatrixXd>& Q, const Eigen::Ref<const Eigen::MatrixXd>& R,
                      double axis_tolerance = 1e-13);

@@ -39,6 +39,9 @@ struct ModeLimitsOptions {
   double max_effort = 1.0;
   // Weights of the vibration LQR reference (lqr_reference.h), whose closed loop gives a column.
   VibrationLqrOptions vibration;
+  // The vibration LQR is solved only up to this many plant states (a complex Schur form of twice
+  // the size, O(n³)); larger models (e.g. 50 elements per cable) skip it with a note.
+  int max_vibration_lqr_states = 800;
   // The sensor sets of the observability columns, in order.
   std::vector<SensorSet> sensor_sets = {SensorSet{true, false, false}, SensorSet{true, true, false},
                                         SensorSet{true, true, true}};
