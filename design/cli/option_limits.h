@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "cdpm/design/disturbance.h"
 #include "cdpm/runtime/robot_description.h"
 
 namespace cdpm::cli {
@@ -30,6 +31,7 @@ struct OptionLimits {
   double max_simulated_steps = 1e7;    // simulate: duration x control rate x steps per period
   double max_output_rows = 1e6;        // simulate: rows of timeseries.csv
   double max_memory_bytes = 4.0 * (1ull << 30);  // estimated working memory of a command
+  int max_disturbances = kDisturbanceLimits.max_disturbances;  // simulate --disturbance, per run
 };
 inline constexpr OptionLimits kOptionLimits{};
 

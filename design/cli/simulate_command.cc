@@ -8,8 +8,10 @@
 #include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
+#include "cdpm/design/schedule_validation.h"
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
+#include "cdpm/runtime/schedule_interpolator.h"
 #include "command.h"
 #include "enum_choices.h"
 #include "option_limits.h"
@@ -35,12 +37,60 @@ void PrintSummary(const SimulationSummary& s, std::FILE* out) {
   row("cable-1 midpoint range", s.cable1_midpoint_range_mm, "mm");
   std::fprintf(out, "  min tension %.4g N, slack events %d, peak winch offset %.4g mm, rate %.4g mm/s\n",
                s.min_tension_n, s.slack_events, 1e3 * s.winch_offset_peak_m, 1e3 * s.winch_rate_peak_m_s);
+  if (!s.disturbances.empty()) {
+    std::fprintf(out, "  vibration caused by the disturbances (disturbed - undisturbed twin, t in [%.4g, %.4g] s):\n",
+                 s.disturbance_window_start_s, s.disturbance_window_end_s);
+    row("caused RMS", s.caused_rms_mm, "mm");
+    row("caused peak", s.caused_peak_mm, "mm");
+    row("caused settling time", s.caused_settling_time_s, "s (5 % of the peak)");
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!s.caused_settled[axis]) std::fprintf(out, "  note: axis %c has not settled by the end\n", 'x' + axis);
+    }
+    if (s.twin_status != SimulationStatus::kCompleted) {
+      std::fprintf(out, "  twin status: %s: %s\n", SimulationStatusName(s.twin_status), s.twin_message.c_str());
+    }
+  }
   if (s.status != SimulationStatus::kCompleted) {
     std::fprintf(out, "  status: %s: %s\n", SimulationStatusName(s.status), s.message.c_str());
   }
 }
 
-int RunSimulate(const std::vector<std::string>& args) {
+// Every `--disturbance SPEC` (or --disturbance=SPEC) taken out of args, parsed; the flag is
+// repeatable, which ArgParser's flags are not.
+std::vector<Disturbance> TakeDisturbances(std::vector<std::string>* args) {
+  std::vector<Disturbance> disturbances;
+  std::vector<std::string> rest;
+  const std::string flag = "--disturbance";
+  for (std::size_t i = 0; i < args->size(); ++i) {
+    const std::string& arg = (*args)[i];
+    std::string spec;
+    if (arg == flag) {
+      if (i + 1 >= args->size()) throw InputError("simulate: --disturbance needs a value (SPEC)");
+      spec = (*args)[++i];
+    } else if (arg.rfind(flag + "=", 0) == 0) {
+      spec = arg.substr(flag.size() + 1);
+    } else {
+      rest.push_back(arg);
+      continue;
+    }
+    try {
+      disturbances.push_back(ParseDisturbance(spec));
+    } catch (const InputError& e) {
+      throw InputError("simulate: --disturbance " + spec + ": " + e.what());
+    }
+    if (static_cast<int>(disturbances.size()) > kOptionLimits.max_disturbances) {
+      throw InputError("simulate: --disturbance: at most " + std::to_string(kOptionLimits.max_disturbances) +
+                       " per run");
+    }
+  }
+  *args = std::move(rest);
+  return disturbances;
+}
+
+int RunSimulate(const std::vector<std::string>& given_args) {
+  std::vector<std::string> args = given_args;
+  const bool wants_help = std::find(args.begin(), args.end(), "--help") != args.end();
+  const std::vector<Disturbance> disturbances = wants_help ? std::vector<Disturbance>{} : TakeDisturbances(&args);
   ArgParser parser(
       "simulate",
       "Simulates the nonlinear FE model of the robot along a trajectory with a vibration\n"
@@ -71,6 +121,12 @@ int RunSimulate(const std::vector<std::string>& args) {
                    "paper controller with a hand-set decentralised gain K_T = G I [m/N] instead of "
                    "the length synthesis");
   parser.AddOption("output-interval", "S", "time-series spacing [s]; default: every control period");
+  parser.AddOption("disturbance", "SPEC",
+                   "repeatable: impulse:J,axis,t0[,duration] | payload:dm,t0 | gust:rms,fc,seed\n"
+                   "(docs/simulate-command.md, Disturbances); also runs the undisturbed twin");
+  parser.AddOption("schedule-at", "S",
+                   "with a `hold` trajectory and a schedule: the schedule's gains at s = S, frozen "
+                   "(default: its first sample)");
   parser.AddOption("out", "DIR", "output directory (created)");
   parser.AddFlag("json", "print the summary JSON on stdout");
   if (!parser.Parse(args)) return 0;
@@ -112,8 +168,30 @@ int RunSimulate(const std::vector<std::string>& args) {
                  RobotFingerprint(robot).c_str(), schedule->fingerprint().c_str());
   }
   // The trajectory and IK: the flags, else the schedule's design record, else the paper circle
-  // and sag (noted).
-  const RunContext context = ContextFromSchedule(parser, schedule ? &*schedule : nullptr);
+  // and sag (noted). A `hold` with a schedule is not the schedule's trajectory: the EE is held
+  // where the schedule has no samples, so the controller is the schedule's gains at one s, frozen,
+  // about the nominal configuration of the hold point (docs/simulate-command.md, "Holding").
+  std::optional<Trajectory> held;
+  if (parser.Has("trajectory") && schedule) {
+    Trajectory given = LoadTrajectoryFile(parser.String("trajectory"));
+    if (given.type() == "hold") held = given;
+  }
+  if (parser.Has("schedule-at") && !held) {
+    throw InputError("simulate: --schedule-at needs a `hold` --trajectory and a --schedule");
+  }
+  RunContext context;
+  if (held) {
+    context.trajectory = *held;
+    if (schedule->data().design) {
+      const ScheduleContext recorded = ReadScheduleContext(*schedule);
+      context.ik = recorded.ik;
+      context.assumed_alpha = recorded.structural_alpha;
+      context.assumed_beta = recorded.structural_beta;
+    }
+    if (parser.Has("ik")) context.ik = kIkChoices.Parse(parser, "ik");
+  } else {
+    context = ContextFromSchedule(parser, schedule ? &*schedule : nullptr);
+  }
   for (const auto& note : context.notes) std::fprintf(stderr, "simulate: note: %s\n", note.c_str());
   if (context.assumed_beta && !parser.Has("beta") &&
       (*context.assumed_alpha != robot.rayleigh_alpha || *context.assumed_beta != robot.rayleigh_beta)) {
@@ -152,6 +230,23 @@ int RunSimulate(const std::vector<std::string>& args) {
     }
   }
 
+  if (held && schedule && kind != "none") {
+    const double s_at = parser.Has("schedule-at")
+                            ? parser.Number("schedule-at", -lim.max_scheduling_value, lim.max_scheduling_value, "s")
+                            : schedule->s_min();
+    ScheduleWorkspace workspace(*schedule);
+    ScheduleEvaluation at(*schedule);
+    Evaluate(*schedule, s_at, &workspace, &at);
+    const Eigen::Vector3d p = held->Evaluate(0.0).position;
+    std::fprintf(stderr,
+                 "simulate: note: holding the EE at (%.4g, %.4g, %.4g) m with the schedule's gains at s = %.4g%s, "
+                 "frozen, about the %s IK's nominal configuration there\n",
+                 p.x(), p.y(), p.z(), at.s_used, at.clamped ? " (clamped into its range)" : "", IkMethodName(options.ik));
+    schedule = ConstantGainSchedule(robot, trajectory, options.ik, schedule->actuator(), schedule->data().winch_lag,
+                                    at.K_T, at.K_L, 2);
+  }
+
+  options.disturbances = disturbances;
   const FeModel model(robot);
   SimulationController controller;
   controller.kind = kind == "none" ? ControllerKind::kNone

@@ -6,6 +6,7 @@
 #include "cdpm/design/cable_element.h"
 #include "cdpm/design/fe_forces.h"
 #include "cdpm/runtime/demand.h"
+#include "ee_disturbance.h"
 
 namespace cdpm::detail {
 namespace {
@@ -175,6 +176,7 @@ void FeDynamics::Evaluate(double t, const Eigen::VectorXd& x, const Eigen::Vecto
   const bool damped = has_damping();
   // F − β K ẋ element by element; K assembled only when asked for.
   Assemble(x, L_, f, stiffness, damped ? &v : nullptr);
+  if (disturbance_ && f) f->tail<3>() += disturbance_->Force(t);
   if (!damped) {
     if (damping) damping->coeffs().setZero();
     return;
@@ -200,6 +202,19 @@ void FeDynamics::Mass(double t, Eigen::SparseMatrix<double>* mass) {
   UpdateLengthTerms(L_);
   CDPM_DEMAND(mass->nonZeros() == mass_.nonZeros());
   std::copy(mass_.valuePtr(), mass_.valuePtr() + mass_.nonZeros(), mass->valuePtr());
+  if (disturbance_) {
+    const double dm = disturbance_->MassChange(t);
+    for (int index : ee_mass_index_) mass->valuePtr()[index] += dm;
+  }
+}
+
+void FeDynamics::SetDisturbance(const EeDisturbance* disturbance) {
+  disturbance_ = disturbance;
+  const int ee = model_.num_dofs() - 3;
+  for (int axis = 0; axis < 3; ++axis) {
+    ee_mass_index_[axis] = ValueIndex(pattern_, ee + axis, ee + axis);
+    CDPM_DEMAND(ee_mass_index_[axis] >= 0);
+  }
 }
 
 }  // namespace cdpm::detail

@@ -16,6 +16,8 @@
 
 namespace cdpm::detail {
 
+class EeDisturbance;  // ee_disturbance.h
+
 // The unstressed lengths the machine has at time t (nominal + winch offsets).
 class LengthProgram {
  public:
@@ -50,6 +52,10 @@ class FeDynamics final : public SecondOrderSystem {
   const Eigen::MatrixXd& element_tensions() const { return element_tension_; }
   const Eigen::VectorXd& last_lengths() const { return L_; }
 
+  // External EE force and EE mass change (docs/model.md §11), added by Evaluate and Mass (not by
+  // Assemble/AssembleMass); nullptr: none. Not owned, outlives this object.
+  void SetDisturbance(const EeDisturbance* disturbance);
+
  private:
   const FeModel& model_;
   LengthProgram* lengths_;
@@ -73,6 +79,8 @@ class FeDynamics final : public SecondOrderSystem {
   Eigen::SparseMatrix<double> stiffness_, mass_;
   Eigen::VectorXd product_;
   Eigen::MatrixXd element_tension_;
+  const EeDisturbance* disturbance_ = nullptr;
+  std::array<int, 3> ee_mass_index_{{-1, -1, -1}};  // value positions of the EE's diagonal of M
 };
 
 }  // namespace cdpm::detail

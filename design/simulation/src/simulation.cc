@@ -6,10 +6,12 @@
 #include <memory>
 #include <utility>
 
+#include "cdpm/design/parallel_for.h"
 #include "cdpm/design/static_equilibrium.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/vibration_controller.h"
+#include "ee_disturbance.h"
 #include "fe_dynamics.h"
 #include "json/json_field.h"
 #include "nominal_lengths.h"
@@ -85,6 +87,10 @@ void SimulationOptions::Validate() const {
           "must be > 0 [m]");
   Require(std::isfinite(output_interval) && output_interval >= 0, "output_interval", output_interval,
           "must be >= 0 [s]");
+  Require(disturbances.size() <= static_cast<std::size_t>(kDisturbanceLimits.max_disturbances), "disturbances",
+          static_cast<double>(disturbances.size()),
+          "at most " + std::to_string(kDisturbanceLimits.max_disturbances) + " disturbances");
+  Require(twin_threads >= 1, "twin_threads", twin_threads, "must be >= 1");
 }
 
 namespace {
@@ -127,9 +133,13 @@ void CheckController(const SimulationController& controller, int num_cables) {
 
 }  // namespace
 
-SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
-                          const SimulationController& controller, const SimulationOptions& options,
-                          const SimulationInitialState* initial_state) {
+namespace {
+
+// One run with the disturbances of options (none for a twin). ee_track: nullptr, or the EE
+// position at every control instant into its columns (sized here before the loop).
+SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory,
+                              const SimulationController& controller, const SimulationOptions& options,
+                              const SimulationInitialState* initial_state, Eigen::Matrix3Xd* ee_track) {
   using Clock = std::chrono::steady_clock;
   const auto setup_start = Clock::now();
   options.Validate();
@@ -157,6 +167,9 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   const detail::Winch* machine_winch = controlled ? &winch : nullptr;
   detail::MachineLengths lengths(nominal.get(), machine_winch, num_cables);
   detail::FeDynamics dynamics(model, &lengths);
+  const detail::EeDisturbance disturbance(options.disturbances, model.robot().ee_mass,
+                                          model.robot().gravity, duration);
+  if (!disturbance.empty()) dynamics.SetDisturbance(&disturbance);
 
   Eigen::VectorXd x0, v0 = Eigen::VectorXd::Zero(ndof);
   if (initial_state != nullptr) {
@@ -240,6 +253,10 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   recorder.TrackTensions(dynamics.element_tensions(), true);
   control_instant(0.0, false);
   recorder.Record(0.0, now);
+  if (ee_track) {
+    ee_track->setConstant(3, num_periods + 1, NAN);
+    ee_track->col(0) = integrator->x().tail<3>();
+  }
   summary.setup_time_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
 
   const auto loop_start = Clock::now();
@@ -263,10 +280,86 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
     result.time_reached = t1;
     control_instant(t1, true);
     recorder.Record(t1, now);
+    if (ee_track) ee_track->col(period + 1) = integrator->x().tail<3>();
   }
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   recorder.Finish();
   return result;
+}
+
+// The vibration caused (SimulationSummary::caused_*) from the EE tracks of the disturbed run and
+// its twin, at the control instants k / control_rate.
+void SummarizeCausedVibration(const Eigen::Matrix3Xd& disturbed, const Eigen::Matrix3Xd& twin,
+                              double window_start, const SimulationOptions& options, SimulationResult* result) {
+  SimulationSummary& summary = result->summary;
+  const double rate = options.control_rate;
+  const long first = std::min<long>(static_cast<long>(std::ceil(window_start * rate - 1e-9)), disturbed.cols() - 1);
+  long end = first;  // one past the last instant both runs reached
+  while (end < disturbed.cols() && disturbed.col(end).allFinite() && twin.col(end).allFinite()) ++end;
+  summary.disturbance_window_start_s = window_start;
+  summary.disturbance_window_end_s = (end - 1) / rate;
+  summary.caused_settled.assign(3, true);
+  double largest_peak = 0.0;
+  for (long k = first; k < end; ++k) {
+    largest_peak = std::max(largest_peak, (disturbed.col(k) - twin.col(k)).cwiseAbs().maxCoeff());
+  }
+  // Settled: below 5 % of the peak over the window's last second (its last tenth if shorter).
+  const double window = (end - 1) / rate - window_start;
+  const double quiet_tail = std::min(1.0, 0.1 * window);
+  for (int axis = 0; axis < 3; ++axis) {
+    double sum_sq = 0.0, peak = 0.0;
+    for (long k = first; k < end; ++k) {
+      const double e = disturbed(axis, k) - twin(axis, k);
+      sum_sq += e * e;
+      peak = std::max(peak, std::abs(e));
+    }
+    long last_above = -1;
+    for (long k = first; k < end; ++k) {
+      if (std::abs(disturbed(axis, k) - twin(axis, k)) > 0.05 * peak) last_above = k;
+    }
+    summary.caused_rms_mm[axis] = end > first ? 1e3 * std::sqrt(sum_sq / (end - first)) : 0.0;
+    summary.caused_peak_mm[axis] = 1e3 * peak;
+    // An axis the disturbances do not excite (peak below 1e-6 of the largest axis' peak: rounding)
+    // has settling time 0.
+    if (peak <= 1e-6 * largest_peak) last_above = -1;
+    summary.caused_settling_time_s[axis] = last_above < 0 ? 0.0 : last_above / rate - window_start;
+    summary.caused_settled[axis] = summary.caused_settling_time_s[axis] <= window - quiet_tail;
+  }
+  SimulationSeries& series = result->series;
+  if (series.time.empty()) return;
+  series.caused.resize(3, static_cast<Eigen::Index>(series.time.size()));
+  for (std::size_t j = 0; j < series.time.size(); ++j) {
+    const long k = std::lround(series.time[j] * rate);
+    series.caused.col(j) = k < end ? Eigen::Vector3d(disturbed.col(k) - twin.col(k))
+                                   : Eigen::Vector3d::Constant(NAN);
+  }
+}
+
+}  // namespace
+
+SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
+                          const SimulationController& controller, const SimulationOptions& options,
+                          const SimulationInitialState* initial_state) {
+  if (options.disturbances.empty()) return SimulateOnce(model, trajectory, controller, options, initial_state, nullptr);
+  options.Validate();
+  // The disturbed run and its undisturbed twin, independent (each builds its own controller).
+  SimulationOptions twin_options = options;
+  twin_options.disturbances.clear();
+  twin_options.record_series = false;
+  SimulationResult results[2];
+  Eigen::Matrix3Xd tracks[2];
+  detail::ParallelFor(2, options.twin_threads, [&](int i) {
+    results[i] = SimulateOnce(model, trajectory, controller, i == 0 ? options : twin_options, initial_state,
+                              &tracks[i]);
+  });
+  SimulationResult& result = results[0];
+  SimulationSummary& summary = result.summary;
+  for (const Disturbance& d : options.disturbances) summary.disturbances.push_back(d.spec);
+  summary.twin_status = results[1].status;
+  summary.twin_message = results[1].message;
+  const detail::EeDisturbance disturbance(options.disturbances, model.robot().ee_mass, model.robot().gravity, 0.0);
+  SummarizeCausedVibration(tracks[0], tracks[1], disturbance.first_start(), options, &result);
+  return std::move(result);
 }
 
 }  // namespace cdpm

@@ -55,6 +55,16 @@ std::string SimulationSummaryToJson(const SimulationSummary& s) {
   j["setup_time_s"] = s.setup_time_s;
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = s.real_time_factor;
+  if (!s.disturbances.empty()) {  // docs/simulate-command.md, "Disturbances"
+    j["disturbances"] = s.disturbances;
+    j["disturbance_window_s"] = std::vector<double>{s.disturbance_window_start_s, s.disturbance_window_end_s};
+    j["caused_rms_mm"] = vec3(s.caused_rms_mm);
+    j["caused_peak_mm"] = vec3(s.caused_peak_mm);
+    j["caused_settling_time_s"] = vec3(s.caused_settling_time_s);
+    j["caused_settled"] = s.caused_settled;
+    j["twin_status"] = SimulationStatusName(s.twin_status);
+    j["twin_message"] = s.twin_message;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -70,6 +80,8 @@ std::string SimulationSeriesToCsv(const SimulationSeries& s) {
                              "winch_rate_mm_s", "command"};
   for (const char* name : per_cable)
     for (int i = 0; i < num_cables; ++i) out << ',' << name << '_' << (i + 1);
+  const bool caused = s.caused.cols() > 0 && static_cast<std::size_t>(s.caused.cols()) == s.time.size();
+  if (caused) out << ",caused_x_mm,caused_y_mm,caused_z_mm";
   out << '\n';
   for (std::size_t k = 0; k < s.time.size(); ++k) {
     const Eigen::Vector3d e = 1e3 * (s.ee_position.col(k) - s.ee_desired.col(k));
@@ -85,6 +97,7 @@ std::string SimulationSeriesToCsv(const SimulationSeries& s) {
     for (int i = 0; i < num_cables; ++i) out << ',' << 1e3 * s.delta_length(i, k);
     for (int i = 0; i < num_cables; ++i) out << ',' << 1e3 * s.winch_rate(i, k);
     for (int i = 0; i < num_cables; ++i) out << ',' << s.command(i, k);
+    if (caused) out << ',' << 1e3 * s.caused(0, k) << ',' << 1e3 * s.caused(1, k) << ',' << 1e3 * s.caused(2, k);
     out << '\n';
   }
   return out.str();

@@ -21,6 +21,8 @@ class TrajectoryCurve {
   virtual TrajectoryPoint EvaluateInside(double t) const = 0;
   // The type-specific fields of the file ("type", "radius", ...).
   virtual nlohmann::json Fields() const = 0;
+  // A non-periodic curve that EvaluateInside may continue after its duration (else it rests).
+  virtual bool continues_after_end() const { return false; }
 
   const std::string& name() const { return name_; }
   double duration() const { return duration_; }
@@ -66,12 +68,15 @@ json VectorJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.
 
 class CircleCurve final : public TrajectoryCurve {
  public:
+  // ramp_time = 0: the periodic circle; > 0: the smooth start of Trajectory::RampedCircle.
   CircleCurve(std::string name, const Eigen::Vector3d& center, double radius, double period,
-              double phase)
-      : TrajectoryCurve(std::move(name), period, true),
-        center_(center), radius_(radius), phase_(phase), omega_(2.0 * M_PI / period) {}
+              double phase, double ramp_time = 0.0)
+      : TrajectoryCurve(std::move(name), period + ramp_time, ramp_time == 0.0),
+        center_(center), radius_(radius), phase_(phase), omega_(2.0 * M_PI / period),
+        period_(period), ramp_time_(ramp_time) {}
 
   TrajectoryPoint EvaluateInside(double t) const override {
+    if (ramp_time_ > 0.0) return EvaluateRamped(t);
     const double theta = omega_ * t + phase_;
     const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0.0);
     const Eigen::Vector3d tangent(-std::sin(theta), std::cos(theta), 0.0);
@@ -83,13 +88,58 @@ class CircleCurve final : public TrajectoryCurve {
   }
 
   json Fields() const override {
-    return {{"type", "circle"}, {"center", VectorJson(center_)}, {"radius", radius_},
-            {"period", duration()}, {"phase", phase_}};
+    json fields = {{"type", "circle"}, {"center", VectorJson(center_)}, {"radius", radius_},
+                   {"period", period_}, {"phase", phase_}};
+    if (ramp_time_ > 0.0) fields["ramp_time"] = ramp_time_;
+    return fields;
+  }
+
+  bool continues_after_end() const override { return ramp_time_ > 0.0; }
+
+ private:
+  // θ(t) of Trajectory::RampedCircle (trajectory.h): the rate ω (3τ² − 2τ³) during the ramp.
+  TrajectoryPoint EvaluateRamped(double t) const {
+    double theta, rate, rate_dot;
+    if (t < ramp_time_) {
+      const double tau = t / ramp_time_;
+      theta = phase_ + omega_ * ramp_time_ * tau * tau * tau * (1.0 - 0.5 * tau);
+      rate = omega_ * tau * tau * (3.0 - 2.0 * tau);
+      rate_dot = omega_ * 6.0 * tau * (1.0 - tau) / ramp_time_;
+    } else {
+      theta = phase_ + omega_ * (t - 0.5 * ramp_time_);
+      rate = omega_;
+      rate_dot = 0.0;
+    }
+    const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0.0);
+    const Eigen::Vector3d tangent(-std::sin(theta), std::cos(theta), 0.0);
+    TrajectoryPoint point;
+    point.position = center_ + radius_ * radial;
+    point.velocity = radius_ * rate * tangent;
+    point.acceleration = radius_ * (rate_dot * tangent - rate * rate * radial);
+    return point;
+  }
+
+  Eigen::Vector3d center_;
+  double radius_, phase_, omega_, period_, ramp_time_;
+};
+
+class HoldCurve final : public TrajectoryCurve {
+ public:
+  HoldCurve(std::string name, const Eigen::Vector3d& position, double duration)
+      : TrajectoryCurve(std::move(name), duration, false), position_(position) {}
+
+  TrajectoryPoint EvaluateInside(double) const override {
+    TrajectoryPoint point;
+    point.position = position_;
+    return point;
+  }
+
+  json Fields() const override {
+    return {{"type", "hold"}, {"position", VectorJson(position_)}, {"duration", duration()}};
   }
 
  private:
-  Eigen::Vector3d center_;
-  double radius_, phase_, omega_;
+  Eigen::Vector3d position_;
 };
 
 class LineCurve final : public TrajectoryCurve {
@@ -281,6 +331,26 @@ Trajectory Trajectory::Circle(const Eigen::Vector3d& center, double radius, doub
       std::make_shared<detail::CircleCurve>(std::move(name), center, radius, period, phase));
 }
 
+Trajectory Trajectory::RampedCircle(const Eigen::Vector3d& center, double radius, double period,
+                                    double phase, double ramp_time, std::string name,
+                                    const std::string& where) {
+  detail::RequireFinite(center, where + ".center");
+  detail::RequireInRange(radius, detail::kLim.min_radius, detail::kLim.max_coordinate, "m",
+                         where + ".radius");
+  detail::RequireDuration(period, where + ".period");
+  detail::RequireInRange(phase, -detail::kLim.max_phase, detail::kLim.max_phase, "rad", where + ".phase");
+  detail::RequireDuration(ramp_time, where + ".ramp_time");
+  return Trajectory(std::make_shared<detail::CircleCurve>(std::move(name), center, radius, period,
+                                                          phase, ramp_time));
+}
+
+Trajectory Trajectory::Hold(const Eigen::Vector3d& position, double duration, std::string name,
+                            const std::string& where) {
+  detail::RequireFinite(position, where + ".position");
+  detail::RequireDuration(duration, where + ".duration");
+  return Trajectory(std::make_shared<detail::HoldCurve>(std::move(name), position, duration));
+}
+
 Trajectory Trajectory::Line(const Eigen::Vector3d& start, const Eigen::Vector3d& end,
                             double duration, std::string name, const std::string& where) {
   detail::RequireFinite(start, where + ".start");
@@ -334,6 +404,7 @@ Trajectory Trajectory::Waypoints(std::vector<double> times, std::vector<Eigen::V
 double Trajectory::duration() const { return curve_->duration(); }
 bool Trajectory::periodic() const { return curve_->periodic(); }
 const std::string& Trajectory::name() const { return curve_->name(); }
+std::string Trajectory::type() const { return curve_->Fields()["type"].get<std::string>(); }
 
 TrajectoryPoint Trajectory::Evaluate(double t) const {
   const double d = curve_->duration();
@@ -342,6 +413,7 @@ TrajectoryPoint Trajectory::Evaluate(double t) const {
     if (!(wrapped < d)) wrapped = 0.0;  // rounding of floor for t just below a multiple of d
     return curve_->EvaluateInside(wrapped);
   }
+  if (t > d && curve_->continues_after_end()) return curve_->EvaluateInside(t);
   if (t < 0.0 || t > d) {  // at rest outside the interval
     TrajectoryPoint rest;
     rest.position = curve_->EvaluateInside(t < 0.0 ? 0.0 : d).position;

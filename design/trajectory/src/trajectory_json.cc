@@ -37,7 +37,7 @@ Trajectory ParseTrajectoryJson(const std::string& json_text, const std::string& 
   root.RequireObject();
   if (root["format"].String() != "cdpm-trajectory") root["format"].FailExpected("\"cdpm-trajectory\"");
   if (root["version"].Integer(1) != 1) root["version"].FailExpected("1 (the only version)");
-  const std::string type = root["type"].OneOf({"circle", "line", "waypoints"});
+  const std::string type = root["type"].OneOf({"circle", "line", "waypoints", "hold"});
   std::string name = type;
   if (auto n = root.Optional("name")) name = n->String();
   const std::set<std::string> common = {"format", "version", "name", "type"};
@@ -46,8 +46,14 @@ Trajectory ParseTrajectoryJson(const std::string& json_text, const std::string& 
     detail::RejectUnknownFields(root, fields);
   };
   if (type == "circle") {
-    allow({"center", "radius", "period", "phase"});
+    allow({"center", "radius", "period", "phase", "ramp_time"});
     const auto phase = root.Optional("phase");
+    if (const auto ramp = root.Optional("ramp_time")) {
+      return Trajectory::RampedCircle(detail::Vector3(root["center"]), detail::AnyNumber(root["radius"]),
+                                      detail::AnyNumber(root["period"]),
+                                      phase ? detail::AnyNumber(*phase) : 0.0, detail::AnyNumber(*ramp),
+                                      name, where);
+    }
     return Trajectory::Circle(detail::Vector3(root["center"]), detail::AnyNumber(root["radius"]),
                               detail::AnyNumber(root["period"]),
                               phase ? detail::AnyNumber(*phase) : 0.0, name, where);
@@ -56,6 +62,11 @@ Trajectory ParseTrajectoryJson(const std::string& json_text, const std::string& 
     allow({"start", "end", "duration"});
     return Trajectory::Line(detail::Vector3(root["start"]), detail::Vector3(root["end"]),
                             detail::AnyNumber(root["duration"]), name, where);
+  }
+  if (type == "hold") {
+    allow({"position", "duration"});
+    return Trajectory::Hold(detail::Vector3(root["position"]), detail::AnyNumber(root["duration"]),
+                            name, where);
   }
   allow({"waypoints", "end_condition"});
   SplineEnd end = SplineEnd::kClamped;

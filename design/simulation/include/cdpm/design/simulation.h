@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "cdpm/design/disturbance.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/trajectory.h"
@@ -59,6 +60,11 @@ struct SimulationOptions {
   double newton_tolerance = 1e-10;   // [m] max |Newton correction| of a position
   double output_interval = 0.0;      // [s] time-series spacing; 0: every control period
   bool record_series = true;         // false: summary only (benchmarks)
+  // Disturbances on the EE (disturbance.h, docs/model.md §11). Non-empty: Simulate also runs the
+  // undisturbed twin (same trajectory, controller, start and robot) and reports the vibration
+  // the disturbances caused (SimulationSummary::caused_*).
+  std::vector<Disturbance> disturbances;
+  int twin_threads = 2;              // the disturbed run and its twin in parallel (1: in turn)
 
   void Validate() const;  // throws InputError naming the field, value and rule
 };
@@ -96,6 +102,9 @@ struct SimulationSeries {
   Eigen::MatrixXd delta_length;             // N × K [m], ΔL
   Eigen::MatrixXd winch_rate;               // N × K [m/s], ΔL̇
   Eigen::MatrixXd command;                  // N × K, held controller output [m/s] rate, [m] length
+  // With disturbances: the EE position minus the undisturbed twin's at the same instant, 3 × K
+  // [m] (NaN after the twin stopped); empty without disturbances.
+  Eigen::Matrix3Xd caused;
 };
 
 enum class SimulationStatus {
@@ -150,6 +159,21 @@ struct SimulationSummary {
   double wall_time_s = 0.0;       // the integration loop (setup excluded; see setup_time_s)
   double setup_time_s = 0.0;      // IK table, initial equilibrium, factorisation analysis
   double real_time_factor = 0.0;  // duration_s / wall_time_s
+  // Disturbances (docs/model.md §11, docs/simulate-command.md "Disturbances"); empty: none, no
+  // twin run, and none of the fields below is written. The vibration caused e_c(t) = x_EE(t) −
+  // x_EE,twin(t) per axis over the window t ∈ [window_start, end] at the control instants:
+  // RMS and peak |e_c| [mm]; settling time = (the last instant with |e_c| > 5 % of the axis'
+  // peak) − window_start [s] (0 for an axis not excited: peak <= 1e-6 × the largest axis' peak);
+  // settled: |e_c| stays below 5 % of the peak over the window's last second (last tenth if
+  // the window is shorter than 10 s).
+  std::vector<std::string> disturbances;  // the specs, e.g. "impulse:2,x,1"
+  double disturbance_window_start_s = 0.0, disturbance_window_end_s = 0.0;
+  Eigen::Vector3d caused_rms_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d caused_peak_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d caused_settling_time_s = Eigen::Vector3d::Zero();
+  std::vector<bool> caused_settled;  // 3
+  SimulationStatus twin_status = SimulationStatus::kCompleted;
+  std::string twin_message;
 };
 
 struct SimulationResult {

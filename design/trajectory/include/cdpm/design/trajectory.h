@@ -1,7 +1,8 @@
 #pragma once
 // End-effector trajectories p(t) for the schedule synthesis (docs/trajectory-format.md):
-// the seed's horizontal circle (the default, periodic), a straight line with a quintic time law,
-// and waypoints through a C2 cubic spline. Every trajectory gives p, ṗ, p̈ at any time.
+// the seed's horizontal circle (the default, periodic; optionally with a smooth C² start), a
+// straight line with a quintic time law, waypoints through a C2 cubic spline, and a stationary
+// hold. Every trajectory gives p, ṗ, p̈ at any time.
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -42,7 +43,8 @@ class TrajectoryCurve;  // the shape behind a Trajectory (trajectory.cc)
 
 // An immutable EE trajectory on t ∈ [0, duration()] [s]. Cheap to copy (shared, const state).
 // A periodic trajectory repeats with period duration(); a non-periodic one rests at its first
-// point before t = 0 and at its last point after duration() (zero velocity and acceleration).
+// point before t = 0 and at its last point after duration() (zero velocity and acceleration),
+// except the ramped circle, which keeps turning after duration().
 class Trajectory final {
  public:
   // Horizontal circle p = c + R (cos(ωt + φ), sin(ωt + φ), 0), ω = 2π/period; periodic.
@@ -50,6 +52,18 @@ class Trajectory final {
   static Trajectory Circle(const Eigen::Vector3d& center, double radius, double period,
                            double phase = 0.0, std::string name = "circle",
                            const std::string& where = "trajectory");
+  // The same circle with a smooth start: p = c + R (cos θ(t), sin θ(t), 0) whose angular rate
+  // ramps from 0 to ω over ramp_time T_r > 0 with the C¹ smoothstep θ̇ = ω (3τ² − 2τ³),
+  // τ = t/T_r, so θ, θ̇ and θ̈ (hence p, ṗ, p̈) are continuous:
+  //   θ(t) = φ + ω T_r (τ³ − τ⁴/2) for t < T_r,   θ(t) = φ + ω (t − T_r/2) after.
+  // Not periodic: duration = T_r + period; it keeps turning at rate ω after the duration and
+  // rests at its start point before t = 0.
+  static Trajectory RampedCircle(const Eigen::Vector3d& center, double radius, double period,
+                                 double phase, double ramp_time, std::string name = "circle",
+                                 const std::string& where = "trajectory");
+  // The EE held at `position` for `duration` [s] (ṗ = p̈ = 0); not periodic.
+  static Trajectory Hold(const Eigen::Vector3d& position, double duration, std::string name = "hold",
+                         const std::string& where = "trajectory");
   // Straight line from `start` to `end` with the quintic time law
   // s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, τ = t/duration: zero velocity and acceleration at both ends.
   static Trajectory Line(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double duration,
@@ -63,6 +77,8 @@ class Trajectory final {
   double duration() const;  // [s]
   bool periodic() const;
   const std::string& name() const;
+  // The file's "type": "circle", "line", "waypoints" or "hold".
+  std::string type() const;
   // p, ṗ, p̈ at time t [s] (any t; see the class comment outside [0, duration()]).
   TrajectoryPoint Evaluate(double t) const;
   // The trajectory file (docs/trajectory-format.md); ParseTrajectoryJson reads it back exactly.
