@@ -299,13 +299,24 @@ void SummarizeCausedVibration(const Eigen::Matrix3Xd& disturbed, const Eigen::Ma
   summary.disturbance_window_start_s = window_start;
   summary.disturbance_window_end_s = (end - 1) / rate;
   summary.caused_settled.assign(3, true);
-  double largest_peak = 0.0;
-  for (long k = first; k < end; ++k) {
-    largest_peak = std::max(largest_peak, (disturbed.col(k) - twin.col(k)).cwiseAbs().maxCoeff());
-  }
-  // Settled: below 5 % of the peak over the window's last second (its last tenth if shorter).
+  // Settled: within 5 % of the peak of its final value over the window's last second (its last
+  // tenth if shorter). The final value is 0 (the twin's motion), or with a payload step the mean
+  // over that tail (the new static deflection).
   const double window = (end - 1) / rate - window_start;
   const double quiet_tail = std::min(1.0, 0.1 * window);
+  const long tail_first = std::max(first, end - 1 - std::lround(quiet_tail * rate));
+  bool has_payload = false;
+  for (const Disturbance& d : options.disturbances) has_payload = has_payload || d.kind == DisturbanceKind::kPayload;
+  Eigen::Vector3d final_value = Eigen::Vector3d::Zero();
+  if (has_payload && end > tail_first) {
+    for (long k = tail_first; k < end; ++k) final_value += disturbed.col(k) - twin.col(k);
+    final_value /= static_cast<double>(end - tail_first);
+  }
+  Eigen::Vector3d settle_peak = Eigen::Vector3d::Zero();
+  for (long k = first; k < end; ++k) {
+    settle_peak = settle_peak.cwiseMax((disturbed.col(k) - twin.col(k) - final_value).cwiseAbs());
+  }
+  const double largest_peak = settle_peak.maxCoeff();
   for (int axis = 0; axis < 3; ++axis) {
     double sum_sq = 0.0, peak = 0.0;
     for (long k = first; k < end; ++k) {
@@ -315,13 +326,13 @@ void SummarizeCausedVibration(const Eigen::Matrix3Xd& disturbed, const Eigen::Ma
     }
     long last_above = -1;
     for (long k = first; k < end; ++k) {
-      if (std::abs(disturbed(axis, k) - twin(axis, k)) > 0.05 * peak) last_above = k;
+      if (std::abs(disturbed(axis, k) - twin(axis, k) - final_value[axis]) > 0.05 * settle_peak[axis]) last_above = k;
     }
     summary.caused_rms_mm[axis] = end > first ? 1e3 * std::sqrt(sum_sq / (end - first)) : 0.0;
     summary.caused_peak_mm[axis] = 1e3 * peak;
     // An axis the disturbances do not excite (peak below 1e-6 of the largest axis' peak: rounding)
     // has settling time 0.
-    if (peak <= 1e-6 * largest_peak) last_above = -1;
+    if (settle_peak[axis] <= 1e-6 * largest_peak) last_above = -1;
     summary.caused_settling_time_s[axis] = last_above < 0 ? 0.0 : last_above / rate - window_start;
     summary.caused_settled[axis] = summary.caused_settling_time_s[axis] <= window - quiet_tail;
   }

@@ -162,10 +162,11 @@ struct SimulationSummary {
   // Disturbances (docs/model.md §11, docs/simulate-command.md "Disturbances"); empty: none, no
   // twin run, and none of the fields below is written. The vibration caused e_c(t) = x_EE(t) −
   // x_EE,twin(t) per axis over the window t ∈ [window_start, end] at the control instants:
-  // RMS and peak |e_c| [mm]; settling time = (the last instant with |e_c| > 5 % of the axis'
-  // peak) − window_start [s] (0 for an axis not excited: peak <= 1e-6 × the largest axis' peak);
-  // settled: |e_c| stays below 5 % of the peak over the window's last second (last tenth if
-  // the window is shorter than 10 s).
+  // RMS and peak |e_c| [mm]; settling time = (the last instant with |e_c − e_f| > 5 % of the
+  // axis' peak of |e_c − e_f|) − window_start [s], e_f the final value: 0, or with a payload step
+  // the mean of e_c over the window's last second (last tenth if the window is shorter than
+  // 10 s), the new static deflection. 0 for an axis not excited (its peak <= 1e-6 × the largest
+  // axis'). Settled: the settling time ends before that last second.
   std::vector<std::string> disturbances;  // the specs, e.g. "impulse:2,x,1"
   double disturbance_window_start_s = 0.0, disturbance_window_end_s = 0.0;
   Eigen::Vector3d caused_rms_mm = Eigen::Vector3d::Zero();
