@@ -5,6 +5,7 @@
 
 #include "arg_parser.h"
 #include "cdpm/design/fe_model.h"
+#include "cdpm/design/number_format.h"
 #include "cdpm/design/paper_controller.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
@@ -246,6 +247,16 @@ int RunSimulate(const std::vector<std::string>& given_args) {
                                     at.K_T, at.K_L, 2);
   }
 
+  // A payload may not leave the EE without mass (the simulation checks it too; here the flag is named).
+  double mass_change = 0.0;
+  for (const Disturbance& d : disturbances) {
+    if (d.kind != DisturbanceKind::kPayload) continue;
+    mass_change += std::min(d.mass_change, 0.0);
+    if (!(robot.ee_mass + mass_change > 0.0)) {
+      throw InputError("simulate: --disturbance " + d.spec + ": dm: the EE mass " + FormatSignificant(robot.ee_mass, 6) +
+                       " kg must stay > 0");
+    }
+  }
   options.disturbances = disturbances;
   const FeModel model(robot);
   SimulationController controller;
