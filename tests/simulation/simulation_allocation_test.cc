@@ -39,9 +39,12 @@ struct Count {
   long factorizations;
 };
 
-Count CountedRun(const FeModel& model, const GainSchedule& schedule, double duration) {
+Count CountedRun(const FeModel& model, const GainSchedule& schedule, double duration,
+                 const std::vector<Disturbance>& disturbances = {}) {
   SimulationOptions options;
   options.duration = duration;
+  options.disturbances = disturbances;
+  options.twin_threads = 1;  // the same allocations whatever the scheduling of threads
   options.output_interval = duration;  // the series is preallocated anyway; keep it small
   long allocations = 0;
   SimulationResult r;
@@ -51,7 +54,7 @@ Count CountedRun(const FeModel& model, const GainSchedule& schedule, double dura
     allocations = guard.count();
   }
   EXPECT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
-  return {allocations, r.summary.factorizations};
+  return {allocations, r.summary.factorizations + r.summary.twin_factorizations};
 }
 
 TEST(SimulationAllocations, StepLoopAllocatesOnlyPerFactorization) {
@@ -65,6 +68,27 @@ TEST(SimulationAllocations, StepLoopAllocatesOnlyPerFactorization) {
   std::printf("allocations %ld vs %ld, factorisations %ld vs %ld\n", short_run.allocations,
               long_run.allocations, short_run.factorizations, long_run.factorizations);
   EXPECT_GT(long_run.factorizations, 0);
+  EXPECT_LE(long_run.allocations - short_run.allocations,
+            long_run.factorizations - short_run.factorizations);
+}
+
+// With disturbances (every kind) the two runs' loops stay allocation-free: the gust series, the
+// EE tracks and the caused series are sized before the loops (one allocation each, whatever the
+// duration).
+TEST(SimulationAllocations, DisturbedRunAndTwinAllocateOnlyPerFactorization) {
+  const FeModel model(PaperRobot());
+  const int n = model.num_cables();
+  const GainSchedule schedule = ConstantGainSchedule(
+      PaperRobot(), PaperCircle(), IkMethod::kSag, ActuatorKind::kRate, 0.0,
+      -3e-3 * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Ones(n), 10);
+  const std::vector<Disturbance> disturbances = {ParseDisturbance("impulse:0.5,x,0.1"),
+                                                 ParseDisturbance("payload:1,0.2"),
+                                                 ParseDisturbance("gust:1,2,3")};
+  const Count short_run = CountedRun(model, schedule, 0.5, disturbances);
+  const Count long_run = CountedRun(model, schedule, 1.0, disturbances);
+  std::printf("disturbed: allocations %ld vs %ld, factorisations %ld vs %ld\n", short_run.allocations,
+              long_run.allocations, short_run.factorizations, long_run.factorizations);
+  EXPECT_GT(short_run.allocations, 0);
   EXPECT_LE(long_run.allocations - short_run.allocations,
             long_run.factorizations - short_run.factorizations);
 }

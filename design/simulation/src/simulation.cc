@@ -368,6 +368,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   for (const Disturbance& d : options.disturbances) summary.disturbances.push_back(d.spec);
   summary.twin_status = results[1].status;
   summary.twin_message = results[1].message;
+  summary.twin_factorizations = results[1].summary.factorizations;
   const detail::EeDisturbance disturbance(options.disturbances, model.robot().ee_mass, model.robot().gravity, 0.0);
   SummarizeCausedVibration(tracks[0], tracks[1], disturbance.first_start(), options, &result);
   return std::move(result);

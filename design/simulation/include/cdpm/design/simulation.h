@@ -175,6 +175,7 @@ struct SimulationSummary {
   std::vector<bool> caused_settled;  // 3
   SimulationStatus twin_status = SimulationStatus::kCompleted;
   std::string twin_message;
+  long twin_factorizations = 0;  // the twin run's (not written to summary.json)
 };
 
 struct SimulationResult {
