@@ -53,6 +53,14 @@ struct DesignState {
   std::vector<NominalPoint> nominal, between_nominal;  // at plan.times, plan.between_times
   std::vector<SynthesisResult> results;            // the current gains of every sample
   std::vector<bool> smoothed;                      // replaced by smoothing or repair
+  // Every re-solve of the smoothing so far (schedule_smoothing.cc): a later pass that asks the same
+  // sample from the same start gets the same result without solving again.
+  struct SmoothingTrial {
+    int k;
+    Gains start;
+    SynthesisResult result;
+  };
+  std::vector<SmoothingTrial> smoothing_trials;
   // Where the structural damping came from: "robot", "given", "assumed" or "none"
   // (ScheduleDesignRecord::structural_damping).
   std::string structural_damping;

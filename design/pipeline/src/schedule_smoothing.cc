@@ -2,12 +2,22 @@
 // have no neighbour of that colour, so a colour is re-solved in parallel against fixed neighbours
 // (SamplePlan::Colour). Deterministic: the colours depend on K alone.
 #include <cmath>
+#include <cstring>
 
 #include "cdpm/design/parallel_for.h"
 #include "design_phases.h"
 
 namespace cdpm::detail {
 namespace {
+
+// Bit for bit (a signed zero or a NaN payload is a different start).
+bool SameGains(const Gains& a, const Gains& b) {
+  const auto same = [](const auto& x, const auto& y) {
+    return x.rows() == y.rows() && x.cols() == y.cols() &&
+           std::memcmp(x.data(), y.data(), sizeof(double) * static_cast<std::size_t>(x.size())) == 0;
+  };
+  return same(a.K_T, b.K_T) && same(a.K_L, b.K_L);
+}
 
 Gains Mean(const Gains& a, const Gains& b) { return Gains{0.5 * (a.K_T + b.K_T), 0.5 * (a.K_L + b.K_L)}; }
 
@@ -58,12 +68,28 @@ bool SmoothColour(DesignState* state, int colour) {
     if (best >= 0) tasks.push_back({k, results[best].gains, {}});
   }
   if (tasks.empty()) return false;
-  state->progress.Start("smoothing", static_cast<int>(tasks.size()));
-  ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
-    tasks[j].result = SynthesizeGains(state->Linear(tasks[j].k), options.actuator, options.synthesis,
-                                      &tasks[j].start);
+  // SynthesizeGains is a function of (sample, start) alone: a start already tried at a sample
+  // (an earlier pass, or twice in this colour) is not solved again. Later passes mostly repeat
+  // the starts of unchanged neighbours, so this saves about half of the re-solves, bit for bit.
+  std::vector<int> source(tasks.size(), -1);  // index into smoothing_trials
+  std::vector<int> unsolved;                  // tasks to solve, each with a new trial slot
+  std::vector<DesignState::SmoothingTrial>& trials = state->smoothing_trials;
+  for (std::size_t j = 0; j < tasks.size(); ++j) {
+    for (std::size_t i = 0; i < trials.size() && source[j] < 0; ++i) {
+      if (trials[i].k == tasks[j].k && SameGains(trials[i].start, tasks[j].start)) source[j] = static_cast<int>(i);
+    }
+    if (source[j] >= 0) continue;
+    source[j] = static_cast<int>(trials.size());
+    trials.push_back({tasks[j].k, tasks[j].start, {}});
+    unsolved.push_back(source[j]);
+  }
+  state->progress.Start("smoothing", static_cast<int>(unsolved.size()));
+  ParallelFor(static_cast<int>(unsolved.size()), options.threads, [&](int j) {
+    DesignState::SmoothingTrial& trial = trials[unsolved[j]];
+    trial.result = SynthesizeGains(state->Linear(trial.k), options.actuator, options.synthesis, &trial.start);
     state->progress.Tick();
   });
+  for (std::size_t j = 0; j < tasks.size(); ++j) tasks[j].result = trials[source[j]].result;
   for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic
     const int k = task.k;
     const SynthesisResult& candidate = task.result;
