@@ -35,8 +35,33 @@ const char* ScheduleRangeName(ScheduleRange range) {
 
 namespace {
 
+// d − q·period for a whole number q when it lies in [0, period): then it is the remainder of
+// d / period, which is exactly representable, so the one rounding of std::fma leaves it exact
+// (the same bits as std::fmod). NaN when q is not the quotient.
+double RemainderWithQuotient(double d, double period, double q) {
+  const double r = std::fma(-q, period, d);
+  return r >= 0 && r < period ? r : NAN;
+}
+
+// d mod period for d >= 2 period, exactly as std::fmod gives it; the quotient of the previous
+// call (then its successor: s moving forward) is tried before std::fmod.
+double WrapFar(double d, double period, ScheduleWorkspace* workspace) {
+  double& q = workspace->wrap_periods;
+  double r = RemainderWithQuotient(d, period, q);
+  if (r == r) return r;
+  r = RemainderWithQuotient(d, period, q + 1);
+  if (r == r) {
+    q += 1;
+    return r;
+  }
+  r = std::fmod(d, period);
+  q = std::nearbyint((d - r) / period);  // a guess for the next call
+  return r;
+}
+
 // s mapped into [s_min, s_max] and where it fell.
-double MapIntoRange(const GainSchedule& schedule, double s, ScheduleRange* range) {
+double MapIntoRange(const GainSchedule& schedule, double s, ScheduleWorkspace* workspace,
+                    ScheduleRange* range) {
   const double s_min = schedule.s_min(), s_max = schedule.s_max();
   *range = ScheduleRange::kInside;
   if (!std::isfinite(s)) {
@@ -47,7 +72,9 @@ double MapIntoRange(const GainSchedule& schedule, double s, ScheduleRange* range
     if (s >= s_min && s < s_max) return s;
     const double period = s_max - s_min, d = s - s_min;
     // The remainder, exact: within the next period d − period is (Sterbenz), else std::fmod.
-    double u = d >= period && d < 2 * period ? d - period : std::fmod(d, period);
+    double u = d >= period && d < 2 * period ? d - period
+               : d >= 2 * period                 ? WrapFar(d, period, workspace)
+                                                 : std::fmod(d, period);
     if (u < 0) u += s_max - s_min;
     // Rounding of s_min + u may step past s_max by an ulp; the seam value is the same there.
     return std::min(s_min + u, s_max);
@@ -63,17 +90,18 @@ double MapIntoRange(const GainSchedule& schedule, double s, ScheduleRange* range
   return s;
 }
 
-// k with knots[k] <= s <= knots[k + 1]: the hint and its successor (consecutive calls), then the
-// uniform-grid guess and its neighbours (random s), then bisection.
+// k with knots[k] <= s <= knots[k + 1]: the uniform-grid guess (right for consecutive and random
+// s alike on a uniform grid, so the branch stays predictable), the hint and its successor
+// (consecutive calls on a non-uniform grid), the guess's neighbours, then bisection.
 int FindInterval(const std::vector<double>& knots, double s, const ScheduleWorkspace& workspace) {
   const int last = static_cast<int>(knots.size()) - 2;
   const auto inside = [&](int k) { return k >= 0 && k <= last && knots[k] <= s && (s < knots[k + 1] || k == last); };
-  const int hint = workspace.interval_hint;
-  if (inside(hint)) return hint;
-  if (inside(hint + 1)) return hint + 1;
   const double u = (s - workspace.grid_origin) * workspace.grid_scale;  // s is finite
   const int guess = u <= 0 ? 0 : u >= last ? last : static_cast<int>(u);
   if (inside(guess)) return guess;
+  const int hint = workspace.interval_hint;
+  if (inside(hint)) return hint;
+  if (inside(hint + 1)) return hint + 1;
   if (inside(guess + 1)) return guess + 1;
   if (inside(guess - 1)) return guess - 1;
   const int k = static_cast<int>(std::upper_bound(knots.begin(), knots.end(), s) - knots.begin()) - 1;
@@ -114,7 +142,7 @@ void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspa
   CDPM_DEMAND(workspace->num_cables == n && out->K_T.rows() == n && out->K_T.cols() == n &&
               out->K_L.size() == n && out->lengths.size() == n && out->tensions_ref.size() == n);
   const ScheduleTables& tables = schedule.tables();
-  out->s_used = MapIntoRange(schedule, s, &out->range);
+  out->s_used = MapIntoRange(schedule, s, workspace, &out->range);
   out->clamped = out->range != ScheduleRange::kInside;
   const int k = FindInterval(tables.knots, out->s_used, *workspace);
   workspace->interval_hint = k;

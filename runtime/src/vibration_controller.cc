@@ -10,6 +10,39 @@
 
 namespace cdpm {
 
+namespace {
+
+struct LawInputs {
+  const double* k_t;        // N × N, column-major
+  const double* k_l;        // N
+  const double* reference;  // T_ref(s), N
+  const double* measured;   // N
+  const double* offsets;    // N, or nullptr for the length actuator
+  double command_min, command_max;
+};
+
+// u = −K_T ΔT (− diag(K_L) ΔL), saturated, into command; returns the entries cut. Plain loops
+// (N is small: Eigen's general product costs more than the sum); kN > 0 fixes N = kN at compile
+// time, 0 takes n.
+template <int kN>
+int ApplyLaw(const LawInputs& in, int n_runtime, double* delta, double* command) {
+  const int n = kN > 0 ? kN : n_runtime;
+  for (int j = 0; j < n; ++j) delta[j] = in.measured[j] - in.reference[j];
+  int saturated = 0;
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += in.k_t[j * n + i] * delta[j];
+    double u = -sum;
+    if (in.offsets) u -= in.k_l[i] * in.offsets[i];
+    const double limited = std::clamp(u, in.command_min, in.command_max);
+    saturated += limited != u;
+    command[i] = limited;
+  }
+  return saturated;
+}
+
+}  // namespace
+
 void ControllerOptions::Validate() const {
   using detail::ShortestDouble;
   if (std::isnan(command_min) || command_min == std::numeric_limits<double>::infinity()) {
@@ -57,20 +90,18 @@ ControllerStatus VibrationController::Step(double s,
   evaluation_complete_ = false;
   status.range = evaluation_.range;
   status.clamped = evaluation_.clamped;
-  // Plain loops over the N entries (N is small: Eigen's general product costs more than the sum).
+  const LawInputs law{evaluation_.K_T.data(), evaluation_.K_L.data(), evaluation_.tensions_ref.data(),
+                      measured,         rate ? offsets : nullptr,  options_.command_min,
+                      options_.command_max};
   double* delta = delta_tension_.data();
-  const double* reference = evaluation_.tensions_ref.data();
-  for (int j = 0; j < n; ++j) delta[j] = measured[j] - reference[j];
-  const double* k_t = evaluation_.K_T.data();  // column-major
-  const double* k_l = evaluation_.K_L.data();
-  for (int i = 0; i < n; ++i) {
-    double sum = 0.0;
-    for (int j = 0; j < n; ++j) sum += k_t[j * n + i] * delta[j];
-    double u = -sum;
-    if (rate) u -= k_l[i] * offsets[i];
-    const double limited = std::clamp(u, options_.command_min, options_.command_max);
-    status.num_saturated += limited != u;
-    command[i] = limited;
+  double* out = command.data();
+  // The common cable counts unrolled at compile time (the same operations in the same order).
+  switch (n) {
+    case 3: status.num_saturated = ApplyLaw<3>(law, 3, delta, out); break;
+    case 4: status.num_saturated = ApplyLaw<4>(law, 4, delta, out); break;
+    case 6: status.num_saturated = ApplyLaw<6>(law, 6, delta, out); break;
+    case 8: status.num_saturated = ApplyLaw<8>(law, 8, delta, out); break;
+    default: status.num_saturated = ApplyLaw<0>(law, n, delta, out); break;
   }
   return status;
 }

@@ -219,6 +219,31 @@ TEST(ScheduleInterpolator, IntervalHintNeverChangesTheResult) {
 // The nominal lengths along the circle are sinusoids; the periodic C2 spline interpolates them to
 // O(h^4): |error| <= (5/384) h^4 max|f^(4)| (Hall and Meyer, J. Approx. Theory 16, 1976; de Boor,
 // A Practical Guide to Splines, ch. IV), while PCHIP, which flattens every extremum, errs by O(h^2).
+// Far beyond the first periods the wrap reuses the previous call's period count (std::fma);
+// it must give std::fmod's remainder bit for bit, forwards, backwards and after jumps.
+TEST(ScheduleInterpolator, WrapFarFromTheFirstPeriodIsExactlyTheRemainder) {
+  const double s_min = 0.0, s_max = 5.6, period = s_max - s_min;
+  const GainSchedule schedule =
+      GainSchedule::FromData(MakeSchedule(Knots(), Smooth, Interpolation::kPchip, true, s_max));
+  ScheduleWorkspace workspace(schedule);
+  ScheduleEvaluation out(schedule);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> jump(-1e6, 1e6);
+  std::vector<double> s_values;
+  for (int k = 0; k < 20000; ++k) s_values.push_back(3 * period + 1e-3 * k);  // crosses 3 seams
+  for (int k = 0; k < 2000; ++k) s_values.push_back(1e4 - 1e-3 * k);         // backwards
+  for (int k = 0; k < 2000; ++k) s_values.push_back(jump(random));
+  s_values.push_back(100 * period);  // an exact multiple: the seam
+  for (const double s : s_values) {
+    Evaluate(schedule, s, &workspace, &out);
+    double u = std::fmod(s - s_min, period);
+    if (u < 0) u += period;
+    const double expected = std::min(s_min + u, s_max);
+    ASSERT_EQ(out.s_used, expected) << "s = " << s;
+    ASSERT_EQ(out.range, ScheduleRange::kInside);
+  }
+}
+
 TEST(ScheduleInterpolator, PeriodicSplineMeetsItsErrorBoundOnASinusoid) {
   constexpr double kPeriod = 10.0, kAmplitude = 0.75;
   constexpr int kSamples = 40;

@@ -19,6 +19,9 @@ struct ScheduleWorkspace {
   // grid of knots and close on a near-uniform one; a miss falls back to bisection.
   double grid_origin = 0.0;
   double grid_scale = 0.0;
+  // Periodic schedules: the number of whole periods in s − s_min at the last call beyond the
+  // second period, tried first (then the next) before std::fmod; a guess, always checked.
+  double wrap_periods = 0.0;
 };
 
 // The parts of the schedule Evaluate writes (bit flags; the others keep their previous values).

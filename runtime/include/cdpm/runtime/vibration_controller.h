@@ -48,6 +48,9 @@ class VibrationController final {
   // The schedule evaluated by the last Step (K_T(s), T_ref(s), ...). Step interpolates only what
   // the law needs (the gains and T_ref); the first call after a Step completes the rest (L(s), the
   // nominal EE position) with the same values Evaluate gives. noexcept and allocation-free.
+  // Not thread-safe despite const: that first call writes the controller's evaluation, so call it
+  // from the thread that calls Step (or synchronise both); the reference stays valid until the
+  // next Step, which overwrites what it refers to.
   const ScheduleEvaluation& last_evaluation() const noexcept;
 
  private:
