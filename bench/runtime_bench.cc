@@ -8,6 +8,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "cdpm/runtime/vibration_controller.h"
+#include "json/json_field.h"
 
 namespace cdpm {
 namespace {
@@ -89,6 +90,20 @@ void BM_Parse1000Samples(benchmark::State& state) {
   state.SetLabel(std::to_string(text.size() / 1024) + " KiB");
 }
 BENCHMARK(BM_Parse1000Samples)->Unit(benchmark::kMillisecond);
+
+// What bounds the load: nlohmann's DOM of the same text, with the reader's duplicate-key check
+// (detail::ParseJsonText) and without (nlohmann::json::parse); the rest of BM_Parse1000Samples is
+// the conversion to ScheduleData and GainSchedule::FromData.
+void BM_Parse1000SamplesJsonOnly(benchmark::State& state) {
+  const std::string text = Schedule1000Text();
+  const bool checked = state.range(0) != 0;
+  for (auto _ : state) {
+    nlohmann::json document = checked ? detail::ParseJsonText(text, "schedule") : nlohmann::json::parse(text);
+    benchmark::DoNotOptimize(&document);
+  }
+  state.SetLabel(checked ? "detail::ParseJsonText (duplicate-key check)" : "nlohmann::json::parse");
+}
+BENCHMARK(BM_Parse1000SamplesJsonOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_Load1000SampleFile(benchmark::State& state) {
   const std::string path = "/tmp/cdpm_runtime_bench_1000.json";
