@@ -1,5 +1,6 @@
 // Reading a schedule file: ParseGainSchedule / LoadGainSchedule (docs/schedule-format.md). The
 // reader checks types and shapes; GainSchedule::FromData checks the rules.
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -27,24 +28,68 @@ ActuatorKind ParseActuatorKind(const JsonField& field) {
   return kind;
 }
 
+// The samples are most of a schedule file. A well-formed field is read straight from the JSON
+// value; anything else goes through JsonField, which builds the path of every entry it reads
+// (one string per number: a quarter of the load time of 1000 samples) and names what is wrong.
+bool ReadFiniteNumber(const nlohmann::json& value, double* out) {
+  if (!value.is_number()) return false;
+  *out = value.get<double>();
+  return std::isfinite(*out);
+}
+
+template <typename Row>
+bool ReadFiniteNumbers(const nlohmann::json& value, int size, Row&& out) {
+  if (!value.is_array() || value.size() != static_cast<std::size_t>(size)) return false;
+  for (int i = 0; i < size; ++i) {
+    if (!ReadFiniteNumber(value[static_cast<std::size_t>(i)], &out[i])) return false;
+  }
+  return true;
+}
+
+const nlohmann::json* Find(const JsonField& object, const char* key) {
+  const auto it = object.json().find(key);
+  return it == object.json().end() ? nullptr : &*it;
+}
+
+double NumberField(const JsonField& f, const char* key) {
+  double x = 0.0;
+  const nlohmann::json* value = Find(f, key);
+  return value && ReadFiniteNumber(*value, &x) ? x : f[key].Number();
+}
+
+Eigen::VectorXd VectorField(const JsonField& f, const char* key, int size) {
+  Eigen::VectorXd v(size);
+  const nlohmann::json* value = Find(f, key);
+  return value && ReadFiniteNumbers(*value, size, v) ? v : f[key].Vector(static_cast<std::size_t>(size));
+}
+
+Eigen::MatrixXd MatrixField(const JsonField& f, const char* key, int n) {  // n rows of n
+  Eigen::MatrixXd m(n, n);
+  const nlohmann::json* value = Find(f, key);
+  bool fast = value && value->is_array() && value->size() == static_cast<std::size_t>(n);
+  for (int i = 0; i < n && fast; ++i) fast = ReadFiniteNumbers((*value)[static_cast<std::size_t>(i)], n, m.row(i));
+  if (fast) return m;
+  const JsonField rows = f[key];
+  rows.RequireArraySize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) m.row(i) = rows[static_cast<std::size_t>(i)].Vector(n).transpose();
+  return m;
+}
+
 ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
   f.RequireObject();
   ScheduleSample x;
-  x.s = f["s"].Number();
-  x.ee_position = f["ee_position"].Vector(3);
-  x.lengths = f["lengths"].Vector(n);
-  x.tensions_ref = f["tensions_ref"].Vector(n);
-  const JsonField k_t = f["K_T"];
-  k_t.RequireArraySize(static_cast<std::size_t>(n));
-  x.K_T.resize(n, n);
-  for (int i = 0; i < n; ++i) x.K_T.row(i) = k_t[static_cast<std::size_t>(i)].Vector(n).transpose();
+  x.s = NumberField(f, "s");
+  x.ee_position = VectorField(f, "ee_position", 3);
+  x.lengths = VectorField(f, "lengths", n);
+  x.tensions_ref = VectorField(f, "tensions_ref", n);
+  x.K_T = MatrixField(f, "K_T", n);
   if (actuator == ActuatorKind::kRate) {
-    x.K_L = f["K_L"].Vector(n);
+    x.K_L = VectorField(f, "K_L", n);
   } else if (auto k_l = f.Optional("K_L")) {
     x.K_L = k_l->Vector(n);
   }
-  x.min_ee_damping = f["min_ee_damping"].Number();
-  x.spectral_abscissa = f["spectral_abscissa"].Number();
+  x.min_ee_damping = NumberField(f, "min_ee_damping");
+  x.spectral_abscissa = NumberField(f, "spectral_abscissa");
   return x;
 }
 
