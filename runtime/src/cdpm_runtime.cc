@@ -9,6 +9,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "cdpm/runtime/vibration_controller.h"
+#include "cdpm/runtime/workspace_schedule.h"
 
 struct cdpm_schedule {
   explicit cdpm_schedule(cdpm::GainSchedule s)
@@ -20,6 +21,16 @@ struct cdpm_schedule {
 
 struct cdpm_controller {
   cdpm::VibrationController controller;
+};
+
+struct cdpm_workspace_schedule {
+  explicit cdpm_workspace_schedule(cdpm::WorkspaceSchedule s) : schedule(std::move(s)), evaluation(schedule) {}
+  cdpm::WorkspaceSchedule schedule;
+  cdpm::WorkspaceEvaluation evaluation;
+};
+
+struct cdpm_workspace_controller {
+  cdpm::WorkspaceVibrationController controller;
 };
 
 namespace {
@@ -142,6 +153,116 @@ int cdpm_controller_step(cdpm_controller* c, double s, const double* measured_te
   if (status != nullptr) {
     status->range = static_cast<int>(result.range);
     status->clamped = result.clamped ? 1 : 0;
+    status->inputs_finite = result.inputs_finite ? 1 : 0;
+    status->num_saturated = result.num_saturated;
+  }
+  return 0;
+}
+
+cdpm_workspace_schedule* cdpm_workspace_schedule_load(const char* path, char* error, size_t error_size) {
+  if (path == nullptr) {
+    WriteError("cdpm_workspace_schedule_load: path is NULL", error, error_size);
+    return nullptr;
+  }
+  return Create<cdpm_workspace_schedule>(
+      [&] { return new cdpm_workspace_schedule(cdpm::LoadWorkspaceSchedule(path)); }, error, error_size);
+}
+
+cdpm_workspace_schedule* cdpm_workspace_schedule_parse(const char* text, size_t length, char* error,
+                                                       size_t error_size) {
+  if (text == nullptr) {
+    WriteError("cdpm_workspace_schedule_parse: text is NULL", error, error_size);
+    return nullptr;
+  }
+  return Create<cdpm_workspace_schedule>(
+      [&] { return new cdpm_workspace_schedule(cdpm::ParseWorkspaceSchedule(std::string(text, length))); },
+      error, error_size);
+}
+
+void cdpm_workspace_schedule_destroy(cdpm_workspace_schedule* schedule) { delete schedule; }
+
+int cdpm_workspace_schedule_num_cables(const cdpm_workspace_schedule* s) {
+  return s ? s->schedule.num_cables() : 0;
+}
+int cdpm_workspace_schedule_num_nodes(const cdpm_workspace_schedule* s) {
+  return s ? s->schedule.num_nodes() : 0;
+}
+int cdpm_workspace_schedule_actuator(const cdpm_workspace_schedule* s) {
+  return s && s->schedule.actuator() == cdpm::ActuatorKind::kLength ? CDPM_ACTUATOR_LENGTH
+                                                                     : CDPM_ACTUATOR_RATE;
+}
+
+int cdpm_workspace_schedule_box(const cdpm_workspace_schedule* s, double* box_min, double* box_max) {
+  if (s == nullptr || box_min == nullptr || box_max == nullptr) return -1;
+  for (int d = 0; d < 3; ++d) {
+    box_min[d] = s->schedule.box_min()[d];
+    box_max[d] = s->schedule.box_max()[d];
+  }
+  return 0;
+}
+
+int cdpm_workspace_schedule_evaluate(cdpm_workspace_schedule* s, const double* p_cmd, const double* a_cmd,
+                                     double* K_T, double* K_L, double* lengths, double* tensions_ref) {
+  if (s == nullptr || p_cmd == nullptr) return -1;
+  const Eigen::Vector3d p(p_cmd[0], p_cmd[1], p_cmd[2]);
+  const Eigen::Vector3d a = a_cmd ? Eigen::Vector3d(a_cmd[0], a_cmd[1], a_cmd[2]) : Eigen::Vector3d::Zero();
+  cdpm::EvaluateWorkspace(s->schedule, p, a, &s->evaluation);
+  const cdpm::WorkspaceEvaluation& e = s->evaluation;
+  const int n = s->schedule.num_cables();
+  if (K_T != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) K_T[i * n + j] = e.K_T(i, j);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (K_L != nullptr) K_L[i] = e.K_L[i];
+    if (lengths != nullptr) lengths[i] = e.lengths[i];
+    if (tensions_ref != nullptr) tensions_ref[i] = e.tensions_ref[i];
+  }
+  return static_cast<int>(e.status);
+}
+
+cdpm_workspace_controller* cdpm_workspace_controller_create(const cdpm_workspace_schedule* schedule,
+                                                            double command_min, double command_max,
+                                                            char* error, size_t error_size) {
+  if (schedule == nullptr) {
+    WriteError("cdpm_workspace_controller_create: schedule is NULL", error, error_size);
+    return nullptr;
+  }
+  return Create<cdpm_workspace_controller>(
+      [&] {
+        cdpm::ControllerOptions options;
+        options.command_min = command_min;
+        options.command_max = command_max;
+        return new cdpm_workspace_controller{cdpm::WorkspaceVibrationController(schedule->schedule, options)};
+      },
+      error, error_size);
+}
+
+void cdpm_workspace_controller_destroy(cdpm_workspace_controller* controller) { delete controller; }
+
+int cdpm_workspace_controller_step(cdpm_workspace_controller* c, const double* p_cmd, const double* a_cmd,
+                                   const double* measured_tensions, const double* length_offsets,
+                                   double* command, double* nominal_lengths,
+                                   cdpm_workspace_step_status* status) {
+  if (c == nullptr || p_cmd == nullptr || measured_tensions == nullptr || command == nullptr) return -1;
+  const int n = c->controller.num_cables();
+  const bool rate = c->controller.schedule().actuator() == cdpm::ActuatorKind::kRate;
+  if (rate && length_offsets == nullptr) return -1;
+  const Eigen::Vector3d p(p_cmd[0], p_cmd[1], p_cmd[2]);
+  const Eigen::Vector3d a = a_cmd ? Eigen::Vector3d(a_cmd[0], a_cmd[1], a_cmd[2]) : Eigen::Vector3d::Zero();
+  const Eigen::Map<const Eigen::VectorXd> tensions(measured_tensions, n);
+  const Eigen::Map<const Eigen::VectorXd> offsets(length_offsets, length_offsets ? n : 0);
+  Eigen::Map<Eigen::VectorXd> out(command, n);
+  const cdpm::WorkspaceControllerStatus result = c->controller.Step(p, a, tensions, offsets, out);
+  if (nominal_lengths != nullptr) {
+    const cdpm::WorkspaceEvaluation& e = c->controller.last_evaluation();
+    for (int i = 0; i < n; ++i) nominal_lengths[i] = e.lengths[i];
+  }
+  if (status != nullptr) {
+    status->status = result.status;
+    status->clamped = result.clamped ? 1 : 0;
+    status->infeasible_cell = result.infeasible_cell ? 1 : 0;
     status->inputs_finite = result.inputs_finite ? 1 : 0;
     status->num_saturated = result.num_saturated;
   }

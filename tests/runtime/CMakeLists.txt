@@ -9,7 +9,8 @@ set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
 target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(c_api_test PRIVATE cdpm::runtime m)
 add_test(NAME c_api_test COMMAND c_api_test ${PROJECT_SOURCE_DIR}/examples/schedules/example-rate.json
-                                            ${CMAKE_CURRENT_SOURCE_DIR}/data/kt-string.json)
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/data/kt-string.json
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/workspace/example-workspace.json)
 set_tests_properties(c_api_test PROPERTIES TIMEOUT 60)
 
 # find_package(cdpm) from another project against an install of this build.
@@ -36,3 +37,6 @@ if(TARGET cdpm-design)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_command_check.cmake)
   set_tests_properties(runtime_eval_command PROPERTIES TIMEOUT 60)
 endif()
+
+# The workspace schedule's hot path (workspace_allocation_test.cc) uses the same guard.
+target_link_libraries(workspace_allocation_test PRIVATE cdpm_allocation_guard)

@@ -1,5 +1,6 @@
 /* The C API used from C (compiled as C11): load, evaluate, step, errors, destroy.
- * Usage: c_api_test <examples/schedules/example-rate.json> <tests/runtime/data/kt-string.json> */
+ * Usage: c_api_test <examples/schedules/example-rate.json> <tests/runtime/data/kt-string.json>
+ *                   <tests/runtime/workspace/example-workspace.json> */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,10 +16,86 @@ static int failures = 0;
     }                                                                 \
   } while (0)
 
+/* The workspace example's node values (tests/runtime/workspace_fixtures.h, AffineValue): entry r
+ * of the packed column at p; trilinear and cubic interpolation reproduce them exactly. */
+static double affine_value(int r, const double* p) {
+  const int n = 4;
+  const double base = 0.01 * (r + 1);
+  const double affine = base + 1e-3 * ((r % 3) - 1) * p[0] + 2e-3 * ((r % 5) - 2) * p[1] -
+                        1.5e-3 * ((r % 7) - 3) * p[2];
+  if (r < n * n) return -1e-4 * (1.0 + affine);
+  if (r < n * n + n) return 0.5 + affine;
+  if (r < n * n + 2 * n) return 50.0 + 10 * affine;
+  if (r < n * n + 8 * n) return affine;
+  return 27.0 + 0.3 * p[0] - 0.2 * p[1] + 0.1 * p[2] + affine;
+}
+
+static void check_workspace(const char* path) {
+  char error[512];
+  cdpm_workspace_schedule* ws = cdpm_workspace_schedule_load(path, error, sizeof error);
+  if (ws == NULL) {
+    fprintf(stderr, "workspace load failed: %s\n", error);
+    ++failures;
+    return;
+  }
+  CHECK(cdpm_workspace_schedule_num_cables(ws) == 4 && cdpm_workspace_schedule_num_nodes(ws) == 60);
+  CHECK(cdpm_workspace_schedule_actuator(ws) == CDPM_ACTUATOR_RATE);
+  double box_min[3], box_max[3];
+  CHECK(cdpm_workspace_schedule_box(ws, box_min, box_max) == 0);
+  CHECK(box_min[0] == -2.0 && box_max[0] == 4.0 && box_min[2] == -1.0 && box_max[2] == 0.75);
+  const double p[3] = {0.3, 1.1, -0.2}, a[3] = {0.5, -0.4, 0.2};
+  double K_T[16], K_L[4], lengths[4], tensions_ref[4];
+  CHECK(cdpm_workspace_schedule_evaluate(ws, p, a, K_T, K_L, lengths, tensions_ref) == 0);
+  double expected_t[4], expected_l[4];
+  for (int i = 0; i < 4; ++i) {
+    expected_t[i] = affine_value(20 + i, p);
+    expected_l[i] = affine_value(48 + i, p);
+    for (int d = 0; d < 3; ++d) {
+      expected_t[i] += affine_value(24 + 4 * d + i, p) * a[d];
+      expected_l[i] += affine_value(36 + 4 * d + i, p) * a[d];
+    }
+    CHECK(fabs(tensions_ref[i] - expected_t[i]) < 1e-11 && fabs(lengths[i] - expected_l[i]) < 1e-11);
+    CHECK(fabs(K_L[i] - affine_value(16 + i, p)) < 1e-13);
+    for (int j = 0; j < 4; ++j) CHECK(fabs(K_T[i * 4 + j] - affine_value(j * 4 + i, p)) < 1e-16);
+  }
+  const double outside[3] = {0.0, 0.0, 5.0};
+  CHECK(cdpm_workspace_schedule_evaluate(ws, outside, NULL, NULL, NULL, NULL, NULL) == CDPM_WORKSPACE_CLAMPED_Z);
+  CHECK(cdpm_workspace_schedule_evaluate(NULL, p, a, NULL, NULL, NULL, NULL) == -1);
+
+  cdpm_workspace_controller* c = cdpm_workspace_controller_create(ws, -INFINITY, INFINITY, error, sizeof error);
+  CHECK(c != NULL);
+  cdpm_workspace_schedule_destroy(ws); /* the controller keeps its own copy */
+  /* ΔT = 10 N on cable 2 only, ΔL = 0.1 m on cable 4: u_i = −10 K_T(i, 1) − δ_i3 K_L(3) 0.1. */
+  double tensions[4], offsets[4] = {0, 0, 0, 0.1}, command[4], nominal[4];
+  memcpy(tensions, expected_t, sizeof tensions);
+  tensions[1] += 10.0;
+  cdpm_workspace_step_status status;
+  CHECK(cdpm_workspace_controller_step(c, p, a, tensions, offsets, command, nominal, &status) == 0);
+  for (int i = 0; i < 4; ++i) {
+    const double u = -10.0 * K_T[i * 4 + 1] - (i == 3 ? K_L[3] * 0.1 : 0.0);
+    CHECK(fabs(command[i] - u) < 1e-14);
+    CHECK(fabs(nominal[i] - expected_l[i]) < 1e-11);
+  }
+  CHECK(status.status == 0 && status.clamped == 0 && status.inputs_finite == 1 && status.num_saturated == 0);
+  CHECK(cdpm_workspace_controller_step(c, outside, NULL, tensions, offsets, command, NULL, &status) == 0);
+  CHECK(status.clamped == 1 && (status.status & CDPM_WORKSPACE_CLAMPED_Z) != 0);
+  CHECK(cdpm_workspace_controller_step(c, p, a, tensions, NULL, command, NULL, NULL) == -1);
+  tensions[0] = NAN;
+  CHECK(cdpm_workspace_controller_step(c, p, a, tensions, offsets, command, NULL, &status) == 0);
+  CHECK(status.inputs_finite == 0 && command[0] == 0.0 && command[3] == 0.0);
+  cdpm_workspace_controller_destroy(c);
+  /* The workspace loader's one-line messages; a time schedule is not a workspace schedule. */
+  CHECK(cdpm_workspace_schedule_parse("[1]", 3, error, sizeof error) == NULL);
+  CHECK(strcmp(error, "workspace_schedule: expected an object, got an array [1]") == 0);
+  CHECK(cdpm_workspace_schedule_load(NULL, error, sizeof error) == NULL);
+  cdpm_workspace_schedule_destroy(NULL);
+  cdpm_workspace_controller_destroy(NULL);
+}
+
 int main(int argc, char** argv) {
   char error[512];
-  if (argc != 3) {
-    fprintf(stderr, "usage: c_api_test EXAMPLE BAD\n");
+  if (argc != 4) {
+    fprintf(stderr, "usage: c_api_test EXAMPLE BAD WORKSPACE_EXAMPLE\n");
     return 2;
   }
   cdpm_schedule* schedule = cdpm_schedule_load(argv[1], error, sizeof error);
@@ -98,6 +175,8 @@ int main(int argc, char** argv) {
   CHECK(strcmp(error, "/nonexistent.json: cannot open the file for reading") == 0);
   cdpm_schedule_destroy(NULL);
   cdpm_controller_destroy(NULL);
+
+  check_workspace(argv[3]);
 
   if (failures == 0) printf("c_api_test: all checks passed\n");
   return failures == 0 ? 0 : 1;

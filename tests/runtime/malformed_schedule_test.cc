@@ -45,6 +45,7 @@ TEST(MalformedSchedules, CorpusIsLargeAndFullyListed) {
   for (const auto& entry : std::filesystem::directory_iterator(kData)) {
     const std::string name = entry.path().filename().string();
     if (name == "expected-messages.txt") continue;
+    if (name.rfind("ws-", 0) == 0) continue;  // the workspace corpus (workspace_schedule_test.cc)
     EXPECT_EQ(expected.count(name), 1u) << name << " has no expected message";
   }
 }

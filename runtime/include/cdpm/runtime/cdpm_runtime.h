@@ -69,6 +69,59 @@ void cdpm_controller_destroy(cdpm_controller* controller); /* NULL: nothing */
 int cdpm_controller_step(cdpm_controller* controller, double s, const double* measured_tensions,
                          const double* length_offsets, double* command, cdpm_step_status* status);
 
+/* ---- Workspace schedules (docs/model.md §10; docs/schedule-format.md, "Workspace schedules"):
+ * scheduled by the commanded EE position p_cmd [m] and acceleration a_cmd [m/s²]. */
+typedef struct cdpm_workspace_schedule cdpm_workspace_schedule;
+typedef struct cdpm_workspace_controller cdpm_workspace_controller;
+
+/* Bits of a workspace evaluation's status (WorkspaceStatusBit). */
+enum cdpm_workspace_status_bit {
+  CDPM_WORKSPACE_CLAMPED_X = 1,         /* p_cmd.x outside the box: evaluated at its boundary */
+  CDPM_WORKSPACE_CLAMPED_Y = 2,
+  CDPM_WORKSPACE_CLAMPED_Z = 4,
+  CDPM_WORKSPACE_NOT_FINITE = 8,        /* p_cmd or a_cmd NaN/inf: box centre, a = 0 */
+  CDPM_WORKSPACE_INFEASIBLE_CELL = 16,  /* the cell touches an infeasible node */
+  CDPM_WORKSPACE_NO_FEASIBLE_CORNER = 32 /* no feasible corner: outputs (and the command) are 0 */
+};
+
+typedef struct cdpm_workspace_step_status {
+  unsigned status;     /* enum cdpm_workspace_status_bit flags */
+  int clamped;         /* 1 when p_cmd was outside the box or not finite */
+  int infeasible_cell; /* 1 when the cell touches an infeasible node */
+  int inputs_finite;   /* 0: an input was NaN/inf and the command is 0 */
+  int num_saturated;   /* command entries cut to [command_min, command_max] */
+} cdpm_workspace_step_status;
+
+/* Load / parse as cdpm_schedule_load / _parse; messages "<path>: workspace_schedule....: ...". */
+cdpm_workspace_schedule* cdpm_workspace_schedule_load(const char* path, char* error, size_t error_size);
+cdpm_workspace_schedule* cdpm_workspace_schedule_parse(const char* text, size_t length, char* error,
+                                                       size_t error_size);
+void cdpm_workspace_schedule_destroy(cdpm_workspace_schedule* schedule); /* NULL: nothing */
+int cdpm_workspace_schedule_num_cables(const cdpm_workspace_schedule* schedule);
+int cdpm_workspace_schedule_num_nodes(const cdpm_workspace_schedule* schedule);
+int cdpm_workspace_schedule_actuator(const cdpm_workspace_schedule* schedule); /* enum cdpm_actuator */
+/* The box [m]: box_min[3], box_max[3] written. Returns 0, or -1 on a NULL pointer. */
+int cdpm_workspace_schedule_box(const cdpm_workspace_schedule* schedule, double* box_min, double* box_max);
+/* The schedule at p_cmd[3], a_cmd[3] (a_cmd NULL: zero). Outputs (any may be NULL): K_T N × N
+ * row-major, K_L N, lengths N (L_nom), tensions_ref N (T_ref). Returns the status bits, or -1
+ * when schedule or p_cmd is NULL. Allocation-free. */
+int cdpm_workspace_schedule_evaluate(cdpm_workspace_schedule* schedule, const double* p_cmd,
+                                     const double* a_cmd, double* K_T, double* K_L, double* lengths,
+                                     double* tensions_ref);
+
+cdpm_workspace_controller* cdpm_workspace_controller_create(const cdpm_workspace_schedule* schedule,
+                                                            double command_min, double command_max,
+                                                            char* error, size_t error_size);
+void cdpm_workspace_controller_destroy(cdpm_workspace_controller* controller); /* NULL: nothing */
+/* One position-scheduled step: p_cmd[3], a_cmd[3] (NULL: zero), measured_tensions N, length_offsets
+ * N winch offsets L − L_nom (may be NULL for the length actuator), command N written; nominal_lengths
+ * (may be NULL) receives L_nom(p_cmd, a_cmd). status may be NULL. Returns 0, or -1 when a required
+ * pointer is NULL. Allocation-free. */
+int cdpm_workspace_controller_step(cdpm_workspace_controller* controller, const double* p_cmd,
+                                   const double* a_cmd, const double* measured_tensions,
+                                   const double* length_offsets, double* command,
+                                   double* nominal_lengths, cdpm_workspace_step_status* status);
+
 #ifdef __cplusplus
 }
 #endif

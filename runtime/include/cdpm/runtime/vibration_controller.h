@@ -13,6 +13,7 @@
 
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/schedule_interpolator.h"
+#include "cdpm/runtime/workspace_schedule.h"
 
 namespace cdpm {
 
@@ -58,6 +59,51 @@ class VibrationController final {
   mutable ScheduleEvaluation evaluation_;
   mutable bool evaluation_complete_ = true;
   double last_s_ = 0.0;  // the s of the last evaluation
+  Eigen::VectorXd delta_tension_;  // N
+};
+
+// The position-scheduled step (docs/model.md §10): the same law with the gains and the nominal
+// configuration of a workspace schedule evaluated at the commanded EE position p_cmd and
+// acceleration a_cmd: ΔT = T_measured − T_ref(p_cmd, a_cmd), ΔL = L − L_nom(p_cmd, a_cmd) (the
+// caller's winch offsets), u as above with K_T(p_cmd), K_L(p_cmd). Defined in
+// workspace_vibration_controller.cc.
+struct WorkspaceControllerStatus {
+  unsigned status = 0;         // WorkspaceStatusBit flags of the evaluation (clamping, infeasible cell)
+  bool clamped = false;        // p_cmd outside the box (or not finite): evaluated at its boundary
+  bool infeasible_cell = false;  // the cell touches an infeasible node (kWorkspaceInfeasibleCell)
+  bool inputs_finite = true;   // false: p_cmd, a_cmd, a tension or an offset was NaN/inf; command 0
+  int num_saturated = 0;       // entries of u cut to [command_min, command_max]
+};
+
+class WorkspaceVibrationController final {
+ public:
+  // Keeps its own copy of the schedule and preallocates everything Step needs.
+  explicit WorkspaceVibrationController(WorkspaceSchedule schedule, ControllerOptions options = {});
+
+  // p_cmd [m], a_cmd [m/s²]: the commanded EE position and acceleration; measured_tensions: N
+  // EE-end tensions [N]; length_offsets: N winch offsets ΔL = L − L_nom [m] (ignored, may be
+  // empty, for the length actuator); command: N, written. With no feasible corner around p_cmd
+  // the command is 0 (kWorkspaceNoFeasibleCorner in the status). noexcept and allocation-free;
+  // wrong sizes are a broken invariant (CDPM_DEMAND).
+  WorkspaceControllerStatus Step(const Eigen::Vector3d& p_cmd, const Eigen::Vector3d& a_cmd,
+                                 const Eigen::Ref<const Eigen::VectorXd>& measured_tensions,
+                                 const Eigen::Ref<const Eigen::VectorXd>& length_offsets,
+                                 Eigen::Ref<Eigen::VectorXd> command) noexcept;
+
+  const WorkspaceSchedule& schedule() const { return schedule_; }
+  const ControllerOptions& options() const { return options_; }
+  int num_cables() const { return schedule_.num_cables(); }
+  // The schedule evaluated by the last Step; the first call after a Step completes L_nom (the
+  // winch command is L_nom + ΔL). noexcept and allocation-free; not thread-safe against Step.
+  const WorkspaceEvaluation& last_evaluation() const noexcept;
+
+ private:
+  WorkspaceSchedule schedule_;
+  ControllerOptions options_;
+  mutable WorkspaceEvaluation evaluation_;
+  mutable bool evaluation_complete_ = true;
+  Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_a_ = Eigen::Vector3d::Zero();
   Eigen::VectorXd delta_tension_;  // N
 };
 

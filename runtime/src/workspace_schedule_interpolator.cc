@@ -1,0 +1,159 @@
+// EvaluateWorkspace: the workspace schedule at (p_cmd, a_cmd) (docs/model.md §10), by
+// tensor-product interpolation over the grid cell that holds the clamped p_cmd. The hot path:
+// noexcept, no heap allocation (tests/runtime/workspace_allocation_test.cc proves it).
+#include <cmath>
+
+#include "cdpm/runtime/demand.h"
+#include "cdpm/runtime/workspace_schedule.h"
+#include "workspace_interpolation.h"
+
+namespace cdpm {
+
+WorkspaceEvaluation::WorkspaceEvaluation(const WorkspaceSchedule& schedule)
+    : num_cables(schedule.num_cables()),
+      K_T(Eigen::MatrixXd::Zero(schedule.num_cables(), schedule.num_cables())),
+      K_L(Eigen::VectorXd::Zero(schedule.num_cables())),
+      lengths(Eigen::VectorXd::Zero(schedule.num_cables())),
+      tensions_ref(Eigen::VectorXd::Zero(schedule.num_cables())) {}
+
+void EvaluateWorkspace(const WorkspaceSchedule& schedule, const Eigen::Vector3d& p_cmd,
+                       const Eigen::Vector3d& a_cmd, WorkspaceEvaluation* out, unsigned parts) noexcept {
+  const int n = schedule.num_cables();
+  CDPM_DEMAND(out != nullptr && out->num_cables == n && out->K_T.rows() == n && out->K_T.cols() == n &&
+              out->K_L.size() == n && out->lengths.size() == n && out->tensions_ref.size() == n);
+  unsigned status = 0;
+  double p[3] = {p_cmd.x(), p_cmd.y(), p_cmd.z()};
+  double a[3] = {a_cmd.x(), a_cmd.y(), a_cmd.z()};
+  if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(a[0]) &&
+        std::isfinite(a[1]) && std::isfinite(a[2]))) {
+    status |= kWorkspaceNotFinite;
+    for (int d = 0; d < 3; ++d) {
+      p[d] = 0.5 * (schedule.axis(d).front() + schedule.axis(d).back());
+      a[d] = 0.0;
+    }
+  }
+  double t[3];
+  int cell[3];
+  for (int d = 0; d < 3; ++d) {
+    const std::vector<double>& x = schedule.axis(d);
+    if (p[d] < x.front()) {
+      p[d] = x.front();
+      status |= 1u << d;
+    } else if (p[d] > x.back()) {
+      p[d] = x.back();
+      status |= 1u << d;
+    }
+    cell[d] = detail::FindCell(x, p[d]);
+    t[d] = (p[d] - x[cell[d]]) / (x[cell[d] + 1] - x[cell[d]]);
+    out->p_used[d] = p[d];
+    out->cell[static_cast<std::size_t>(d)] = cell[d];
+  }
+  const int nx = schedule.axis_size(0), ny = schedule.axis_size(1);
+  const int cell_index = cell[0] + (nx - 1) * (cell[1] + (ny - 1) * cell[2]);
+  const std::uint8_t flags = schedule.cell_flags()[static_cast<std::size_t>(cell_index)];
+
+  // The 8 corners' trilinear weights, renormalised over the feasible ones in a cell that touches
+  // an infeasible node (reported in the status).
+  int corner[8];
+  double weight[8];
+  double total = 0.0;
+  const bool all_feasible = (flags & WorkspaceSchedule::kCellCornersFeasible) != 0;
+  for (int c = 0; c < 8; ++c) {
+    const int bx = c & 1, by = (c >> 1) & 1, bz = c >> 2;
+    corner[c] = schedule.NodeIndex(cell[0] + bx, cell[1] + by, cell[2] + bz);
+    weight[c] = (bx ? t[0] : 1.0 - t[0]) * (by ? t[1] : 1.0 - t[1]) * (bz ? t[2] : 1.0 - t[2]);
+    if (!all_feasible && !schedule.feasible()[static_cast<std::size_t>(corner[c])]) weight[c] = 0.0;
+    total += weight[c];
+  }
+  if (!all_feasible) {
+    status |= kWorkspaceInfeasibleCell;
+    if (!(total > 0.0)) {
+      out->status = status | kWorkspaceNoFeasibleCorner;
+      if (parts & kWorkspaceGains) {
+        out->K_T.setZero();
+        out->K_L.setZero();
+      }
+      if (parts & kWorkspaceTensions) out->tensions_ref.setZero();
+      if (parts & kWorkspaceLengths) out->lengths.setZero();
+      return;
+    }
+    for (double& w : weight) w /= total;
+  }
+  out->status = status;
+
+  const Eigen::Index rows = schedule.packed().rows();
+  const double* table = schedule.packed().data();
+  const int gain_rows = n * n + n, tension_row = gain_rows, tension_acc_row = gain_rows + n,
+            length_acc_row = gain_rows + 4 * n, length_row = gain_rows + 7 * n;
+  if (parts & kWorkspaceGains) {
+    double* k_t = out->K_T.data();
+    double* k_l = out->K_L.data();
+    for (int r = 0; r < n * n; ++r) k_t[r] = 0.0;
+    for (int r = 0; r < n; ++r) k_l[r] = 0.0;
+    for (int c = 0; c < 8; ++c) {
+      const double w = weight[c];
+      if (w == 0.0) continue;
+      const double* column = table + rows * corner[c];
+      for (int r = 0; r < n * n; ++r) k_t[r] += w * column[r];
+      for (int r = 0; r < n; ++r) k_l[r] += w * column[n * n + r];
+    }
+  }
+  if (parts & kWorkspaceTensions) {
+    double* tension = out->tensions_ref.data();
+    for (int r = 0; r < n; ++r) tension[r] = 0.0;
+    for (int c = 0; c < 8; ++c) {
+      const double w = weight[c];
+      if (w == 0.0) continue;
+      const double* column = table + rows * corner[c];
+      for (int r = 0; r < n; ++r) {
+        const double* acc = column + tension_acc_row + r;
+        tension[r] += w * (column[tension_row + r] + (acc[0] * a[0] + acc[n] * a[1] + acc[2 * n] * a[2]));
+      }
+    }
+  }
+  if (parts & kWorkspaceLengths) {
+    double* length = out->lengths.data();
+    for (int r = 0; r < n; ++r) length[r] = 0.0;
+    // The acceleration term (trilinear), then L₀ (cubic when its stencil is feasible).
+    for (int c = 0; c < 8; ++c) {
+      const double w = weight[c];
+      if (w == 0.0) continue;
+      const double* column = table + rows * corner[c];
+      for (int r = 0; r < n; ++r) {
+        const double* acc = column + length_acc_row + r;
+        length[r] += w * (acc[0] * a[0] + acc[n] * a[1] + acc[2 * n] * a[2]);
+      }
+    }
+    const bool cubic = schedule.data().nominal_interpolation == WorkspaceInterpolation::kCubic &&
+                       (flags & WorkspaceSchedule::kCellStencilFeasible) != 0;
+    if (cubic) {
+      double wx[4], wy[4], wz[4];
+      int start[3], count[3];
+      detail::CubicWeights(schedule.axis(0), cell[0], t[0], &start[0], &count[0], wx);
+      detail::CubicWeights(schedule.axis(1), cell[1], t[1], &start[1], &count[1], wy);
+      detail::CubicWeights(schedule.axis(2), cell[2], t[2], &start[2], &count[2], wz);
+      for (int cz = 0; cz < count[2]; ++cz) {
+        for (int cy = 0; cy < count[1]; ++cy) {
+          const double wyz = wy[cy] * wz[cz];
+          if (wyz == 0.0) continue;
+          for (int cx = 0; cx < count[0]; ++cx) {
+            const double w = wx[cx] * wyz;
+            if (w == 0.0) continue;
+            const double* column =
+                table + rows * schedule.NodeIndex(start[0] + cx, start[1] + cy, start[2] + cz) + length_row;
+            for (int r = 0; r < n; ++r) length[r] += w * column[r];
+          }
+        }
+      }
+    } else {
+      for (int c = 0; c < 8; ++c) {
+        const double w = weight[c];
+        if (w == 0.0) continue;
+        const double* column = table + rows * corner[c] + length_row;
+        for (int r = 0; r < n; ++r) length[r] += w * column[r];
+      }
+    }
+  }
+}
+
+}  // namespace cdpm
