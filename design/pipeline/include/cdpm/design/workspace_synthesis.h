@@ -1,0 +1,79 @@
+#pragma once
+// From a robot and a box region to a workspace gain schedule (docs/model.md §10;
+// docs/synthesize-command.md, "Workspace schedules"): at every node of a rectilinear grid,
+//   1. the static nominal configuration (ComputeNominalPoint, a = 0) and its linearisation;
+//   2. the sensitivities L_a = ∂L/∂a, T_a = ∂T/∂a of the inverse kinematics to the commanded
+//      acceleration (AccelerationSensitivity below);
+//   3. the gains (SynthesizeGains), warm-started from the node's parent in a fixed spanning
+//      tree of the grid (a "comb": a spine along z through the centre column, from it lines
+//      along y, from those lines along x), so that neighbours lie on one branch of solutions.
+// A node the inverse kinematics cannot reach, or whose tensions leave the robot's limits, is
+// recorded as infeasible with the reason. The tree depends on the grid alone and every branch is
+// one task, so the result is the same, bit for bit, for any thread count.
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cdpm/design/fe_model.h"
+#include "cdpm/design/nominal_point.h"
+#include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/runtime/workspace_schedule.h"
+
+namespace cdpm {
+
+struct WorkspaceDesignOptions {
+  DesignOptions design;  // goal, structure, solver, targets, bounds, ik, actuator, beta, threads,
+                         // date; the trajectory-only fields (samples, smoothing, ...) are unused
+  std::array<std::vector<double>, 3> axes;  // the grid [m], each strictly increasing, >= 2 nodes
+  bool warm_start = true;  // false: every node from the synthesis' own start (for comparison)
+  WorkspaceInterpolation nominal_interpolation = WorkspaceInterpolation::kCubic;
+  // Throws InputError "workspace.axes.x[2] = ...: <rule>", or design.Validate()'s message.
+  void Validate() const;
+};
+
+// n uniformly spaced coordinates from lo to hi (n >= 2), the ends exact.
+std::vector<double> UniformAxis(double lo, double hi, int n);
+
+struct WorkspaceNodeDesign {
+  SynthesisStatus status = SynthesisStatus::kFailed;
+  std::string message;   // the synthesis' message
+  int iterations = 0;
+  int parent = -1;       // the node whose gains started this one's synthesis (-1: none)
+  double gain_norm = 0.0;  // NormalizedGainNorm
+  double wall_time_s = 0.0;
+};
+
+struct WorkspaceDesign {
+  WorkspaceScheduleData schedule;  // ready for WorkspaceSchedule::FromData
+  std::vector<WorkspaceNodeDesign> nodes;
+  // Every feasible node whose gains break the goal's constraints, one line naming the node
+  // (index and position) and why. A schedule with failures must not be used.
+  std::vector<std::string> failures;
+  std::vector<std::string> notes;
+  // The largest relative jump of the normalised gains between grid neighbours (both feasible):
+  // ‖K̂_a − K̂_b‖ / max(‖K̂_a‖, ‖K̂_b‖), and the mean over all neighbour pairs.
+  double max_neighbour_jump = 0.0;
+  double mean_neighbour_jump = 0.0;
+  double wall_time_s = 0.0;
+  int threads = 1;
+  bool ok() const { return failures.empty(); }
+};
+
+// The quasi-static response of the sag IK's lengths and EE-end tensions to the commanded
+// acceleration at `nominal` (computed with a = 0 or any a): the d'Alembert force −m a on the EE
+// in the force balance, the EE held at p, the tension criterion's optimality kept (docs/model.md
+// §3, §10). Solves the linearised IK (interior force balance, EE force balance, T = Wᵀμ on the
+// cables not at a bound, ΔT = 0 on those at one) by one dense LU. lengths_acc, tensions_acc:
+// N × 3, [m / (m/s²)] and [N / (m/s²)].
+void AccelerationSensitivity(const FeModel& model, const NominalPoint& nominal,
+                             Eigen::MatrixXd* lengths_acc, Eigen::MatrixXd* tensions_acc);
+
+using WorkspaceProgressCallback = std::function<void(int done, int total)>;
+
+// Runs the design. Throws InputError for invalid options, and when no node is feasible.
+WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const WorkspaceDesignOptions& options,
+                                        const WorkspaceProgressCallback& progress = {});
+
+}  // namespace cdpm
