@@ -16,6 +16,7 @@
 #include "command.h"
 #include "enum_choices.h"
 #include "option_limits.h"
+#include "workspace_synthesize.h"
 
 namespace cdpm::cli {
 namespace {
@@ -193,6 +194,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    FormatSignificant(defaults.baseline_leak, 6));
   parser.AddOption("threads", "T", "worker threads (the result does not depend on it)",
                    std::to_string(cores));
+  AddWorkspaceOptions(&parser);
   parser.AddOption("out", "FILE", "the schedule file to write (required)");
   parser.AddFlag("json", "print a JSON summary on stdout (the table goes to stderr)");
   if (!parser.Parse(args)) return 0;
@@ -243,6 +245,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
        {"synthesis.damping_target", "damping-target"}, {"synthesis.gain_bound", "gain-bound"},
        {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
        {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"}});
+  if (parser.Has("region")) return RunWorkspaceSynthesize(parser, robot, options, out_path, json);
   // Working memory: the linear models at the samples and between them (mass, stiffness,
   // damping and their products, dense ndof x ndof).
   const double ndof = 3.0 * (robot.num_cables() * (robot.elements_per_cable - 1) + 1);

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "cdpm/design/fe_model.h"
@@ -108,6 +110,76 @@ TEST(WorkspaceSynthesis, OptionsAreValidatedNamingTheField) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "workspace.axes.y[1] = 0: must be finite and strictly increasing");
   }
+}
+
+}  // namespace
+}  // namespace cdpm
+
+namespace cdpm {
+namespace {
+
+// docs/model.md §10's accuracy: the interpolated nominal lengths against a fresh sag IK at the
+// cell centres (the worst place for a tensor-product interpolant) of the paper case's region
+// [−5, 5] × [−4, 4] × [−3, 1] m. Measured (printed): the cubic L₀ meets 0.1 mm at 0.5 m spacing
+// (not at 1 m), the trilinear one does not at 0.5 m.
+double CellCentreError(const FeModel& model, double spacing, WorkspaceInterpolation method) {
+  const StructuralDamping damping{0.0, 1e-5};
+  WorkspaceScheduleData data;
+  data.robot = model.robot();
+  data.axes = {{UniformAxis(-5, 5, static_cast<int>(std::lround(10 / spacing)) + 1),
+                UniformAxis(-4, 4, static_cast<int>(std::lround(8 / spacing)) + 1),
+                UniformAxis(-3, 1, static_cast<int>(std::lround(4 / spacing)) + 1)}};
+  data.nominal_interpolation = method;
+  const int n = model.num_cables();
+  for (const double z : data.axes[2]) {
+    for (const double y : data.axes[1]) {
+      for (const double x : data.axes[0]) {
+        WorkspaceNode node;
+        node.feasible = true;
+        node.ee_position = Eigen::Vector3d(x, y, z);
+        const NominalPoint at =
+            ComputeNominalPoint(model, node.ee_position, Eigen::Vector3d::Zero(), IkMethod::kSag, damping, "node");
+        node.lengths = at.equilibrium.L;
+        node.tensions_ref = at.equilibrium.tension_ee_end;
+        node.lengths_acc = node.tensions_acc = Eigen::MatrixXd::Zero(n, 3);
+        node.K_T = Eigen::MatrixXd::Zero(n, n);
+        node.K_L = Eigen::VectorXd::Ones(n);
+        data.nodes.push_back(node);
+      }
+    }
+  }
+  const WorkspaceSchedule schedule = WorkspaceSchedule::FromData(data);
+  WorkspaceEvaluation out(schedule);
+  double worst = 0.0;
+  for (std::size_t k = 0; k + 1 < data.axes[2].size(); ++k) {
+    for (std::size_t j = 0; j + 1 < data.axes[1].size(); ++j) {
+      for (std::size_t i = 0; i + 1 < data.axes[0].size(); ++i) {
+        const Eigen::Vector3d p(0.5 * (data.axes[0][i] + data.axes[0][i + 1]),
+                                0.5 * (data.axes[1][j] + data.axes[1][j + 1]),
+                                0.5 * (data.axes[2][k] + data.axes[2][k + 1]));
+        EvaluateWorkspace(schedule, p, Eigen::Vector3d::Zero(), &out, kWorkspaceLengths);
+        const NominalPoint fresh =
+            ComputeNominalPoint(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag, damping, "centre");
+        worst = std::max(worst, (out.lengths - fresh.equilibrium.L).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(WorkspaceSynthesis, CubicNominalLengthsMeetATenthOfAMillimetreAtHalfAMetreSpacing) {
+  const FeModel model(PaperRobot());
+  const double cubic_2 = CellCentreError(model, 2.0, WorkspaceInterpolation::kCubic);
+  const double cubic_1 = CellCentreError(model, 1.0, WorkspaceInterpolation::kCubic);
+  const double cubic_05 = CellCentreError(model, 0.5, WorkspaceInterpolation::kCubic);
+  const double linear_05 = CellCentreError(model, 0.5, WorkspaceInterpolation::kLinear);
+  std::printf("max |L_interp - L_sagIK| at cell centres: cubic h = 2 m: %.3e m, 1 m: %.3e m, 0.5 m: %.3e m; "
+              "trilinear h = 0.5 m: %.3e m\n", cubic_2, cubic_1, cubic_05, linear_05);
+  EXPECT_LT(cubic_05, 1e-4);
+  EXPECT_GT(linear_05, 1e-4);  // the reason for the cubic scheme
+  EXPECT_GT(cubic_1, 1e-4);    // 1 m is not enough: the spacing is a measured choice
+  // O(h³): halving the spacing divides the error by about 8 (at least 5 here).
+  EXPECT_GT(cubic_1 / cubic_05, 5.0);
 }
 
 }  // namespace

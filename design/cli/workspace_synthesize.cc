@@ -1,0 +1,135 @@
+// cdpm-design synthesize --region: the workspace schedule (docs/model.md §10).
+#include "workspace_synthesize.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "cdpm/design/workspace_synthesis.h"
+#include "cdpm/runtime/input_error.h"
+#include "cdpm/runtime/workspace_schedule.h"
+#include "option_limits.h"
+
+namespace cdpm::cli {
+namespace {
+
+// Progress with an ETA on stderr: redrawn in place on a terminal, a line every 10 % otherwise.
+class EtaPrinter final {
+ public:
+  EtaPrinter() : tty_(::isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+  void operator()(int done, int total) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+    const int tenth = total > 0 ? 10 * done / total : 10;
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = total > 0 ? kWidth * done / total : kWidth;
+      std::fprintf(stderr, "\rworkspace [%s%s] %d/%d  %.0f s elapsed, ETA %.0f s ", std::string(filled, '#').c_str(),
+                   std::string(kWidth - filled, '.').c_str(), done, total, elapsed, eta);
+      if (done == total) std::fputc('\n', stderr);
+      std::fflush(stderr);
+    } else if (tenth != last_tenth_) {
+      std::fprintf(stderr, "synthesize: workspace %d/%d tasks, %.1f s elapsed, ETA %.1f s\n", done, total,
+                   elapsed, eta);
+    }
+    last_tenth_ = tenth;
+  }
+
+ private:
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  int last_tenth_ = -1;
+};
+
+}  // namespace
+
+void AddWorkspaceOptions(ArgParser* parser) {
+  parser->AddOption("region", "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+                    "design a workspace schedule over this box [m] instead of along a trajectory");
+  parser->AddOption("grid", "NX,NY,NZ", "workspace: nodes per axis (uniform), each >= 2", "5,5,3");
+  parser->AddFlag("no-warm-start", "workspace: every node from the synthesis' own start (no sweep)");
+  parser->AddOption("workspace-nominal", "KIND", "workspace: interpolation of L0: linear | cubic", "cubic");
+}
+
+int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robot,
+                           const DesignOptions& options, const std::string& out_path, bool json) {
+  const Eigen::VectorXd region = parser.Numbers("region", 6, kOptionLimits.max_position);
+  const Eigen::VectorXd grid = parser.Numbers("grid", 3, 1000);
+  WorkspaceDesignOptions ws;
+  ws.design = options;
+  const char* names = "xyz";
+  for (int d = 0; d < 3; ++d) {
+    const double lo = region[2 * d], hi = region[2 * d + 1];
+    if (!(hi > lo)) {
+      throw InputError(std::string("synthesize: --region: ") + names[d] + "max = " + std::to_string(hi) +
+                       " must be greater than " + names[d] + "min = " + std::to_string(lo));
+    }
+    const double n = grid[d];
+    if (!(n >= 2 && n <= 1000 && n == std::floor(n))) {
+      throw InputError(std::string("synthesize: --grid ") + parser.String("grid") + ": expected integers in [2, 1000]");
+    }
+    ws.axes[static_cast<std::size_t>(d)] = UniformAxis(lo, hi, static_cast<int>(n));
+  }
+  ws.warm_start = !parser.Flag("no-warm-start");
+  const std::string nominal = parser.Choice("workspace-nominal", {"linear", "cubic"});
+  WorkspaceInterpolationFromName(nominal, &ws.nominal_interpolation);
+  const int count = static_cast<int>(grid[0] * grid[1] * grid[2]);
+  std::fprintf(stderr, "synthesize: workspace region [%g, %g] x [%g, %g] x [%g, %g] m, grid %d x %d x %d (%d nodes), "
+               "%s warm starts, %d thread(s)\n",
+               region[0], region[1], region[2], region[3], region[4], region[5], static_cast<int>(grid[0]),
+               static_cast<int>(grid[1]), static_cast<int>(grid[2]), count, ws.warm_start ? "comb-tree" : "no",
+               options.threads);
+  EtaPrinter printer;
+  const WorkspaceDesign design =
+      DesignWorkspaceSchedule(robot, ws, [&](int done, int total) { printer(done, total); });
+  for (const std::string& note : design.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
+  double z_min = INFINITY, s_min = INFINITY, abscissa = -INFINITY, node_time = 0.0;
+  int feasible = 0;
+  for (std::size_t i = 0; i < design.schedule.nodes.size(); ++i) {
+    const WorkspaceNode& node = design.schedule.nodes[i];
+    if (!node.feasible) continue;
+    ++feasible;
+    z_min = std::min(z_min, node.min_ee_damping);
+    s_min = std::min(s_min, node.min_ee_decay);
+    abscissa = std::max(abscissa, node.spectral_abscissa);
+    node_time += design.nodes[i].wall_time_s;
+  }
+  std::FILE* out = json ? stderr : stdout;
+  std::fprintf(out,
+               "nodes: %d feasible of %d; min EE damping %.4f, min EE decay %.4f 1/s, max spectral abscissa "
+               "%.3e 1/s\nneighbour gain jump: max %.4f, mean %.4f\nwall time %.2f s on %d thread(s), "
+               "synthesis %.3f s per node (one thread)\n",
+               feasible, count, z_min, s_min, abscissa, design.max_neighbour_jump, design.mean_neighbour_jump,
+               design.wall_time_s, design.threads, feasible > 0 ? node_time / feasible : 0.0);
+  if (json) {
+    const nlohmann::json summary = {{"nodes", count},
+                                    {"feasible", feasible},
+                                    {"min_ee_damping", z_min},
+                                    {"min_ee_decay", s_min},
+                                    {"spectral_abscissa", abscissa},
+                                    {"max_neighbour_jump", design.max_neighbour_jump},
+                                    {"mean_neighbour_jump", design.mean_neighbour_jump},
+                                    {"wall_time_s", design.wall_time_s},
+                                    {"seconds_per_node", feasible > 0 ? node_time / feasible : 0.0},
+                                    {"threads", design.threads},
+                                    {"ok", design.ok()},
+                                    {"failures", design.failures},
+                                    {"notes", design.notes},
+                                    {"out", design.ok() ? nlohmann::json(out_path) : nlohmann::json()}};
+    std::fputs((summary.dump(2) + "\n").c_str(), stdout);
+  }
+  if (!design.ok()) {
+    for (const std::string& f : design.failures) std::fprintf(stderr, "failed: %s\n", f.c_str());
+    std::fprintf(stderr, "cdpm-design synthesize: error: %zu node(s) fail; %s not written\n",
+                 design.failures.size(), out_path.c_str());
+    return 1;
+  }
+  SaveWorkspaceSchedule(WorkspaceSchedule::FromData(design.schedule), out_path);
+  std::fprintf(stderr, "synthesize: wrote %s\n", out_path.c_str());
+  return 0;
+}
+
+}  // namespace cdpm::cli
