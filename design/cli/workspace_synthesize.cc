@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "cdpm/design/number_format.h"
 #include "cdpm/design/workspace_synthesis.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/workspace_schedule.h"
@@ -64,8 +65,8 @@ int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robo
   for (int d = 0; d < 3; ++d) {
     const double lo = region[2 * d], hi = region[2 * d + 1];
     if (!(hi > lo)) {
-      throw InputError(std::string("synthesize: --region: ") + names[d] + "max = " + std::to_string(hi) +
-                       " must be greater than " + names[d] + "min = " + std::to_string(lo));
+      throw InputError(std::string("synthesize: --region: ") + names[d] + "max = " + FormatShortest(hi) +
+                       " must be greater than " + names[d] + "min = " + FormatShortest(lo));
     }
     const double n = grid[d];
     if (!(n >= 2 && n <= 1000 && n == std::floor(n))) {

@@ -1,0 +1,85 @@
+// cdpm-design synthesize --region and eval --at, run as processes (docs/synthesize-command.md,
+// "Workspace schedules"): a tiny grid end to end (robot with 2 elements per cable, a few
+// seconds), the summary, the file loading in the runtime, eval at a point and outside the box,
+// and a failing design writing nothing.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cdpm/runtime/robot_description.h"
+#include "cdpm/runtime/workspace_schedule.h"
+#include "cli/run_cdpm_design.h"
+
+namespace {
+
+const std::string kScratch = std::string(CDPM_BINARY_DIR) + "/tests/workspace_synthesize_test." +
+                             std::to_string(getpid());
+
+std::string SmallRobotFile() {
+  cdpm::RobotDescription robot = cdpm::PaperRobot();
+  robot.elements_per_cable = 2;
+  const std::string path = kScratch + ".robot.json";
+  std::ofstream(path) << cdpm::RobotToJson(robot);
+  return path;
+}
+
+TEST(WorkspaceSynthesizeCommand, TinyRegionEndToEnd) {
+  const std::string robot = SmallRobotFile(), out = kScratch + ".workspace.json";
+  const cdpm::testing::CommandRun run = cdpm::testing::RunCdpmDesign(
+      "synthesize --robot " + robot + " --region -1,1,-1,1,-0.5,0 --grid 2,2,2 --threads 2 --json --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json summary = nlohmann::json::parse(run.out);
+  EXPECT_EQ(summary.at("nodes"), 8);
+  EXPECT_EQ(summary.at("feasible"), 8);
+  EXPECT_TRUE(summary.at("ok").get<bool>());
+  EXPECT_LT(summary.at("spectral_abscissa").get<double>(), 0.0);
+  EXPECT_NE(run.err.find("ETA"), std::string::npos) << run.err;
+  const cdpm::WorkspaceSchedule schedule = cdpm::LoadWorkspaceSchedule(out);
+  EXPECT_EQ(schedule.num_nodes(), 8);
+  EXPECT_EQ(schedule.box_min(), Eigen::Vector3d(-1, -1, -0.5));
+
+  const cdpm::testing::CommandRun eval =
+      cdpm::testing::RunCdpmDesign("eval --schedule " + out + " --at 0.2,-0.3,-0.1 --acc 0.5,0,0 --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json e = nlohmann::json::parse(eval.out);
+  EXPECT_FALSE(e.at("clamped").get<bool>());
+  EXPECT_EQ(e.at("K_T").size(), 4u);
+  EXPECT_EQ(e.at("lengths").size(), 4u);
+  // L_nom = L₀ + L_a a: the acceleration moves the lengths.
+  cdpm::WorkspaceEvaluation at_rest(schedule);
+  cdpm::EvaluateWorkspace(schedule, Eigen::Vector3d(0.2, -0.3, -0.1), Eigen::Vector3d::Zero(), &at_rest);
+  EXPECT_NE(e.at("lengths")[0].get<double>(), at_rest.lengths[0]);
+  const cdpm::testing::CommandRun outside =
+      cdpm::testing::RunCdpmDesign("eval --schedule " + out + " --at 5,0,0 --json");
+  ASSERT_EQ(outside.exit_code, 0) << outside.err;
+  EXPECT_TRUE(nlohmann::json::parse(outside.out).at("clamped").get<bool>());
+  std::remove(out.c_str());
+  std::remove(robot.c_str());
+}
+
+TEST(WorkspaceSynthesizeCommand, FailingNodesExitNonZeroAndWriteNothing) {
+  const std::string robot = SmallRobotFile(), out = kScratch + ".failed.json";
+  const cdpm::testing::CommandRun run = cdpm::testing::RunCdpmDesign(
+      "synthesize --robot " + robot + " --region -1,1,-1,1,-0.5,0 --grid 2,2,2 --threads 2 --goal min-effort "
+      "--gain-bound 0.001 --max-iterations 30 --out " + out);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("failed: node 0 (0, 0, 0) at (-1, -1, -0.5) m: "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("not written"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::ifstream(out).good());
+  std::remove(robot.c_str());
+}
+
+TEST(WorkspaceSynthesizeCommand, BadRegionIsOneLine) {
+  const cdpm::testing::CommandRun run =
+      cdpm::testing::RunCdpmDesign("synthesize --region 1,-1,0,1,0,1 --grid 2,2,2 --out /tmp/never.json");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("--region: xmax"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
+}
+
+}  // namespace
