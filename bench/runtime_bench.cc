@@ -2,12 +2,14 @@
 // step for N = 4 with 64 samples < 100 ns per call; loading a 1000-sample schedule < 50 ms).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "cdpm/runtime/vibration_controller.h"
+#include "cdpm/runtime/workspace_schedule.h"
 
 namespace cdpm {
 namespace {
@@ -109,6 +111,85 @@ void BM_Write1000Samples(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Write1000Samples)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cdpm
+
+// ---- The position-scheduled step (docs/model.md §10; target: <= 150 ns for N = 4) ----
+namespace cdpm {
+namespace {
+
+// A workspace schedule for N cables on an 11 × 9 × 5 grid over [−5, 5] × [−4, 4] × [−3, 1] m
+// (1 m spacing), cubic L₀. Node values are smooth made-up numbers: the cost does not depend on
+// them. N = 8: the paper box with 4 more anchors at the middles of its long and short sides.
+WorkspaceSchedule BenchWorkspace(int n) {
+  WorkspaceScheduleData data;
+  data.robot = PaperRobot();
+  if (n == 8) {
+    for (const Eigen::Vector3d& a : {Eigen::Vector3d(0, 15, 10), Eigen::Vector3d(-20, 0, 10),
+                                     Eigen::Vector3d(0, -15, 10), Eigen::Vector3d(20, 0, 10)}) {
+      data.robot.anchors.push_back(a);
+      data.robot.cables.push_back(data.robot.cables[0]);
+    }
+  }
+  data.axes = {{{-5, -4, -3, -2, -1, 0, 1, 2, 3, 4, 5}, {-4, -3, -2, -1, 0, 1, 2, 3, 4}, {-3, -2, -1, 0, 1}}};
+  for (const double z : data.axes[2]) {
+    for (const double y : data.axes[1]) {
+      for (const double x : data.axes[0]) {
+        WorkspaceNode node;
+        node.feasible = true;
+        node.ee_position = Eigen::Vector3d(x, y, z);
+        const double w = 1.0 + 0.01 * x - 0.02 * y + 0.015 * z;
+        node.lengths = Eigen::VectorXd::Constant(n, 27.0 * w);
+        node.tensions_ref = Eigen::VectorXd::Constant(n, 60.0 * w);
+        node.lengths_acc = Eigen::MatrixXd::Constant(n, 3, 1e-4 * w);
+        node.tensions_acc = Eigen::MatrixXd::Constant(n, 3, 5.0 * w);
+        node.K_T = -1e-4 * w * Eigen::MatrixXd::Identity(n, n) + Eigen::MatrixXd::Constant(n, n, 1e-6);
+        node.K_L = Eigen::VectorXd::Constant(n, 0.5 * w);
+        data.nodes.push_back(node);
+      }
+    }
+  }
+  return WorkspaceSchedule::FromData(data);
+}
+
+// One control period at 1 kHz along a circle of radius 1 m through the grid (p_cmd, a_cmd move).
+void BM_WorkspaceControllerStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  WorkspaceVibrationController controller(BenchWorkspace(n));
+  const Eigen::VectorXd tensions = Eigen::VectorXd::LinSpaced(n, 55.0, 65.0);
+  const Eigen::VectorXd offsets = Eigen::VectorXd::LinSpaced(n, -0.002, 0.002);
+  Eigen::VectorXd command(n);
+  double t = 0.0;
+  const double omega = 2 * 3.14159265358979323846 / 10.0;
+  for (auto _ : state) {
+    const Eigen::Vector3d p(0.3 + std::cos(omega * t), 0.2 + std::sin(omega * t), -0.4);
+    const Eigen::Vector3d a = -omega * omega * Eigen::Vector3d(std::cos(omega * t), std::sin(omega * t), 0.0);
+    controller.Step(p, a, tensions, offsets, command);
+    benchmark::DoNotOptimize(command.data());
+    t += 1e-3;
+  }
+  state.SetLabel("N = " + std::to_string(n) + ", gains + T_ref (trilinear)");
+}
+BENCHMARK(BM_WorkspaceControllerStep)->Arg(4)->Arg(8);
+
+// The step plus L_nom (cubic L₀): what a controller that also commands the winches needs.
+void BM_WorkspaceStepWithNominalLengths(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  WorkspaceVibrationController controller(BenchWorkspace(n));
+  const Eigen::VectorXd tensions = Eigen::VectorXd::LinSpaced(n, 55.0, 65.0);
+  const Eigen::VectorXd offsets = Eigen::VectorXd::LinSpaced(n, -0.002, 0.002);
+  Eigen::VectorXd command(n);
+  double t = 0.0;
+  for (auto _ : state) {
+    const Eigen::Vector3d p(0.3 + std::cos(0.6 * t), 0.2 + std::sin(0.6 * t), -0.4);
+    controller.Step(p, Eigen::Vector3d(0.1, 0.0, 0.0), tensions, offsets, command);
+    benchmark::DoNotOptimize(controller.last_evaluation().lengths.data());
+    t += 1e-3;
+  }
+  state.SetLabel("N = " + std::to_string(n) + ", + L_nom (cubic L0)");
+}
+BENCHMARK(BM_WorkspaceStepWithNominalLengths)->Arg(4)->Arg(8);
 
 }  // namespace
 }  // namespace cdpm
