@@ -57,6 +57,7 @@ void AddWorkspaceOptions(ArgParser* parser) {
 
 int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robot,
                            const DesignOptions& options, const std::string& out_path, bool json) {
+  if (options.baseline) throw InputError("synthesize: --baseline is not available with --region (yet)");
   const Eigen::VectorXd region = parser.Numbers("region", 6, kOptionLimits.max_position);
   const Eigen::VectorXd grid = parser.Numbers("grid", 3, 1000);
   WorkspaceDesignOptions ws;
