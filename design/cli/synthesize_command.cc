@@ -163,12 +163,14 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    "Rayleigh beta [s] of the structural damping; default: the robot's, or 1e-5 "
                    "when the robot has none and the actuator is rate");
   parser.AddOption("solver", "NAME", kSolverChoices.List(), SolverBackendName(defaults.synthesis.solver));
-  parser.AddOption("decay-min", "SIGMA", "max-damping: decay rate floor on EE modes [1/s]",
-                   FormatSignificant(defaults.synthesis.decay_min, 6));
+  parser.AddOption("decay-min", "SIGMA",
+                   "max-damping: decay rate floor on EE modes [1/s]; default: derived from the "
+                   "robot, min(0.5, 0.1 x the slowest open-loop EE mode's rad/s) (docs/synthesis.md)");
   parser.AddOption("damping-target", "ZETA", "max-decay, min-effort: damping floor on EE modes",
                    FormatSignificant(defaults.synthesis.damping_target, 6));
-  parser.AddOption("participation-min", "PI", "EE participation of an EE mode",
-                   FormatSignificant(defaults.synthesis.participation_min, 6));
+  parser.AddOption("participation-min", "PI",
+                   "EE participation of an EE mode; default: derived from the robot, min(0.2, half "
+                   "the least largest open-loop EE participation over the samples)");
   parser.AddOption("gain-bound", "G", "bound on the normalised tension gains |K_T d_ref|",
                    FormatSignificant(defaults.synthesis.gain_bound, 6));
   parser.AddOption("leak-min", "KL", "lower bound of the leak gains K_L,i [1/s] (rate)",
@@ -214,9 +216,14 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.goal = kGoalChoices.Parse(parser, "goal");
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
-  synthesis.decay_min = parser.Number("decay-min", 0.0, lim.max_rate_gain, "1/s");
+  // Not given: derived from the robot by the design (design_targets.h), stated in its notes.
+  options.derive_decay_min = !parser.Has("decay-min");
+  if (!options.derive_decay_min) synthesis.decay_min = parser.Number("decay-min", 0.0, lim.max_rate_gain, "1/s");
   synthesis.damping_target = parser.Number("damping-target", 0.0, 1.0);
-  synthesis.participation_min = parser.Number("participation-min", 0.0, 1.0);
+  options.derive_participation_min = !parser.Has("participation-min");
+  if (!options.derive_participation_min) {
+    synthesis.participation_min = parser.Number("participation-min", 0.0, 1.0);
+  }
   synthesis.gain_bound = parser.Number("gain-bound", 0.0, lim.max_gain_bound);
   synthesis.leak_min = parser.Number("leak-min", 0.0, lim.max_rate_gain, "1/s");
   synthesis.leak_max = parser.Number("leak-max", 0.0, lim.max_rate_gain, "1/s");

@@ -36,10 +36,25 @@ double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figur
   return 0.0;
 }
 
+std::string MissingEeModes(const ClosedLoopFigures& f, double participation_min) {
+  if (f.num_ee_modes > 0) return {};
+  return "no EE mode: no closed-loop mode has an EE participation >= participation_min " +
+         FormatSignificant(participation_min, 4);
+}
+
+std::string PointShortfall(const ClosedLoopFigures& f, const ClosedLoopTargets& targets,
+                           double participation_min) {
+  if (std::string missing = MissingEeModes(f, participation_min); !missing.empty()) return missing;
+  return ClosedLoopShortfall(f, targets);
+}
+
 std::string ConstraintViolation(const SynthesisOptions& options, const ClosedLoopFigures& f) {
   if (!f.stable) {
     return "not strictly stable (spectral abscissa " + FormatSignificant(f.spectral_abscissa, 3) +
            " 1/s)";
+  }
+  if (std::string missing = MissingEeModes(f, options.participation_min); !missing.empty()) {
+    return missing;
   }
   if (options.goal == SynthesisGoal::kMaxDamping) {
     if (f.min_ee_decay < options.decay_min * (1.0 - kTargetRelativeTolerance)) {

@@ -24,9 +24,19 @@ double RelativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 // gain norm (min-effort maximises −norm).
 double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm);
 
-// Empty when the figures meet the goal's constraints (and strict stability); else one line,
+// Empty when the figures meet the goal's constraints (strict stability, at least one EE mode);
+// else one line,
 // e.g. "min EE damping 0.6500 < damping_target 0.7000".
 std::string ConstraintViolation(const SynthesisOptions& options, const ClosedLoopFigures& figures);
+
+// Empty when the figures have at least one EE mode; else one line, e.g. "no EE mode: no
+// closed-loop mode has an EE participation >= participation_min 0.2" (AnalyzeClosedLoop then
+// reports ζ = 1 and σ = inf, which would pass every target without meaning anything).
+std::string MissingEeModes(const ClosedLoopFigures& figures, double participation_min);
+
+// What the validation checks at one point (closed_loop_criteria.h), after MissingEeModes.
+std::string PointShortfall(const ClosedLoopFigures& figures, const ClosedLoopTargets& targets,
+                           double participation_min);
 
 // Converged, or the iteration limit reached with the best point found.
 bool Usable(const SynthesisResult& result);

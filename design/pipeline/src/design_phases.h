@@ -12,6 +12,9 @@ namespace cdpm::detail {
 void ChooseStructuralDamping(DesignState* state);
 // 1. Nominal configurations and linearisations at every sample and every time between samples (nominal_synthesis.cc).
 void ComputeNominals(DesignState* state);
+// 1b. π_min and σ_min derived from the open-loop modes at the samples when the options ask for it
+// (design_targets.h), stated in design.notes (nominal_synthesis.cc).
+void ChooseTargets(DesignState* state);
 // 2. The gains at every sample: the baseline scan, or the synthesis along the chain plan
 // (nominal_synthesis.cc).
 void RunBaseline(DesignState* state);

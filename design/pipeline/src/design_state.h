@@ -47,7 +47,8 @@ struct DesignState {
 
   const FeModel model;
   const Trajectory& trajectory;
-  const DesignOptions& options;
+  // A copy: ChooseTargets replaces the derived targets of options.synthesis.
+  DesignOptions options;
   ProgressReporter progress;
   const SamplePlan plan;
   std::vector<NominalPoint> nominal, between_nominal;  // at plan.times, plan.between_times

@@ -1,5 +1,7 @@
 // Phases 0–2 of DesignSchedule (design_phases.h): the structural damping, the nominal points,
 // and the first gains at every sample.
+#include "cdpm/design/design_targets.h"
+#include "cdpm/design/modal_analysis.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
 #include "design_phases.h"
@@ -74,6 +76,28 @@ void ComputeNominals(DesignState* state) {
         NominalAt(*state, state->trajectory.Evaluate(t), label);
     state->progress.Tick();
   });
+}
+
+// The open-loop modes of every sample (independent), then the rules of design_targets.h.
+void ChooseTargets(DesignState* state) {
+  DesignOptions& options = state->options;
+  if (!options.derive_participation_min && !options.derive_decay_min) return;
+  const int count = state->plan.count;
+  std::vector<Modes> modes(count);
+  ParallelFor(count, options.threads, [&](int k) { modes[k] = ComputeModes(state->Linear(k)); });
+  SynthesisOptions& synthesis = options.synthesis;
+  const DerivedTargets derived =
+      DeriveTargets(modes, state->plan.times,
+                    options.derive_participation_min ? std::nullopt
+                                                     : std::optional<double>(synthesis.participation_min));
+  if (options.derive_participation_min) {
+    synthesis.participation_min = derived.participation_min;
+    state->design.notes.push_back("targets: " + derived.participation_reason);
+  }
+  if (options.derive_decay_min) {
+    synthesis.decay_min = derived.decay_min;
+    state->design.notes.push_back("targets: " + derived.decay_reason);
+  }
 }
 
 // Every sample independently.

@@ -74,7 +74,11 @@ bool IntervalPasses(const DesignState& state, const GainSchedule& schedule, int 
   const SamplePlan& plan = state.plan;
   for (int i = 0; i < plan.num_between(); ++i) {
     if (plan.interval_of[i] != k) continue;
-    if (!ClosedLoopShortfall(BetweenFigures(state, schedule, i), state.Targets()).empty()) return false;
+    if (!PointShortfall(BetweenFigures(state, schedule, i), state.Targets(),
+                        state.options.synthesis.participation_min)
+             .empty()) {
+      return false;
+    }
   }
   return true;
 }
@@ -116,7 +120,9 @@ void Judge(DesignState* state) {
       design.failures.push_back(where + ": synthesis " + ToString(out.status) + ": " + out.message);
     } else if (const std::string v = ConstraintViolation(synthesis, out.figures); !v.empty()) {
       design.failures.push_back(where + ": " + v);
-    } else if (const std::string c = ClosedLoopShortfall(out.figures, state->Targets()); !c.empty()) {
+    } else if (const std::string c = PointShortfall(out.figures, state->Targets(),
+                                                    synthesis.participation_min);
+               !c.empty()) {
       design.failures.push_back(where + ": " + c);
     } else if (out.status == SynthesisStatus::kMaxIterations) {
       design.notes.push_back(where + ": iteration limit reached (constraints met): " + out.message);
@@ -133,7 +139,8 @@ void Judge(DesignState* state) {
   // Between samples: the validation's criteria at the validation's points (closed_loop_criteria.h),
   // so a schedule without failures passes its closed-loop scan.
   for (const MidpointCheck& mid : design.midpoints) {
-    if (const std::string c = ClosedLoopShortfall(mid.figures, state->Targets()); !c.empty()) {
+    if (const std::string c = PointShortfall(mid.figures, state->Targets(), synthesis.participation_min);
+        !c.empty()) {
       design.failures.push_back("between samples " + std::to_string(mid.interval) + " and " +
                                 std::to_string((mid.interval + 1) % count) + " at t = " +
                                 TimeText(mid.s) + " s: with the interpolated gains, " + c);

@@ -23,7 +23,9 @@ bool RepairIntervals(DesignState* state) {
   };
   std::vector<bool> failing(num_intervals, false);
   for (const MidpointCheck& mid : state->design.midpoints) {
-    if (!ClosedLoopShortfall(mid.figures, state->Targets()).empty()) failing[mid.interval] = true;
+    if (!PointShortfall(mid.figures, state->Targets(), state->options.synthesis.participation_min).empty()) {
+      failing[mid.interval] = true;
+    }
   }
   std::vector<Task> tasks;
   for (int k = 0; k < num_intervals; ++k) {

@@ -68,7 +68,10 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   ScheduleDesign& design = state.design;
   design.threads = options.threads;
   detail::ChooseStructuralDamping(&state);
-  Timed(&design.wall_time_s.nominal, [&] { detail::ComputeNominals(&state); });
+  Timed(&design.wall_time_s.nominal, [&] {
+    detail::ComputeNominals(&state);
+    detail::ChooseTargets(&state);
+  });
   Timed(&design.wall_time_s.synthesis, [&] {
     options.baseline ? detail::RunBaseline(&state) : detail::RunChains(&state);
   });

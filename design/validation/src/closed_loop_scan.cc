@@ -8,6 +8,7 @@
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/nominal_point.h"
+#include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/design/static_equilibrium.h"
 #include "cdpm/runtime/schedule_interpolator.h"
@@ -82,6 +83,10 @@ std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const Schedul
         r.length_error = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
         r.figures = AnalyzeClosedLoop(linear, variant.actuator, Gains{evaluation.K_T, evaluation.K_L},
                                       context.targets.participation_min);
+        if (r.figures.num_ee_modes == 0) {  // ζ = 1, σ = inf would pass every target emptily
+          r.error = "no EE mode: no closed-loop mode has an EE participation >= participation_min " +
+                    FormatSignificant(context.targets.participation_min, 4);
+        }
       } catch (const std::exception& e) {
         r.error = e.what();
         have_previous = false;
