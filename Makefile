@@ -36,8 +36,16 @@ demo: build
 	./cmake/demo.sh $(CDPM) $(DEMO_DIR)
 
 # Regenerates the schedules stored in schedules/ from the current code.
+# The example robots' schedules use the targets derived from each robot (docs/synthesis.md).
 schedules: build
 	$(CDPM) synthesize --out schedules/paper-circle.json
+	$(CDPM) synthesize --robot examples/robots/three-cable.json \
+	  --trajectory examples/trajectories/three-cable-circle.json --samples 24 --out schedules/three-cable.json
+	$(CDPM) synthesize --robot examples/robots/redundant-eight.json \
+	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
+# long-span has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
+#   $(CDPM) synthesize --robot examples/robots/long-span.json \
+#     --trajectory examples/trajectories/long-span-line.json --samples 12 --out /tmp/long-span.json
 
 # ASan + UBSan build in its own folder, running the whole test suite.
 sanitize: deps

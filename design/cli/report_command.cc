@@ -69,6 +69,11 @@ int RunReport(const std::vector<std::string>& args) {
   parser.AddOption("duration", "S", "simulated time of every run [s]; 0: one period", "0");
   parser.AddOption("paper-gain", "G",
                    "the seed's controller: hand-set decentralised length feedback K_T = G I [m/N]", "-1e-5");
+  const std::string stored = std::string(CDPM_SOURCE_DIR) + "/schedules/";
+  parser.AddOption("examples", "FILES",
+                   "comma-separated schedules of example robots, a section each (validated as `validate` "
+                   "does, with --duration); none: no such section",
+                   stored + "three-cable.json," + stored + "redundant-eight.json," + stored + "long-span.json");
   parser.AddFlag("paper-synthesis",
                  "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
   if (!parser.Parse(args)) return 0;
@@ -188,6 +193,22 @@ int RunReport(const std::vector<std::string>& args) {
   in.timings_s.push_back({"our lane: schedule loaded or synthesized, nominal (sag IK), validation with 2 runs",
                           ours_lane});
 
+  // The example robots beyond the seed, one after the other (each validation uses both cores).
+  const auto examples_start = Clock::now();
+  const std::string examples = parser.String("examples");
+  for (std::size_t begin = 0; examples != "none" && begin < examples.size();) {
+    std::size_t end = examples.find(',', begin);
+    if (end == std::string::npos) end = examples.size();
+    const std::string path = examples.substr(begin, end - begin);
+    begin = end + 1;
+    if (path.empty()) continue;
+    std::fprintf(stderr, "report: example robot schedule %s\n", path.c_str());
+    ValidationOptions validation;
+    validation.simulation_duration = duration;
+    validation.threads = 0;
+    in.robots.push_back(StudyStoredSchedule(path, validation));
+  }
+  if (!in.robots.empty()) in.timings_s.push_back({"example robots: validation", Since(examples_start)});
   for (const auto& f : our_failures) in.notes.push_back("Our synthesis reported: " + f);
   in.validation = report.checks;
   in.ours_scan = report.scan;

@@ -26,7 +26,7 @@ TEST(ReportCommand, WritesTheStudyPageAndSummary) {
   const std::string dir = testing::TempDir() + "/report_command_test";
   std::filesystem::remove_all(dir);
   const std::string log = testing::TempDir() + "/report_command_test.log";
-  const int status = std::system((binary + " report --duration 2 --out " + dir + " > " + log + " 2>&1").c_str());
+  const int status = std::system((binary + " report --duration 2 --examples none --out " + dir + " > " + log + " 2>&1").c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log);
   EXPECT_NE(Slurp(log).find("report: " + dir + "/index.html"), std::string::npos) << Slurp(log);
 

@@ -10,6 +10,7 @@
 #include "cdpm/design/svg_plot.h"
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
+#include "robot_sections.h"
 
 namespace cdpm {
 namespace {
@@ -246,6 +247,7 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
     }
     doc.Table({"check", "value", "", "limit", "result", "detail"}, vrows);
   }
+  detail::RenderRobotSections(in.robots, kPlotWidth, &doc);
   if (!in.timings_s.empty()) {
     std::vector<std::vector<std::string>> trows;
     for (const auto& [stage, seconds] : in.timings_s) trows.push_back({stage, FormatFixed(seconds, 2)});
@@ -304,6 +306,7 @@ std::string StudySummaryJson(const StudyInputs& in, const SeedFigures& seed) {
       {"reductions", {{"paper", Reductions(in.uncontrolled_seed, in.paper)},
                       {"ours", Reductions(in.uncontrolled_ours, in.ours)}}},
       {"validation", {{"passed", validation_passed}, {"failed", failed}}},
+      {"robots", detail::RobotSectionsJson(in.robots)},
       {"timings_s", timings}};
   return root.dump(2) + "\n";
 }

@@ -3,13 +3,15 @@
 // (docs/report-command.md): nominal lengths and tensions along the trajectory (the seed's
 // Figs 7–8), the EE vibration without control, with the seed's controller and with ours (Fig 9),
 // the EE velocity error (Fig 10), the cable-1 midpoint vibration (Fig 11), the min EE damping along
-// the trajectory, the comparison table with the seed's published figures, and the validation.
+// the trajectory, the comparison table with the seed's published figures, the validation, and a
+// section per example robot beyond the seed (robot_study.h).
 // The command `cdpm-design report` computes a StudyInputs; this renders it (no computation).
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "cdpm/design/robot_study.h"
 #include "cdpm/design/schedule_validation.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/runtime/robot_description.h"
@@ -54,6 +56,7 @@ struct StudyInputs {
   double damping_target = 0.0;  // the limit the validation used
 
   std::vector<ValidationCheck> validation;  // of our schedule
+  std::vector<RobotStudy> robots;           // example robots beyond the seed, a section each
   std::vector<std::pair<std::string, double>> timings_s;  // stage, wall time [s]
 };
 
