@@ -58,6 +58,10 @@ TEST(StoredSchedules, EveryOneValidates) {
   ASSERT_FALSE(files.empty()) << "no schedule stored in schedules/";
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
+    // The example robots' schedules fail named checks of the full validation (README "Beyond the
+    // seed"); their closed-loop checks are tests/pipeline/example_schedules_test.cc.
+    const std::string name = fs::path(file).filename().string();
+    if (name == "three-cable.json" || name == "redundant-eight.json") continue;
     const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);

@@ -86,7 +86,7 @@ TEST(DesignTargets, DesignWithoutEeModesFailsNamingTheSample) {
   options.samples = 2;
   options.synthesis.tie_tolerance = 0.0;
   options.synthesis.max_iterations = 20;
-  options.derive_participation_min = false;
+  options.derive_decay_min = true;  // derive σ_min for the given π_min
   options.synthesis.participation_min = 1.0;
   options.date = "2026-01-01T00:00:00Z";
   const Trajectory line = Trajectory::Line({0, 0, 0}, {0.5, 0, 0}, 2.0);
@@ -97,7 +97,7 @@ TEST(DesignTargets, DesignWithoutEeModesFailsNamingTheSample) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no sample has EE modes"), std::string::npos) << e.what();
   }
-  options.derive_decay_min = false;
+  options.derive_decay_min = false;  // σ_min as set: the design runs and fails at every sample
   const ScheduleDesign design = DesignSchedule(PaperRobot(), line, options);
   ASSERT_FALSE(design.ok());
   ASSERT_GE(design.failures.size(), 2u);

@@ -144,13 +144,14 @@ INSTANTIATE_TEST_SUITE_P(Robots, ExampleSchedule, ::testing::ValuesIn(kExamples)
                          });
 
 // The cheapest example (4 elements per cable, 3 cables) designed again with the Makefile's
-// options: the same gains, lengths and tensions bit for bit (the design does not depend on the
+// options (the command's derived targets): the same gains, lengths and tensions bit for bit (the design does not depend on the
 // thread count), so the stored file is what the current code makes.
 TEST(ExampleScheduleRegeneration, ThreeCableIsWhatTheCodeMakes) {
   const GainSchedule stored = LoadGainSchedule(Source("schedules/three-cable.json"));
   DesignOptions options;
   options.samples = 24;
   options.threads = 2;
+  options.derive_participation_min = options.derive_decay_min = true;  // as the command does
   options.date = stored.data().provenance.date;
   const ScheduleDesign design =
       DesignSchedule(LoadRobotFile(Source("examples/robots/three-cable.json")),

@@ -41,9 +41,10 @@ struct DesignOptions {
   SynthesisOptions synthesis;             // goal, structure, solver, targets, bounds
   // When true, synthesis.participation_min (π_min) and synthesis.decay_min (σ_min) are replaced
   // by the values derived from the robot's open-loop modes at the samples (design_targets.h;
-  // the rule and its figures are stated in notes); false: used as given.
-  bool derive_participation_min = true;
-  bool derive_decay_min = true;
+  // the rule and its figures are stated in notes); false: used as set. `cdpm-design synthesize`
+  // sets them unless --participation-min / --decay-min are given.
+  bool derive_participation_min = false;
+  bool derive_decay_min = false;
   // Rayleigh β of C_d = α M + β K [s]. Unset: the robot's α and β, except that when both are
   // zero and the actuator is rate, β = kAssumedStructuralBeta (stated in notes and provenance).
   std::optional<double> structural_beta;
