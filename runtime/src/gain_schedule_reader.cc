@@ -7,6 +7,7 @@
 #include "robot_json.h"
 #include "schedule_design_record.h"
 #include "schedule_format.h"
+#include "schedule_keys.h"
 
 namespace cdpm {
 namespace {
@@ -103,11 +104,12 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
     version.Fail("unsupported major version " + std::to_string(version.Integer(1)) +
                  " (this library reads version " + std::to_string(detail::kScheduleFormatVersion) + ")");
   }
+  detail::RejectUnknownScheduleKeys(document, where);  // a misspelt key is an error (schedule_keys.h)
 
   ScheduleData data;
   const JsonField robot = root["robot"];
   robot.RequireObject();
-  data.robot = detail::ParseRobotJsonValue(robot.json(), robot.path());
+  data.robot = detail::ParseRobotJsonValue(robot.json(), robot.path(), /*reject_unknown_keys=*/true);
   const JsonField fingerprint = root["robot_fingerprint"];
   const std::string expected_fingerprint = RobotFingerprint(data.robot);
   if (fingerprint.String() != expected_fingerprint) {

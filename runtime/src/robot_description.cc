@@ -7,6 +7,7 @@
 
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
+#include "known_keys.h"
 #include "robot_json.h"
 
 namespace cdpm {
@@ -45,45 +46,10 @@ double Bounded(const JsonField& field, const RobotLimit& limit) {
   return x;
 }
 
-// Levenshtein distance, for "did you mean" on a misspelt key.
-std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-// Unknown keys are errors: a misspelt optional field ("gravty") would otherwise be ignored and
-// the robot loaded with the default.
+// Unknown keys are errors in a strict parse (known_keys.h).
 void RejectUnknownKeys(bool strict, const JsonField& field, const std::vector<std::string>& known) {
   field.RequireObject();
-  if (!strict) return;
-  for (const auto& item : field.json().items()) {
-    if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
-    std::string message = "unknown key " + nlohmann::json(item.key()).dump();
-    std::string best;
-    std::size_t best_distance = std::string::npos;
-    for (const std::string& k : known) {
-      const std::size_t d = EditDistance(item.key(), k);
-      if (d < best_distance) best_distance = d, best = k;
-    }
-    if (best_distance <= std::max<std::size_t>(2, best.size() / 3)) {
-      message += " (did you mean \"" + best + "\"?)";
-    } else {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      message += " (known keys: " + list + ")";
-    }
-    field.Fail(message);
-  }
+  if (strict) detail::RejectKeysNotIn(field, known);
 }
 
 CableProperties ParseCableProperties(bool strict, const JsonField& field,

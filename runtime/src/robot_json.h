@@ -8,8 +8,8 @@
 namespace cdpm::detail {
 
 // ParseRobotJson without the text step: same validation, same messages under `where`. A robot
-// file rejects unknown keys (ParseRobotJson); a robot embedded in another file follows that
-// file's rule (the gain schedule ignores unknown fields, docs/schedule-format.md).
+// file rejects unknown keys (ParseRobotJson), and so does the gain schedule for its embedded robot
+// (docs/schedule-format.md); `reject_unknown_keys` false accepts them.
 RobotDescription ParseRobotJsonValue(const nlohmann::json& document, const std::string& where,
                                      bool reject_unknown_keys = false);
 

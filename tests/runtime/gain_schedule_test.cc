@@ -196,16 +196,45 @@ TEST(GainSchedule, WhereRootsEveryPath) {
             "plan.samples[2].lengths[1]: expected a positive number, got -1");
 }
 
-TEST(GainSchedule, UnknownFieldsAreIgnoredEverywhere) {
-  const GainSchedule schedule = GainSchedule::FromData(AwkwardSchedule(ActuatorKind::kRate));
-  nlohmann::json document = nlohmann::json::parse(GainScheduleToJson(schedule));
-  document["added_in_version_1_1"] = {{"x", 1}};
-  document["robot"]["future"] = "yes";
-  document["actuator"]["backlash"] = 0.001;
-  document["scheduling"]["unit"] = "s";
-  document["provenance"]["host"] = "ci";
-  document["samples"][1]["condition_number"] = 12.5;
-  ExpectBitwiseEqual(ParseGainSchedule(document.dump()).data(), schedule.data());
+// A misspelt key would be ignored and its default used: every object of the file rejects keys it
+// does not define, naming the closest one (docs/schedule-format.md, "Unknown keys").
+TEST(GainSchedule, UnknownKeysAreRejectedEverywhere) {
+  ScheduleData data = AwkwardSchedule(ActuatorKind::kRate);
+  data.design = testing::DesignRecordExample();
+  const GainSchedule schedule = GainSchedule::FromData(data);
+  const nlohmann::json base = nlohmann::json::parse(GainScheduleToJson(schedule));
+  struct Case {
+    const char* pointer;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"/added_in_version_1_1", "schedule: unknown key \"added_in_version_1_1\" (known keys: format, version, "
+                                "robot, robot_fingerprint, actuator, scheduling, provenance, design, samples)"},
+      {"/robot/gravty", "schedule.robot: unknown key \"gravty\" (did you mean \"gravity\"?)"},
+      {"/robot/cable/rh0", "schedule.robot.cable: unknown key \"rh0\" (did you mean \"rho\"?)"},
+      {"/actuator/winch_lg", "schedule.actuator: unknown key \"winch_lg\" (did you mean \"winch_lag\"?)"},
+      {"/scheduling/nominal_interpolaton",
+       "schedule.scheduling: unknown key \"nominal_interpolaton\" (did you mean \"nominal_interpolation\"?)"},
+      {"/provenance/host", "schedule.provenance: unknown key \"host\" (known keys: goal, solver, "
+                            "structural_damping, elements_per_cable, tool_version, date, extras)"},
+      {"/provenance/structural_damping/betta",
+       "schedule.provenance.structural_damping: unknown key \"betta\" (did you mean \"beta\"?)"},
+      {"/design/gain_bund", "schedule.design: unknown key \"gain_bund\" (did you mean \"gain_bound\"?)"},
+      {"/samples/1/KT", "schedule.samples[1]: unknown key \"KT\" (did you mean \"K_T\"?)"},
+      {"/samples/3/condition_number",
+       "schedule.samples[3]: unknown key \"condition_number\" (known keys: s, ee_position, lengths, "
+       "tensions_ref, K_T, K_L, min_ee_damping, spectral_abscissa)"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json document = base;
+    document[nlohmann::json::json_pointer(c.pointer)] = 1.0;
+    EXPECT_EQ(testing::RejectionMessage([&] { ParseGainSchedule(document.dump()); }), c.message) << c.pointer;
+  }
+  // Free-form: the keys of provenance.extras.
+  nlohmann::json document = base;
+  document["provenance"]["extras"]["host"] = "ci";
+  EXPECT_EQ(ParseGainSchedule(document.dump()).data().provenance.extras.at("host"), "ci");
+  ExpectBitwiseEqual(ParseGainSchedule(base.dump()).data(), schedule.data());
 }
 
 TEST(GainSchedule, FromDataNamesTheRuleBroken) {
@@ -370,10 +399,13 @@ TEST(GainSchedule, DeeplyNestedValuesDoNotExhaustTheStack) {
     }
   };
   EXPECT_EQ(message(deep), "schedule: expected an object, got an array " + cut);
-  EXPECT_EQ(message(with("\"goal\":", "\"goal\": " + deep + ", \"was_goal\":")),
-            "schedule.provenance.goal: expected a string, got an array " + cut);
-  // An unknown field of the embedded robot, however deep, is ignored.
-  EXPECT_EQ(message(with("\"robot\": {", "\"robot\": {\"deep\": " + deep + ",")), "accepted");
+  std::string deep_goal = base;
+  const std::size_t goal = deep_goal.find("\"goal\": \"") + 8;
+  deep_goal.replace(goal, deep_goal.find('"', goal + 1) + 1 - goal, deep);
+  EXPECT_EQ(message(deep_goal), "schedule.provenance.goal: expected a string, got an array " + cut);
+  // An unknown key of the embedded robot, however deep its value, is named without describing it.
+  EXPECT_EQ(message(with("\"robot\": {", "\"robot\": {\"deep\": " + deep + ",")).substr(0, 38),
+            "schedule.robot: unknown key \"deep\" (kn");
 }
 
 // nominal_interpolation is optional in a file: absent, it is the gains' method (files written before

@@ -132,8 +132,8 @@ class GainSchedule final {
 
 // Parses and validates a schedule file's text. Every message is one line starting with the JSON
 // path under `where`: "schedule.samples[7].K_T[2][1]: expected a finite number, got \"abc\"".
-// The embedded robot is parsed with where = "<where>.robot". Unknown fields are ignored; a
-// version other than 1 is rejected.
+// The embedded robot is parsed with where = "<where>.robot". Unknown keys are errors
+// at every level but provenance.extras (docs/schedule-format.md); a version other than 1 is rejected.
 GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& where = "schedule");
 // Reads a file; messages are "<path>: <message of ParseGainSchedule>".
 GainSchedule LoadGainSchedule(const std::string& path);
