@@ -7,7 +7,8 @@ endif()
 # cdpm::json_internal — the project's JSON reader with errors that name the path, the value and
 # the rule (internal/json/json_field.h). The runtime's loaders use it, and so do design/'s readers
 # of trajectory and context files; its header is never installed nor included by a public header.
-add_library(cdpm_json_internal STATIC ${CMAKE_CURRENT_SOURCE_DIR}/internal/json/json_field.cc)
+add_library(cdpm_json_internal STATIC ${CMAKE_CURRENT_SOURCE_DIR}/internal/json/json_field.cc
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/internal/json/fault_injection.cc)
 add_library(cdpm::json_internal ALIAS cdpm_json_internal)
 set_target_properties(cdpm_json_internal PROPERTIES EXPORT_NAME json_internal)
 target_compile_features(cdpm_json_internal PUBLIC cxx_std_17)
@@ -61,4 +62,7 @@ if(CDPM_FUZZ)
   add_executable(schedule_loader_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/schedule_loader_fuzzer.cc)
   target_link_options(schedule_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(schedule_loader_fuzzer PRIVATE cdpm::runtime cdpm_warnings)
+  add_executable(robot_loader_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/robot_loader_fuzzer.cc)
+  target_link_options(robot_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(robot_loader_fuzzer PRIVATE cdpm::runtime cdpm_warnings)
 endif()

@@ -1,5 +1,8 @@
 // The simulation's files (docs/simulate-command.md): summary.json, timeseries.csv, both written
-// atomically into the output directory.
+// atomically into the output directory, the summary naming the series it belongs to.
+#include <cinttypes>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -10,6 +13,19 @@
 #include "json/json_field.h"
 
 namespace cdpm {
+
+namespace {
+
+// "fnv1a64:<16 hex digits>" of the bytes: the series' checksum in summary.json.
+std::string Fnv1a64(const std::string& bytes) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const unsigned char c : bytes) hash = (hash ^ c) * 1099511628211ull;
+  char text[32];
+  std::snprintf(text, sizeof text, "fnv1a64:%016" PRIx64, hash);
+  return text;
+}
+
+}  // namespace
 
 std::string SimulationSummaryToJson(const SimulationSummary& s) {
   auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
@@ -94,8 +110,13 @@ void WriteSimulationFiles(const SimulationResult& result, const std::string& dir
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) throw InputError(directory + ": cannot create the directory: " + error.message());
-  detail::WriteFileAtomically(directory + "/timeseries.csv", SimulationSeriesToCsv(result.series));
-  detail::WriteFileAtomically(directory + "/summary.json", SimulationSummaryToJson(result.summary));
+  // The pair (docs/simulate-command.md, "The output pair"): the series first, then the summary
+  // naming it with its size and checksum, so a reader checks that both come from one run.
+  const std::string series = SimulationSeriesToCsv(result.series);
+  detail::WriteFileAtomically(directory + "/timeseries.csv", series);
+  nlohmann::ordered_json summary = nlohmann::ordered_json::parse(SimulationSummaryToJson(result.summary));
+  summary["timeseries"] = {{"file", "timeseries.csv"}, {"bytes", series.size()}, {"fnv1a64", Fnv1a64(series)}};
+  detail::WriteFileAtomically(directory + "/summary.json", summary.dump(2) + "\n");
 }
 
 }  // namespace cdpm

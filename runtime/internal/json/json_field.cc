@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cdpm/runtime/input_error.h"
+#include "json/fault_injection.h"
 
 namespace cdpm::detail {
 
@@ -236,6 +237,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   CheckOutputFile(path);
   RemoveStaleTemporaries(path);
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  WriteFaultPoint();
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) {
     throw InputError(path + ": cannot open a temporary file for writing (" + temporary + ": " +
@@ -249,25 +251,31 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   };
   std::size_t written = 0;
   while (written < contents.size()) {
+    WriteFaultPoint();
     const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) fail("write error");
     written += static_cast<std::size_t>(n);
   }
+  WriteFaultPoint();
   if (::fsync(fd) != 0) fail("cannot flush the file to disk");
+  WriteFaultPoint();
   if (::close(fd) != 0) {
     const int error = errno;
     ::unlink(temporary.c_str());
     throw InputError(path + ": write error (" + ErrnoText(error) + ")");
   }
+  WriteFaultPoint();
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int error = errno;
     ::unlink(temporary.c_str());
     throw InputError(path + ": cannot rename the temporary file into place (" + ErrnoText(error) + ")");
   }
   // The rename itself is durable only once the directory is.
+  WriteFaultPoint();
   const int dir_fd = ::open(DirectoryOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir_fd >= 0) {
+    WriteFaultPoint();
     ::fsync(dir_fd);
     ::close(dir_fd);
   }
