@@ -1,6 +1,6 @@
 // Hostile input to cdpm-design: malformed and extreme robot files, trajectory files and options
-// (the table tests/cli/hostile/cases.tsv), and a sweep of extreme values over every numeric robot
-// field. The rules: never a signal or an abort, one line on stderr that names the path or the
+// (the table tests/cli/hostile/cases.tsv; schedule files: tests/runtime/data), and sweeps of
+// extreme values over every numeric field of robot, trajectory and schedule files. The rules: never a signal or an abort, one line on stderr that names the path or the
 // flag, no "nan" or "inf" in any message or output, and exit 0 only with finite figures.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -72,15 +72,17 @@ bool HasNonFiniteText(const std::string& text) {
 
 TEST(HostileInput, EveryCaseOfTheTableFailsCleanlyWithItsMessage) {
   const std::vector<Case> cases = ReadCases();
-  int robots = 0, trajectories = 0, options = 0;
+  int robots = 0, trajectories = 0, schedules = 0, options = 0;
   for (const Case& c : cases) {
     robots += c.name.rfind("robot-", 0) == 0;
     trajectories += c.name.rfind("trajectory-", 0) == 0;
+    schedules += c.name.rfind("schedule-", 0) == 0;
     options += c.name.rfind("cli-", 0) == 0;
   }
   EXPECT_GE(robots, 40);
   EXPECT_GE(trajectories, 30);
-  EXPECT_GE(options, 40);
+  EXPECT_GE(schedules, 60);
+  EXPECT_GE(options, 60);
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name + ": cdpm-design " + c.arguments);
     const std::string tmp = FreshDirectory(c.name);
@@ -135,6 +137,94 @@ bool AllFinite(const nlohmann::json& value) {
     }
   }
   return true;
+}
+
+// The extreme values of every sweep: the smallest subnormal to the largest double, and ±0.
+const std::vector<double> kExtremes = {1e-320, 1e-16, 1e308, 1.7e308, 0.0, -0.0, -1.0};
+
+struct SweepCount {
+  int runs = 0, accepted = 0;
+};
+
+// Writes `base` with each of `fields` (JSON pointers) set to each extreme value to `file` and runs
+// every command on it ({FILE} replaced by the file): never a signal nor an abort, one line on
+// stderr when refused, no "nan" or "inf" in any output, and a JSON stdout (when `json_output`)
+// whose figures are all finite.
+SweepCount SweepNumericFields(const nlohmann::json& base, const std::vector<std::string>& fields,
+                              const std::vector<std::string>& commands, const std::string& file) {
+  SweepCount count;
+  for (const std::string& field : fields) {
+    for (const double value : kExtremes) {
+      nlohmann::json document = base;
+      document[nlohmann::json::json_pointer(field)] = value;
+      std::ofstream(file) << document.dump(2);
+      for (const std::string& command_template : commands) {
+        const std::string command = Replace(command_template, "{FILE}", file);
+        SCOPED_TRACE(field + " = " + nlohmann::json(value).dump() + ": " + command);
+        const CommandRun run = RunCdpmDesign(command);
+        ++count.runs;
+        EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.exit_code << " " << run.err;
+        if (run.exit_code != 0 && run.exit_code != 1) break;
+        EXPECT_FALSE(HasNonFiniteText(run.err)) << run.err;
+        EXPECT_FALSE(HasNonFiniteText(run.out)) << run.out;
+        if (run.exit_code == 1) {
+          EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << "one line: " << run.err;
+          break;  // the next commands would refuse the same file
+        }
+        ++count.accepted;
+        if (command.find("--json") != std::string::npos) {
+          EXPECT_TRUE(AllFinite(nlohmann::json::parse(run.out))) << run.out;
+        }
+      }
+    }
+  }
+  return count;
+}
+
+TEST(HostileInput, ExtremeValuesOfEveryNumericTrajectoryField) {
+  const std::string dir = FreshDirectory("trajectory-sweep");
+  const std::string file = dir + "/trajectory.json";
+  // The trajectory printed, then a short simulation along it (its figures in summary.json).
+  const std::vector<std::string> commands = {
+      "trajectory --trajectory {FILE}",
+      "simulate --trajectory {FILE} --duration 0.01 --elements 1 --json --out " + dir + "/sim"};
+  const std::vector<std::pair<std::string, std::vector<std::string>>> files = {
+      {"paper-circle.json", {"/center/0", "/center/1", "/center/2", "/radius", "/period", "/phase", "/version"}},
+      {"line.json", {"/start/0", "/start/1", "/start/2", "/end/0", "/end/1", "/end/2", "/duration"}},
+      {"waypoints-loop.json", {"/waypoints/0/t", "/waypoints/1/t", "/waypoints/4/t", "/waypoints/1/p/0",
+                               "/waypoints/1/p/1", "/waypoints/1/p/2"}}};
+  SweepCount total;
+  for (const auto& [name, fields] : files) {
+    std::ifstream in(kSource + "/examples/trajectories/" + name);
+    const SweepCount count = SweepNumericFields(nlohmann::json::parse(in), fields, commands, file);
+    total.runs += count.runs;
+    total.accepted += count.accepted;
+  }
+  EXPECT_GT(total.accepted, 0);  // the sweep reaches the simulation (0 is a valid coordinate ...)
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HostileInput, ExtremeValuesOfEveryNumericScheduleField) {
+  std::ifstream in(kSource + "/schedules/paper-circle.json");
+  const nlohmann::json base = nlohmann::json::parse(in);
+  std::vector<std::string> fields = {
+      "/version", "/actuator/winch_lag", "/scheduling/s_min", "/scheduling/s_max",
+      "/provenance/structural_damping/alpha", "/provenance/structural_damping/beta",
+      "/provenance/elements_per_cable", "/design/samples", "/design/damping_target", "/design/decay_min",
+      "/design/participation_min", "/design/gain_bound", "/design/trajectory/radius",
+      "/robot/ee_mass", "/robot/cable/rho"};
+  for (const std::string k : {"0", "39"}) {  // the first and the last sample
+    for (const std::string f : {"/s", "/ee_position/0", "/lengths/0", "/tensions_ref/1", "/K_T/0/0",
+                                "/K_T/2/3", "/K_L/0", "/min_ee_damping", "/spectral_abscissa"}) {
+      fields.push_back("/samples/" + k + f);
+    }
+  }
+  const std::string dir = FreshDirectory("schedule-sweep");
+  const SweepCount count = SweepNumericFields(
+      base, fields, {"eval --schedule {FILE} --s 9.9 --json"},  // between the last sample and the wrap
+      dir + "/schedule.json");
+  EXPECT_GT(count.accepted, 0);  // the sweep reaches the interpolation (0 is a valid gain ...)
+  std::filesystem::remove_all(dir);
 }
 
 TEST(HostileInput, ExtremeValuesOfEveryNumericRobotField) {
