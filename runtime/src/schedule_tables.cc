@@ -154,8 +154,27 @@ ScheduleTables BuildScheduleTables(const ScheduleData& data) {
 
 // Finite inputs can still overflow in differences (s from −1e308 to 1e308, gains of ±1e308);
 // the evaluation must stay finite, so the tables are checked term by term.
+// A spline's slopes couple every sample, so one huge value makes every interval overflow: the
+// first interval would name a sample far from it. Values are checked over every interval first;
+// a non-finite slope then names the sample of the largest magnitude.
 void RequireFiniteInterpolation(const ScheduleTables& t, const ScheduleData& data) {
   const Eigen::Index intervals = static_cast<Eigen::Index>(t.knots.size()) - 1;
+  for (Eigen::Index k = 0; k < intervals; ++k) {
+    const double h = t.knots[k + 1] - t.knots[k];
+    const bool finite = std::isfinite(h) && h > 0 &&
+                        ((t.values.col(k).cwiseAbs() + t.values.col(k + 1).cwiseAbs()).allFinite());
+    if (!finite) {
+      Fail(SamplePath(std::min<std::size_t>(k + 1, data.samples.size() - 1)),
+           "values too large to interpolate from s = " + Num(t.knots[k]) + " to s = " + Num(t.knots[k + 1]) +
+               " (overflow)");
+    }
+  }
+  if (t.slopes.size() != 0 && !t.slopes.allFinite()) {
+    Eigen::Index largest = 0;
+    t.values.leftCols(static_cast<Eigen::Index>(data.samples.size())).cwiseAbs().colwise().maxCoeff().maxCoeff(&largest);
+    Fail(SamplePath(static_cast<std::size_t>(largest)),
+         "values too large to interpolate (their slopes overflow; this sample has the largest magnitude)");
+  }
   for (Eigen::Index k = 0; k < intervals; ++k) {
     const double h = t.knots[k + 1] - t.knots[k];
     const std::size_t sample = std::min<std::size_t>(k + 1, data.samples.size() - 1);
