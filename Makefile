@@ -45,15 +45,23 @@ sanitize: deps
 	cmake --build $(BUILD_DIR)-sanitize -j $(JOBS)
 	cd $(BUILD_DIR)-sanitize && ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer on the schedule loader for a bounded time (not part of `make test`).
+# libFuzzer on the schedule, robot and trajectory readers, each for a bounded time (not part of
+# `make test`); seeds: the malformed corpora and the example files. FUZZ_RUNS=N stops each at N
+# executions instead (-runs).
 FUZZ_SECONDS ?= 60
+FUZZ_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS))
+FUZZERS := schedule_loader_fuzzer robot_loader_fuzzer trajectory_loader_fuzzer
 fuzz: deps fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(BUILD_DIR)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDPM_FUZZ=ON \
-	  -DCDPM_BUILD_DESIGN=OFF -DCDPM_BUILD_TESTS=OFF -DCDPM_BUILD_BENCH=OFF
-	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target schedule_loader_fuzzer
-	mkdir -p $(BUILD_DIR)-fuzz/corpus
-	$(BUILD_DIR)-fuzz/bin/schedule_loader_fuzzer -max_total_time=$(FUZZ_SECONDS) \
-	  $(BUILD_DIR)-fuzz/corpus tests/runtime/data examples/schedules
+	  -DCDPM_BUILD_TESTS=OFF -DCDPM_BUILD_BENCH=OFF
+	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target $(FUZZERS)
+	mkdir -p $(BUILD_DIR)-fuzz/corpus/schedule $(BUILD_DIR)-fuzz/corpus/robot $(BUILD_DIR)-fuzz/corpus/trajectory
+	$(BUILD_DIR)-fuzz/bin/schedule_loader_fuzzer $(FUZZ_LIMIT) \
+	  $(BUILD_DIR)-fuzz/corpus/schedule tests/runtime/data examples/schedules
+	$(BUILD_DIR)-fuzz/bin/robot_loader_fuzzer $(FUZZ_LIMIT) \
+	  $(BUILD_DIR)-fuzz/corpus/robot tests/cli/hostile/robots examples/robots
+	$(BUILD_DIR)-fuzz/bin/trajectory_loader_fuzzer $(FUZZ_LIMIT) \
+	  $(BUILD_DIR)-fuzz/corpus/trajectory tests/cli/hostile/trajectories examples/trajectories
 
 clean:
 	rm -rf $(BUILD_DIR) $(BUILD_DIR)-sanitize $(BUILD_DIR)-fuzz

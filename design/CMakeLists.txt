@@ -4,6 +4,10 @@
 # would not find it. Data flows
 #   support, trajectory, model -> synthesis -> pipeline -> simulation -> validation -> report -> cli
 # and Ipopt/NLopt are linked by the synthesis layer only.
+if(CDPM_FUZZ)
+  # The fuzz build (make fuzz): coverage and sanitizers in the design libraries too.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(NLopt REQUIRED CONFIG)
@@ -45,3 +49,10 @@ file(GLOB CDPM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c
 add_executable(cdpm-design ${CDPM_CLI_SOURCES})
 target_include_directories(cdpm-design PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(cdpm-design PRIVATE cdpm::design cdpm::json_internal cdpm_warnings)
+
+# libFuzzer target for the trajectory-file reader (make fuzz): clang only.
+if(CDPM_FUZZ)
+  add_executable(trajectory_loader_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/fuzz/trajectory_loader_fuzzer.cc)
+  target_link_options(trajectory_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(trajectory_loader_fuzzer PRIVATE cdpm::trajectory cdpm_warnings)
+endif()
