@@ -156,7 +156,7 @@ ScheduleTables BuildScheduleTables(const ScheduleData& data) {
 // the evaluation must stay finite, so the tables are checked term by term.
 // A spline's slopes couple every sample, so one huge value makes every interval overflow: the
 // first interval would name a sample far from it. Values are checked over every interval first;
-// a non-finite slope then names the sample of the largest magnitude.
+// slopes non-finite at every knot then name the sample of the largest magnitude.
 void RequireFiniteInterpolation(const ScheduleTables& t, const ScheduleData& data) {
   const Eigen::Index intervals = static_cast<Eigen::Index>(t.knots.size()) - 1;
   for (Eigen::Index k = 0; k < intervals; ++k) {
@@ -169,7 +169,11 @@ void RequireFiniteInterpolation(const ScheduleTables& t, const ScheduleData& dat
                " (overflow)");
     }
   }
-  if (t.slopes.size() != 0 && !t.slopes.allFinite()) {
+  bool every_slope_overflows = t.slopes.size() != 0;
+  for (Eigen::Index k = 0; k < t.slopes.cols() && every_slope_overflows; ++k) {
+    every_slope_overflows = !t.slopes.col(k).allFinite();
+  }
+  if (every_slope_overflows) {
     Eigen::Index largest = 0;
     t.values.leftCols(static_cast<Eigen::Index>(data.samples.size())).cwiseAbs().colwise().maxCoeff().maxCoeff(&largest);
     Fail(SamplePath(static_cast<std::size_t>(largest)),
