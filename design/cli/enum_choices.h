@@ -45,7 +45,8 @@ inline const EnumChoices<IkMethod> kIkChoices{
 inline const EnumChoices<ActuatorKind> kActuatorChoices{
     {ActuatorKind::kRate, ActuatorKind::kLength}, &ActuatorKindName, &ActuatorKindFromName};
 inline const EnumChoices<SynthesisGoal> kGoalChoices{
-    {SynthesisGoal::kMaxDamping, SynthesisGoal::kMaxDecay, SynthesisGoal::kMinEffort},
+    {SynthesisGoal::kMaxDamping, SynthesisGoal::kMaxDecay, SynthesisGoal::kMinEffort,
+     SynthesisGoal::kMinVibration},
     &SynthesisGoalName, &SynthesisGoalFromName};
 inline const EnumChoices<GainStructure> kStructureChoices{
     {GainStructure::kFull, GainStructure::kDiagonal}, &GainStructureName, &GainStructureFromName};

@@ -163,10 +163,14 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    "Rayleigh beta [s] of the structural damping; default: the robot's, or 1e-5 "
                    "when the robot has none and the actuator is rate");
   parser.AddOption("solver", "NAME", kSolverChoices.List(), SolverBackendName(defaults.synthesis.solver));
-  parser.AddOption("decay-min", "SIGMA", "max-damping: decay rate floor on EE modes [1/s]",
-                   FormatSignificant(defaults.synthesis.decay_min, 6));
-  parser.AddOption("damping-target", "ZETA", "max-decay, min-effort: damping floor on EE modes",
-                   FormatSignificant(defaults.synthesis.damping_target, 6));
+  parser.AddOption("decay-min", "SIGMA",
+                   "max-damping, min-vibration: decay rate floor on EE modes [1/s] (default " +
+                       FormatSignificant(defaults.synthesis.decay_min, 6) + "; min-vibration: " +
+                       FormatSignificant(kMinVibrationDecayFloor, 6) + ")");
+  parser.AddOption("damping-target", "ZETA",
+                   "max-decay, min-effort, min-vibration: damping floor on EE modes (default " +
+                       FormatSignificant(defaults.synthesis.damping_target, 6) +
+                       "; min-vibration: " + FormatSignificant(kMinVibrationDampingFloor, 6) + ")");
   parser.AddOption("participation-min", "PI", "EE participation of an EE mode",
                    FormatSignificant(defaults.synthesis.participation_min, 6));
   parser.AddOption("gain-bound", "G", "bound on the normalised tension gains |K_T d_ref|",
@@ -178,6 +182,20 @@ int RunSynthesize(const std::vector<std::string>& args) {
   parser.AddOption("tie-tolerance", "DZ",
                    "max-damping: the min-norm second run keeps min zeta >= zeta* - DZ (0: skip it)",
                    FormatSignificant(defaults.synthesis.tie_tolerance, 6));
+  parser.AddOption("rate-weight", "WU",
+                   "min-vibration: weight w_u [s] of the commanded winch rate in z (length: of the "
+                   "offset)",
+                   FormatSignificant(defaults.synthesis.vibration.rate, 6));
+  parser.AddOption("offset-weight", "WL", "min-vibration: weight w_L [-] of the winch offsets in z",
+                   FormatSignificant(defaults.synthesis.vibration.offset, 6));
+  parser.AddOption("impulse-weights", "WX,WY,WZ",
+                   "min-vibration: weights of the unit EE force impulses along x, y, z (0: drop)",
+                   FormatSignificant(defaults.synthesis.vibration.impulse_x, 6) + "," +
+                       FormatSignificant(defaults.synthesis.vibration.impulse_y, 6) + "," +
+                       FormatSignificant(defaults.synthesis.vibration.impulse_z, 6));
+  parser.AddOption("start-weight", "WS",
+                   "min-vibration: weight of the trajectory's quasi-static start direction (0: drop)",
+                   FormatSignificant(defaults.synthesis.vibration.start, 6));
   parser.AddOption("max-iterations", "N", "per optimiser run",
                    std::to_string(defaults.synthesis.max_iterations));
   parser.AddOption("interpolation", "KIND",
@@ -214,8 +232,25 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.goal = kGoalChoices.Parse(parser, "goal");
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
-  synthesis.decay_min = parser.Number("decay-min", 0.0, lim.max_rate_gain, "1/s");
-  synthesis.damping_target = parser.Number("damping-target", 0.0, 1.0);
+  const bool vibration = synthesis.goal == SynthesisGoal::kMinVibration;
+  synthesis.decay_min = parser.Has("decay-min")
+                            ? parser.Number("decay-min", 0.0, lim.max_rate_gain, "1/s")
+                            : (vibration ? kMinVibrationDecayFloor : defaults.synthesis.decay_min);
+  synthesis.damping_target =
+      parser.Has("damping-target")
+          ? parser.Number("damping-target", 0.0, 1.0)
+          : (vibration ? kMinVibrationDampingFloor : defaults.synthesis.damping_target);
+  synthesis.vibration.rate = parser.Number("rate-weight", 0.0, lim.max_gain_bound, "s");
+  synthesis.vibration.offset = parser.Number("offset-weight", 0.0, lim.max_gain_bound);
+  const Eigen::VectorXd impulse = parser.Numbers("impulse-weights", 3, lim.max_gain_bound);
+  if (impulse.minCoeff() < 0.0) {
+    throw InputError("synthesize: --impulse-weights " + parser.String("impulse-weights") +
+                     ": expected three numbers >= 0");
+  }
+  synthesis.vibration.impulse_x = impulse(0);
+  synthesis.vibration.impulse_y = impulse(1);
+  synthesis.vibration.impulse_z = impulse(2);
+  synthesis.vibration.start = parser.Number("start-weight", 0.0, lim.max_gain_bound);
   synthesis.participation_min = parser.Number("participation-min", 0.0, 1.0);
   synthesis.gain_bound = parser.Number("gain-bound", 0.0, lim.max_gain_bound);
   synthesis.leak_min = parser.Number("leak-min", 0.0, lim.max_rate_gain, "1/s");
@@ -242,7 +277,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
        {"synthesis.participation_min", "participation-min"}, {"synthesis.decay_min", "decay-min"},
        {"synthesis.damping_target", "damping-target"}, {"synthesis.gain_bound", "gain-bound"},
        {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
-       {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"}});
+       {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"},
+       {"synthesis.vibration.start", "start-weight"}});
   // Working memory: the linear models at the samples and between them (mass, stiffness,
   // damping and their products, dense ndof x ndof).
   const double ndof = 3.0 * (robot.num_cables() * (robot.elements_per_cable - 1) + 1);

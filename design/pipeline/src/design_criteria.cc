@@ -27,11 +27,13 @@ double RelativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return scale > 0.0 ? (a - b).norm() / scale : 0.0;
 }
 
-double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm) {
+double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm,
+                 double vibration_energy) {
   switch (options.goal) {
     case SynthesisGoal::kMaxDamping: return figures.min_ee_damping;
     case SynthesisGoal::kMaxDecay: return figures.min_ee_decay;
     case SynthesisGoal::kMinEffort: return -norm;
+    case SynthesisGoal::kMinVibration: return -vibration_energy;
   }
   return 0.0;
 }
@@ -41,12 +43,14 @@ std::string ConstraintViolation(const SynthesisOptions& options, const ClosedLoo
     return "not strictly stable (spectral abscissa " + FormatSignificant(f.spectral_abscissa, 3) +
            " 1/s)";
   }
-  if (options.goal == SynthesisGoal::kMaxDamping) {
+  if (options.goal == SynthesisGoal::kMaxDamping || options.goal == SynthesisGoal::kMinVibration) {
     if (f.min_ee_decay < options.decay_min * (1.0 - kTargetRelativeTolerance)) {
       return "min EE decay " + FormatSignificant(f.min_ee_decay, 3) + " 1/s < decay_min " +
              FormatSignificant(options.decay_min, 3) + " 1/s";
     }
-  } else if (f.min_ee_damping < options.damping_target * (1.0 - kTargetRelativeTolerance)) {
+  }
+  if (options.goal != SynthesisGoal::kMaxDamping &&
+      f.min_ee_damping < options.damping_target * (1.0 - kTargetRelativeTolerance)) {
     return "min EE damping " + FormatFixed(f.min_ee_damping, 4) + " < damping_target " +
            FormatFixed(options.damping_target, 4);
   }
@@ -63,8 +67,8 @@ bool Better(const SynthesisOptions& options, const LinearModel& model, const Syn
     return (Usable(r) ? 2 : 0) + (ConstraintViolation(options, r.figures).empty() ? 1 : 0);
   };
   if (rank(a) != rank(b)) return rank(a) > rank(b);
-  return GoalValue(options, a.figures, NormalizedGainNorm(model, a.gains)) >
-         GoalValue(options, b.figures, NormalizedGainNorm(model, b.gains));
+  return GoalValue(options, a.figures, NormalizedGainNorm(model, a.gains), a.vibration_energy) >
+         GoalValue(options, b.figures, NormalizedGainNorm(model, b.gains), b.vibration_energy);
 }
 
 }  // namespace detail

@@ -3,6 +3,7 @@
 // constraints, the value the goal maximises, the normalised gains that smoothness is measured on,
 // and which of two results to keep.
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 #include "cdpm/design/closed_loop.h"
@@ -21,8 +22,10 @@ Eigen::VectorXd NormalizedGains(const LinearModel& model, const Gains& gains);
 double RelativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 // The value the goal maximises, on independently recomputed figures; `norm` is the normalised
-// gain norm (min-effort maximises −norm).
-double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm);
+// gain norm (min-effort maximises −norm), `vibration_energy` the full model's J (min-vibration
+// maximises −J; SynthesisResult::vibration_energy).
+double GoalValue(const SynthesisOptions& options, const ClosedLoopFigures& figures, double norm,
+                 double vibration_energy = std::numeric_limits<double>::quiet_NaN());
 
 // Empty when the figures meet the goal's constraints (and strict stability); else one line,
 // e.g. "min EE damping 0.6500 < damping_target 0.7000".

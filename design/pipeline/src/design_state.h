@@ -51,6 +51,9 @@ struct DesignState {
   ProgressReporter progress;
   const SamplePlan plan;
   std::vector<NominalPoint> nominal, between_nominal;  // at plan.times, plan.between_times
+  // L̇_nom at every sample [m/s] (N each), from the nominal lengths next to it (min-vibration's
+  // start direction, vibration_energy.h); filled with the nominal points.
+  std::vector<Eigen::VectorXd> length_rates;
   std::vector<SynthesisResult> results;            // the current gains of every sample
   std::vector<bool> smoothed;                      // replaced by smoothing or repair
   // Where the structural damping came from: "robot", "given", "assumed" or "none"
@@ -59,6 +62,12 @@ struct DesignState {
   ScheduleDesign design;
 
   const LinearModel& Linear(int k) const { return nominal[k].linear; }
+  // The synthesis options of sample k: the design's, with the sample's L̇_nom (min-vibration).
+  SynthesisOptions SynthesisAt(int k) const {
+    SynthesisOptions synthesis = options.synthesis;
+    if (synthesis.goal == SynthesisGoal::kMinVibration) synthesis.nominal_length_rate = length_rates[k];
+    return synthesis;
+  }
   Eigen::VectorXd Normalized(int k) const { return NormalizedGains(Linear(k), results[k].gains); }
   bool Valid(const SynthesisResult& r) const {
     return Usable(r) && ConstraintViolation(options.synthesis, r.figures).empty();
@@ -69,7 +78,8 @@ struct DesignState {
     return ClosedLoopTargets{options.synthesis.damping_target, options.synthesis.decay_min};
   }
   double Goal(int k, const SynthesisResult& r) const {
-    return GoalValue(options.synthesis, r.figures, NormalizedGainNorm(Linear(k), r.gains));
+    return GoalValue(options.synthesis, r.figures, NormalizedGainNorm(Linear(k), r.gains),
+                     r.vibration_energy);
   }
 };
 

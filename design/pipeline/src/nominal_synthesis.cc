@@ -16,15 +16,53 @@ NominalPoint NominalAt(const DesignState& state, const TrajectoryPoint& point, c
 
 // Synthesis warm-started from `start`; if that run is not usable, also from the synthesis' own
 // start, keeping the better (deterministic: both depend only on this sample and `start`).
-SynthesisResult SolveSample(const LinearModel& model, const DesignOptions& options,
-                            const Gains* start) {
-  SynthesisResult result = SynthesizeGains(model, options.actuator, options.synthesis, start);
+SynthesisResult SolveSample(const DesignState& state, int k, const Gains* start) {
+  const DesignOptions& options = state.options;
+  const LinearModel& model = state.Linear(k);
+  const SynthesisOptions synthesis = state.SynthesisAt(k);
+  SynthesisResult result = SynthesizeGains(model, options.actuator, synthesis, start);
   if (start != nullptr && !Usable(result)) {
-    SynthesisResult cold = SynthesizeGains(model, options.actuator, options.synthesis, nullptr);
+    SynthesisResult cold = SynthesizeGains(model, options.actuator, synthesis, nullptr);
     cold.iterations += result.iterations;
-    if (Better(options.synthesis, model, cold, result)) return cold;
+    if (Better(synthesis, model, cold, result)) return cold;
   }
   return result;
+}
+
+// L̇_nom at every sample: the difference quotient of the nominal lengths at the evaluation points
+// next to it (PointsBetween, a fifth of the sample spacing away), central where the sample has
+// a neighbour on both sides (periodic: always), one-sided at an open end.
+std::vector<Eigen::VectorXd> NominalLengthRates(const DesignState& state) {
+  const SamplePlan& plan = state.plan;
+  const int count = plan.count;
+  std::vector<int> first(count, -1), last(count, -1);  // between points of interval k
+  for (int i = 0; i < plan.num_between(); ++i) {
+    const int k = plan.interval_of[i];
+    if (first[k] < 0) first[k] = i;
+    last[k] = i;
+  }
+  std::vector<Eigen::VectorXd> rates(count);
+  for (int k = 0; k < count; ++k) {
+    const double t = plan.times[k];
+    const int before_interval = k > 0 ? k - 1 : (plan.periodic ? count - 1 : -1);
+    const int after = first[k];
+    const int before = before_interval >= 0 ? last[before_interval] : -1;
+    Eigen::VectorXd L_after = state.nominal[k].equilibrium.L, L_before = L_after;
+    double t_after = t, t_before = t;
+    if (after >= 0) {
+      L_after = state.between_nominal[after].equilibrium.L;
+      t_after = plan.between_times[after];
+    }
+    if (before >= 0) {
+      L_before = state.between_nominal[before].equilibrium.L;
+      t_before = plan.between_times[before];
+      if (t_before > t) t_before -= plan.duration;  // the periodic wrap
+    }
+    const double dt = t_after - t_before;
+    rates[k] = dt > 0.0 ? Eigen::VectorXd((L_after - L_before) / dt)
+                        : Eigen::VectorXd::Zero(state.nominal[k].equilibrium.L.size());
+  }
+  return rates;
 }
 
 }  // namespace
@@ -74,6 +112,7 @@ void ComputeNominals(DesignState* state) {
         NominalAt(*state, state->trajectory.Evaluate(t), label);
     state->progress.Tick();
   });
+  state->length_rates = NominalLengthRates(*state);
 }
 
 // Every sample independently.
@@ -98,12 +137,12 @@ void RunChains(DesignState* state) {
   results.assign(count, SynthesisResult());
   state->progress.Start("synthesis", count);
   const ChainPlan chains = MakeChainPlan(count, state->plan.periodic);
-  results[chains.anchor] = SolveSample(state->Linear(chains.anchor), options, nullptr);
+  results[chains.anchor] = SolveSample(*state, chains.anchor, nullptr);
   state->progress.Tick();
   ParallelFor(static_cast<int>(chains.chains.size()), options.threads, [&](int c) {
     int previous = chains.anchor;
     for (int k : chains.chains[c]) {
-      results[k] = SolveSample(state->Linear(k), options, &results[previous].gains);
+      results[k] = SolveSample(*state, k, &results[previous].gains);
       // A failed sample does not break the chain: the next starts from the last usable one.
       if (Usable(results[k])) previous = k;
       state->progress.Tick();

@@ -36,7 +36,8 @@ bool RepairIntervals(DesignState* state) {
   state->progress.Start("repair", static_cast<int>(tasks.size()));
   ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
     tasks[j].result = SynthesizeGains(state->Linear(tasks[j].sample), options.actuator,
-                                      options.synthesis, &results[tasks[j].from].gains);
+                                      state->SynthesisAt(tasks[j].sample),
+                                      &results[tasks[j].from].gains);
     state->progress.Tick();
   });
   bool changed = false;

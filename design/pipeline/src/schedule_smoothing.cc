@@ -60,8 +60,8 @@ bool SmoothColour(DesignState* state, int colour) {
   if (tasks.empty()) return false;
   state->progress.Start("smoothing", static_cast<int>(tasks.size()));
   ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
-    tasks[j].result = SynthesizeGains(state->Linear(tasks[j].k), options.actuator, options.synthesis,
-                                      &tasks[j].start);
+    tasks[j].result = SynthesizeGains(state->Linear(tasks[j].k), options.actuator,
+                                      state->SynthesisAt(tasks[j].k), &tasks[j].start);
     state->progress.Tick();
   });
   for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic

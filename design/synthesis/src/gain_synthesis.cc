@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "cdpm/runtime/demand.h"
+#include "energy_evaluator.h"
 #include "first_order_plant.h"
 #include "nlp.h"
 #include "spectrum.h"
@@ -21,6 +24,7 @@ namespace {
 // this absorbs the modal truncation's error before the full model is used).
 constexpr double kCheckTolerance = 1e-6;
 
+using detail::EnergyEvaluator;
 using detail::GainLayout;
 using detail::NlpCode;
 using detail::NlpOutcome;
@@ -102,6 +106,24 @@ GoalRun RunEpigraph(const Setup& setup, Spectrum* spectrum, const ProblemSpec& s
   return run;
 }
 
+// min-vibration: minimise J(k)/J(k0) from k0 (a strictly stable start).
+GoalRun RunEnergy(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
+                  ProblemSpec spec, const Eigen::VectorXd& k0) {
+  Eigen::MatrixXd K_T;
+  Eigen::VectorXd K_L;
+  setup.layout.Unpack(k0, &K_T, &K_L);
+  double j0 = 0.0;
+  spec.energy = energy;
+  spec.energy_scale =
+      energy->Evaluate(K_T, K_L, &j0, nullptr, nullptr) && j0 > 0.0 ? j0 : 1.0;
+  SynthesisProblem problem(spectrum, setup.layout, spec);
+  GoalRun run;
+  run.outcome = Solve(setup, problem, k0);
+  run.k = run.outcome.x;
+  run.iterations = run.outcome.iterations;
+  return run;
+}
+
 GoalRun RunNorm(const Setup& setup, Spectrum* spectrum, ProblemSpec spec,
                 const Eigen::VectorXd& k0) {
   spec.minimise_norm = true;
@@ -144,8 +166,8 @@ struct FloorMargins {
 };
 constexpr FloorMargins kReducedMargins{2e-3, 1e-2};
 
-GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k0,
-                FloorMargins margins) {
+GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
+                const Eigen::VectorXd& k0, FloorMargins margins) {
   SynthesisOptions o = setup.options;
   o.decay_min += margins.decay;
   o.damping_target += margins.damping;
@@ -183,6 +205,12 @@ GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k
       spec.damping_floor = o.damping_target;
       run = RunNorm(setup, spectrum, spec, k0);
       break;
+    case SynthesisGoal::kMinVibration:
+      CDPM_DEMAND(energy != nullptr);
+      spec.damping_floor = o.damping_target;
+      spec.decay_floor = o.decay_min;
+      run = RunEnergy(setup, spectrum, energy, spec, k0);
+      break;
   }
   return run;
 }
@@ -196,7 +224,9 @@ std::string Violation(const SynthesisOptions& o, const ClosedLoopFigures& f) {
     out << "unstable: spectral abscissa " << f.spectral_abscissa << " 1/s >= 0";
     separator = "; ";
   }
-  if (o.goal == SynthesisGoal::kMaxDamping && f.num_ee_modes > 0 &&
+  const bool decay_floor =
+      o.goal == SynthesisGoal::kMaxDamping || o.goal == SynthesisGoal::kMinVibration;
+  if (decay_floor && f.num_ee_modes > 0 &&
       f.min_ee_decay < o.decay_min - kCheckTolerance) {
     out << separator << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min
         << " 1/s";
@@ -227,6 +257,11 @@ SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
   result.native_code = run.outcome.native_code;
   result.iterations = run.iterations;
   result.evaluations = evaluations;
+  if (setup.options.goal == SynthesisGoal::kMinVibration) {
+    result.vibration_energy =
+        VibrationEnergy(setup.model, setup.actuator, result.gains, setup.options.vibration,
+                        setup.options.nominal_length_rate);
+  }
   const std::string violation = Violation(setup.options, result.figures);
   std::string head = std::string(SynthesisGoalName(setup.options.goal)) + " (" + what + "): ";
   switch (run.outcome.code) {
@@ -243,7 +278,13 @@ SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
   } else if (!violation.empty()) {
     head += violation + "; ";
   }
-  result.message = head + Figures(result.figures) + "; " + run.outcome.message;
+  std::string energy;
+  if (std::isfinite(result.vibration_energy) || setup.options.goal == SynthesisGoal::kMinVibration) {
+    char text[64];
+    std::snprintf(text, sizeof(text), ", vibration energy J %.6g", result.vibration_energy);
+    energy = text;
+  }
+  result.message = head + Figures(result.figures) + energy + "; " + run.outcome.message;
   return result;
 }
 
@@ -256,7 +297,9 @@ struct ScanOutcome {
   int evaluations = 0;
 };
 
-ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, double leak) {
+// energy: min-vibration's J on the spectrum's plant (null for the other goals).
+ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
+                     double leak) {
   const SynthesisOptions& o = setup.options;
   const int N = setup.model.num_cables();
   const Eigen::VectorXd K_L = Eigen::VectorXd::Constant(
@@ -276,16 +319,25 @@ ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, double leak) {
       decay = std::min(decay, mode.decay);
     }
     double violation = std::max(0.0, spectrum->spectral_abscissa() + o.stability_margin);
-    if (o.goal == SynthesisGoal::kMaxDamping) {
+    if (o.goal == SynthesisGoal::kMaxDamping || o.goal == SynthesisGoal::kMinVibration) {
       violation += std::max(0.0, o.decay_min - decay);
-    } else {
+    }
+    if (o.goal != SynthesisGoal::kMaxDamping) {
       violation += std::max(0.0, o.damping_target - damping);
     }
     *feasible = violation == 0.0;
+    double j = std::numeric_limits<double>::infinity();
+    if (o.goal == SynthesisGoal::kMinVibration && *feasible &&
+        !energy->Evaluate(g * Eigen::MatrixXd::Identity(N, N), K_L, &j, nullptr, nullptr)) {
+      j = std::numeric_limits<double>::infinity();
+    }
     switch (o.goal) {
       case SynthesisGoal::kMaxDamping: return *feasible ? damping : -1.0 - violation;
       case SynthesisGoal::kMaxDecay: return *feasible ? decay : -1e4 - violation;
       case SynthesisGoal::kMinEffort: return *feasible ? -std::abs(g) : -1e6 - violation;
+      // −log J: finite for any stable point, below it only the infeasible ones.
+      case SynthesisGoal::kMinVibration:
+        return *feasible ? (j > 0.0 ? -std::log(j) : 1e6) : -1e6 - violation;
     }
     return 0.0;
   };
@@ -365,6 +417,12 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
                                        options.modal_cutoff_hz > 0 ? options.modal_coupling_min : 0.0},
                                       unit),
                    actuator);
+  std::optional<EnergyEvaluator> reduced_energy;
+  if (options.goal == SynthesisGoal::kMinVibration) {
+    reduced_energy.emplace(model, reduced.plant(), actuator, options.vibration,
+                           options.nominal_length_rate);
+  }
+  EnergyEvaluator* reduced_j = reduced_energy ? &*reduced_energy : nullptr;
   const bool is_reduced = reduced.plant().num_states() < 2 * model.num_dofs();
 
   Eigen::VectorXd k0;
@@ -373,7 +431,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     k0 = setup.layout.Pack(warm_start->K_T * setup.d_ref, warm_start->K_L);
   } else {
     const double leak = std::clamp(2.0 * options.decay_min, options.leak_min, options.leak_max);
-    const double g = ScanGain(setup, &reduced, leak).g;
+    const double g = ScanGain(setup, &reduced, reduced_j, leak).g;
     k0 = setup.layout.Pack(g * Eigen::MatrixXd::Identity(N, N), Eigen::VectorXd::Constant(N, leak));
   }
   {  // clamp into the bounds
@@ -387,13 +445,20 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   // Reduced-model evaluations are cheap (0.06 ms vs 3.5 ms at the paper case): 3x the budget.
   Setup reduced_setup = setup;
   if (is_reduced) reduced_setup.options.max_iterations *= 3;
-  GoalRun run = RunGoal(reduced_setup, &reduced, k0, is_reduced ? kReducedMargins : FloorMargins{});
+  GoalRun run = RunGoal(reduced_setup, &reduced, reduced_j, k0,
+                        is_reduced ? kReducedMargins : FloorMargins{});
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
     Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
-    GoalRun polish = RunGoal(setup, &full, run.k, FloorMargins{});
+    std::optional<EnergyEvaluator> full_energy;
+    if (options.goal == SynthesisGoal::kMinVibration) {
+      full_energy.emplace(model, full.plant(), actuator, options.vibration,
+                          options.nominal_length_rate);
+    }
+    GoalRun polish = RunGoal(setup, &full, full_energy ? &*full_energy : nullptr, run.k,
+                             FloorMargins{});
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");
@@ -410,7 +475,12 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
   setup.layout.leak_free = false;
   setup.layout.leak_fixed = actuator.kind == ActuatorKind::kRate ? leak : 0.0;
   Spectrum full(model, detail::ModalPlant(model, {}, 1.0 / setup.d_ref), actuator);
-  const ScanOutcome scan = ScanGain(setup, &full, leak);
+  std::optional<EnergyEvaluator> full_energy;
+  if (options.goal == SynthesisGoal::kMinVibration) {
+    full_energy.emplace(model, full.plant(), actuator, options.vibration,
+                        options.nominal_length_rate);
+  }
+  const ScanOutcome scan = ScanGain(setup, &full, full_energy ? &*full_energy : nullptr, leak);
   GoalRun run;
   run.k = Eigen::VectorXd::Constant(model.num_cables(), scan.g);
   run.iterations = scan.evaluations;

@@ -49,6 +49,10 @@ void SynthesisOptions::Validate() const {
                          modal_cutoff_hz, "must be >= 0 [Hz] (0: full model)");
   RequireSynthesisOption(finite(modal_coupling_min) && modal_coupling_min >= 0.0,
                          "modal_coupling_min", modal_coupling_min, "must be >= 0");
+  vibration.Validate();
+  if (!nominal_length_rate.allFinite()) {
+    throw InputError("synthesis.nominal_length_rate: expected finite numbers [m/s]");
+  }
 }
 
 const char* ToString(SynthesisStatus status) {
@@ -66,6 +70,7 @@ const char* SynthesisGoalName(SynthesisGoal goal) {
     case SynthesisGoal::kMaxDamping: return "max-damping";
     case SynthesisGoal::kMaxDecay: return "max-decay";
     case SynthesisGoal::kMinEffort: return "min-effort";
+    case SynthesisGoal::kMinVibration: return "min-vibration";
   }
   return "?";
 }
@@ -79,7 +84,8 @@ const char* GainStructureName(GainStructure structure) {
 }
 
 bool SynthesisGoalFromName(const std::string& name, SynthesisGoal* out) {
-  return EnumFromName(name, {SynthesisGoal::kMaxDamping, SynthesisGoal::kMaxDecay, SynthesisGoal::kMinEffort},
+  return EnumFromName(name, {SynthesisGoal::kMaxDamping, SynthesisGoal::kMaxDecay, SynthesisGoal::kMinEffort,
+                       SynthesisGoal::kMinVibration},
                       &SynthesisGoalName, out);
 }
 

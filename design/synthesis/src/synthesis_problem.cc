@@ -67,8 +67,10 @@ void GainLayout::Gradient(const EigenvalueSensitivity& s, std::complex<double> w
 
 SynthesisProblem::SynthesisProblem(Spectrum* spectrum, GainLayout layout, ProblemSpec spec)
     : spectrum_(spectrum), layout_(layout), spec_(spec) {
-  // Exactly one objective: the epigraph variable or the gain norm.
-  CDPM_DEMAND((spec_.epigraph != ProblemSpec::Epigraph::kNone) != spec_.minimise_norm);
+  // Exactly one objective: the epigraph variable, the gain norm or the vibration energy.
+  CDPM_DEMAND((spec_.epigraph != ProblemSpec::Epigraph::kNone) + spec_.minimise_norm +
+                  (spec_.energy != nullptr) == 1);
+  CDPM_DEMAND(spec_.energy_scale > 0.0);
   num_slots_ = kSlots;
   const bool damping = spec_.epigraph == ProblemSpec::Epigraph::kDamping ||
                        spec_.damping_floor.has_value();
@@ -206,7 +208,15 @@ bool SynthesisProblem::Evaluate(const Eigen::VectorXd& x, double* f, Eigen::Vect
     }
   }
   grad_f->setZero(n);
-  if (spec_.minimise_norm) {
+  if (spec_.energy != nullptr) {
+    if (!(spectrum_->spectral_abscissa() < 0.0)) return false;  // J is only defined when stable
+    double j = 0.0;
+    Eigen::MatrixXd dK_T;
+    Eigen::VectorXd dK_L;
+    if (!spec_.energy->Evaluate(K_T_, K_L_, &j, &dK_T, &dK_L)) return false;
+    *f = j / spec_.energy_scale;
+    grad_f->head(n_k) = layout_.Pack(dK_T, dK_L) / spec_.energy_scale;
+  } else if (spec_.minimise_norm) {
     const double scale2 = spec_.norm_scale * spec_.norm_scale;
     *f = 0.5 * k.squaredNorm() / scale2;
     grad_f->head(n_k) = k / scale2;

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "cdpm/design/gains.h"
+#include "energy_evaluator.h"
 #include "nlp.h"
 #include "spectrum.h"
 
@@ -44,6 +45,10 @@ struct ProblemSpec {
   double stability_margin = 1e-6;        // max Re λ <= −margin, all modes [1/s]
   bool minimise_norm = false;            // objective ½‖k‖² / norm_scale² (else −t)
   double norm_scale = 1.0;
+  // Objective J(k) / energy_scale (min-vibration, energy_evaluator.h) when non-null; it must
+  // realise the same plant as the spectrum. A point that is not strictly stable is not evaluable.
+  EnergyEvaluator* energy = nullptr;
+  double energy_scale = 1.0;
   double participation_min = 0.2;
   double gain_bound = 100.0;             // |k_T,ij| <= bound
   double leak_min = 0.0, leak_max = 0.0; // bounds of free K_L entries

@@ -2,12 +2,14 @@
 // Synthesis of static output-feedback gains for one linearised configuration
 // (docs/model.md §5–6). See docs/synthesis.md for the formulation, the handling of the
 // non-smooth min-over-modes objectives, and the defaults.
+#include <limits>
 #include <string>
 
 #include "cdpm/design/actuator_model.h"
 #include "cdpm/design/closed_loop.h"
 #include "cdpm/design/gains.h"
 #include "cdpm/design/linear_model.h"
+#include "cdpm/design/vibration_energy.h"
 
 namespace cdpm {
 
@@ -15,6 +17,10 @@ enum class SynthesisGoal {
   kMaxDamping,  // max min ζ over EE modes s.t. stability, σ >= decay_min, bounds; then min ‖K‖
   kMaxDecay,    // max min σ over EE modes s.t. stability, ζ >= damping_target, bounds
   kMinEffort,   // min ‖K‖ s.t. stability, ζ >= damping_target, bounds
+  // min J = tr(X₀ᵀ P X₀), the energy of z = [Δx_EE; w_u u; w_L ΔL] after the disturbance
+  // directions X₀ (vibration_energy.h), s.t. stability, ζ >= damping_target, σ >= decay_min on
+  // the EE modes, bounds
+  kMinVibration,
 };
 enum class SolverBackend {
   kIpopt,  // Ipopt interior point on the epigraph form (limited-memory Hessian); runs are
@@ -22,6 +28,12 @@ enum class SolverBackend {
   kNlopt,  // NLopt SLSQP on the same epigraph form (optionally started by COBYLA); the
            // default: ~20x fewer evaluations than Ipopt on the paper case, thread-safe
 };
+
+// The floors of the min-vibration goal when none is given (the CLI's defaults for its
+// damping_target and decay_min; docs/synthesis.md, "The min-vibration goal": chosen from the
+// nonlinear runs of the paper case).
+constexpr double kMinVibrationDampingFloor = 0.3;  // ζ_min [-]
+constexpr double kMinVibrationDecayFloor = 0.5;    // σ_min [1/s]
 
 // Gains are optimised in normalised units: k̂_T = K_T · d_ref with d_ref = mean_i |D_ii| [N/m]
 // (so k̂_T is the loop rate [1/s] for rate, dimensionless for length) and K_L [1/s] as is.
@@ -31,8 +43,8 @@ struct SynthesisOptions {
   GainStructure structure = GainStructure::kFull;  // of K_T; K_L is diagonal
   SolverBackend solver = SolverBackend::kNlopt;
   double participation_min = 0.2;   // π_min: a mode with π >= π_min is an EE mode
-  double decay_min = 0.5;           // σ_min [1/s] on EE modes (kMaxDamping)
-  double damping_target = 0.7;      // ζ_target on EE modes (kMaxDecay, kMinEffort)
+  double decay_min = 0.5;           // σ_min [1/s] on EE modes (kMaxDamping, kMinVibration)
+  double damping_target = 0.7;      // ζ_target on EE modes (kMaxDecay, kMinEffort, kMinVibration)
   double stability_margin = 1e-6;   // optimiser's constraint Re λ <= −margin [1/s], every mode
   double gain_bound = 100.0;        // |k̂_T,ij| <= bound (normalised units, see above)
   // K_L,i in [leak_min, leak_max] [1/s] (rate); equal: fixed. leak_min = 7 1/s: the tension feedback
@@ -51,12 +63,18 @@ struct SynthesisOptions {
   double modal_cutoff_hz = 40.0;
   double modal_coupling_min = 1e-2;
   bool nlopt_cobyla_start = false;  // kNlopt: run COBYLA (derivative-free) before SLSQP
+  // kMinVibration: the weights of z and of the disturbance directions (vibration_energy.h), and
+  // the sample's nominal length rates L̇_nom [m/s] (N; empty: no start direction), which the
+  // schedule design sets per sample.
+  VibrationWeights vibration;
+  Eigen::VectorXd nominal_length_rate;
 
   // Throws InputError "synthesis.<field> = <value>: <rule>" for the first broken rule.
   void Validate() const;
 };
 
-const char* SynthesisGoalName(SynthesisGoal goal);        // "max-damping" | "max-decay" | "min-effort"
+// "max-damping" | "max-decay" | "min-effort" | "min-vibration"
+const char* SynthesisGoalName(SynthesisGoal goal);
 const char* SolverBackendName(SolverBackend solver);      // "ipopt" | "nlopt"
 const char* GainStructureName(GainStructure structure);   // "full" | "diagonal"
 // The inverses of the names above; false (and *out untouched) for any other name.
@@ -80,6 +98,8 @@ struct SynthesisResult {
   int evaluations = 0;     // closed-loop eigen-decompositions used by the optimiser
   Gains gains;             // physical units (gains.h)
   ClosedLoopFigures figures;  // from AnalyzeClosedLoop on the FULL model, not the optimiser's
+  // kMinVibration: J at the gains on the FULL model (VibrationEnergy); NaN for the other goals.
+  double vibration_energy = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Synthesises gains for one configuration. warm_start (optional): physical gains to start from

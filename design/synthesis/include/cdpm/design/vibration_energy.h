@@ -1,0 +1,56 @@
+#pragma once
+// The min-vibration goal's measure (docs/synthesis.md, "The min-vibration goal"; docs/model.md
+// §5, §11): the energy of a performance output z in response to a set of disturbance directions,
+// an H2 norm of the closed loop ṡ = A s (closed_loop.h) started at s(0) = x₀ᵢ,
+//   J = Σᵢ ωᵢ ∫₀^∞ ‖z(t)‖² dt = tr(X₀ᵀ P X₀),   Aᵀ P + P A + C_zᵀ C_z = 0,
+// X₀ = [√ωᵢ x₀ᵢ]. The performance output, in physical units:
+//   z = [Δx_EE (3) [m];  w_u · u [m/s or m];  w_L · ΔL [m]]   (w_u, w_L the weights below),
+//   rate (τ = 0 or τ > 0): u = the commanded winch rate −K_T ΔT − K_L ΔL [m/s] (the lag's input),
+//                          ΔL the winch offsets, a part of the state;
+//   length:                u = ΔL = −(I + K_T D)⁻¹ K_T C Δx [m] (the command is the offset, so
+//                          the two rows coincide: z carries (w_u² + w_L²)^½ ΔL).
+// The disturbance directions x₀ᵢ (state coordinates of closed_loop.h, winch parts zero):
+//   impulse_x, _y, _z: a unit force impulse [1 N·s] on the EE along the axis: Δx = 0,
+//                      Δẋ = M⁻¹ e_EE,axis (the consistent or lumped mass as the model has it);
+//   start:             the quasi-static velocity field of the trajectory at the sample,
+//                      Δẋ = K⁻¹ B L̇_nom (L̇_nom: N nominal length rates [m/s]), Δx = 0: the
+//                      velocity error an abrupt start (or stop) of the nominal lengths leaves,
+//                      the winch parts zero since L_nom(t) is commanded feed-forward.
+#include <Eigen/Core>
+
+#include "cdpm/design/actuator_model.h"
+#include "cdpm/design/gains.h"
+#include "cdpm/design/linear_model.h"
+
+namespace cdpm {
+
+struct VibrationWeights {
+  double rate = 0.05;    // w_u [s]: weight of the command u (rate) in z; for length, of ΔL [-]
+  double offset = 1.0;   // w_L [-]: weight of the winch offsets ΔL in z
+  // ωᵢ of the impulse directions along x, y, z [1/(N·s)²] and of the start direction [-];
+  // 0 drops a direction (the start direction is dropped when L̇_nom is absent or zero).
+  double impulse_x = 1.0, impulse_y = 1.0, impulse_z = 1.0;
+  double start = 1.0;
+
+  // Throws InputError "synthesis.vibration.<field> = <value>: <rule>" for a negative or
+  // non-finite weight, or when every direction weight is 0.
+  void Validate() const;
+};
+
+// X₀ (ClosedLoopStateCount × m): the weighted directions with ωᵢ > 0, in the order impulse x,
+// y, z, start. length_rate: L̇_nom (N) or empty (no start direction).
+// Throws InputError if length_rate has a size other than 0 or N or is not finite.
+Eigen::MatrixXd DisturbanceDirections(const LinearModel& model, const ActuatorModel& actuator,
+                                      const VibrationWeights& weights,
+                                      const Eigen::VectorXd& length_rate);
+
+// C_z (3 + 2N rows, rate; 3 + N, length) × ClosedLoopStateCount, for the gains (physical units).
+Eigen::MatrixXd PerformanceOutput(const LinearModel& model, const ActuatorModel& actuator,
+                                  const Gains& gains, const VibrationWeights& weights);
+
+// J at the gains on the full physical model (dense Lyapunov solve, lyapunov.h); +inf when the
+// closed loop is not strictly stable. Units: m²·s per (N·s)² for the impulses, m²·s for the start.
+double VibrationEnergy(const LinearModel& model, const ActuatorModel& actuator, const Gains& gains,
+                       const VibrationWeights& weights, const Eigen::VectorXd& length_rate);
+
+}  // namespace cdpm
