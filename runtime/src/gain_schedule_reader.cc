@@ -86,6 +86,16 @@ ScheduleDesignRecord ParseDesignRecord(const JsonField& f) {
   r.participation_min = f["participation_min"].Number();
   r.gain_bound = f["gain_bound"].PositiveNumber();
   r.structural_damping = f["structural_damping"].String();
+  if (const std::optional<JsonField> v = f.Optional("vibration")) {
+    v->RequireObject();
+    ScheduleVibrationWeights w;
+    w.rate_weight = (*v)["rate_weight"].Number();
+    w.offset_weight = (*v)["offset_weight"].Number();
+    const Eigen::VectorXd impulse = (*v)["impulse_weights"].Vector(3);
+    for (int i = 0; i < 3; ++i) w.impulse_weights[i] = impulse(i);
+    w.start_weight = (*v)["start_weight"].Number();
+    r.vibration = w;
+  }
   return r;
 }
 

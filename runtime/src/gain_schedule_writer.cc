@@ -31,7 +31,7 @@ OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator) {
 }
 
 OrderedJson DesignJson(const ScheduleDesignRecord& r) {
-  return {{"trajectory", OrderedJson::parse(r.trajectory_json)},
+  OrderedJson out = {{"trajectory", OrderedJson::parse(r.trajectory_json)},
           {"ik", r.ik},
           {"goal", r.goal},
           {"structure", r.structure},
@@ -41,6 +41,15 @@ OrderedJson DesignJson(const ScheduleDesignRecord& r) {
           {"participation_min", r.participation_min},
           {"gain_bound", r.gain_bound},
           {"structural_damping", r.structural_damping}};
+  if (r.vibration) {
+    const ScheduleVibrationWeights& w = *r.vibration;
+    out["vibration"] = {{"rate_weight", w.rate_weight},
+                        {"offset_weight", w.offset_weight},
+                        {"impulse_weights",
+                         {w.impulse_weights[0], w.impulse_weights[1], w.impulse_weights[2]}},
+                        {"start_weight", w.start_weight}};
+  }
+  return out;
 }
 
 // Objects one key per line; arrays of numbers (or of arrays of numbers) on one line; arrays of

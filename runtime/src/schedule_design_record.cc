@@ -68,6 +68,20 @@ void ValidateDesignRecord(const std::string& path, ScheduleDesignRecord* record)
     Fail(path + ".gain_bound", "expected a positive number, got " + Num(record->gain_bound));
   }
   RequireOneOf(path + ".structural_damping", record->structural_damping, kStructuralDamping);
+  if (record->vibration) {
+    const ScheduleVibrationWeights& w = *record->vibration;
+    const std::string v = path + ".vibration";
+    auto weight = [](const std::string& at, double x) {
+      if (!(std::isfinite(x) && x >= 0)) Fail(at, "expected a non-negative number, got " + Num(x));
+    };
+    weight(v + ".rate_weight", w.rate_weight);
+    weight(v + ".offset_weight", w.offset_weight);
+    for (int i = 0; i < 3; ++i) weight(v + ".impulse_weights[" + std::to_string(i) + "]", w.impulse_weights[i]);
+    weight(v + ".start_weight", w.start_weight);
+    if (w.impulse_weights[0] + w.impulse_weights[1] + w.impulse_weights[2] + w.start_weight <= 0) {
+      Fail(v, "expected at least one direction weight > 0 (impulse_weights, start_weight)");
+    }
+  }
 }
 
 }  // namespace cdpm::detail

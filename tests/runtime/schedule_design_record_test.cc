@@ -132,3 +132,35 @@ TEST(ScheduleEnumNames, EachNameReadsBackAndOthersLeaveTheOutputAlone) {
 
 }  // namespace
 }  // namespace cdpm
+
+namespace cdpm {
+namespace {
+
+// The min-vibration weights are optional: absent they stay absent through a write and a read,
+// present they round-trip exactly and are checked on load.
+TEST(ScheduleDesignRecord, VibrationWeightsRoundTripAndAreValidated) {
+  const GainSchedule plain = GainSchedule::FromData(WithRecord());
+  EXPECT_FALSE(ParseGainSchedule(GainScheduleToJson(plain), "s").data().design->vibration);
+  ScheduleData data = WithRecord();
+  ScheduleVibrationWeights w;
+  w.rate_weight = 0.3;
+  w.offset_weight = 1.0 / 3.0;
+  w.impulse_weights[0] = 1.0;
+  w.impulse_weights[1] = 0.0;
+  w.impulse_weights[2] = 2.5;
+  w.start_weight = 0.0;
+  data.design->vibration = w;
+  const GainSchedule with = GainSchedule::FromData(data);
+  const auto read = ParseGainSchedule(GainScheduleToJson(with), "s").data().design->vibration;
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->rate_weight, w.rate_weight);
+  EXPECT_EQ(read->offset_weight, w.offset_weight);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(read->impulse_weights[i], w.impulse_weights[i]);
+  EXPECT_EQ(read->start_weight, w.start_weight);
+  data.design->vibration->offset_weight = std::nan("");
+  EXPECT_EQ(testing::RejectionMessage([&] { GainSchedule::FromData(data); }),
+            "schedule.design.vibration.offset_weight: expected a non-negative number, got nan");
+}
+
+}  // namespace
+}  // namespace cdpm

@@ -36,6 +36,16 @@ ScheduleDesignRecord MakeDesignRecord(const Trajectory& trajectory, IkMethod ik,
   record.participation_min = targets.participation_min;
   record.gain_bound = targets.gain_bound;
   record.structural_damping = structural_damping;
+  if (goal == SynthesisGoalName(SynthesisGoal::kMinVibration)) {
+    const VibrationWeights& w = targets.vibration;
+    ScheduleVibrationWeights& out = record.vibration.emplace();
+    out.rate_weight = w.rate;
+    out.offset_weight = w.offset;
+    out.impulse_weights[0] = w.impulse_x;
+    out.impulse_weights[1] = w.impulse_y;
+    out.impulse_weights[2] = w.impulse_z;
+    out.start_weight = w.start;
+  }
   return record;
 }
 

@@ -53,6 +53,14 @@ struct ScheduleProvenance {
 // What the schedule was designed for and how (docs/schedule-format.md, "design"): written by
 // `cdpm-design synthesize`, read back by validate, simulate and report so that none of them has to
 // guess. Absent in files written before the record existed (ScheduleData::design is then empty).
+// The weights of the min-vibration goal (design.vibration in the file; docs/schedule-format.md).
+struct ScheduleVibrationWeights {
+  double rate_weight = 0.0;    // w_u [s] of the commanded winch rate in z, >= 0
+  double offset_weight = 0.0;  // w_L [-] of the winch offsets in z, >= 0
+  double impulse_weights[3] = {0.0, 0.0, 0.0};  // of the EE impulses along x, y, z, >= 0
+  double start_weight = 0.0;   // of the trajectory's quasi-static start direction, >= 0
+};
+
 struct ScheduleDesignRecord {
   // The trajectory the samples lie on, as the trajectory file's JSON object (docs/trajectory-
   // format.md) in compact text; the runtime keeps it verbatim and the design tools parse it.
@@ -68,6 +76,8 @@ struct ScheduleDesignRecord {
   // Where the provenance's structural_alpha/beta came from: "robot" (its Rayleigh coefficients),
   // "given" (--beta), "assumed" (the robot states none; β assumed), "none".
   std::string structural_damping;
+  // The min-vibration goal's weights; absent for the other goals (and in older files).
+  std::optional<ScheduleVibrationWeights> vibration;
 };
 
 struct ScheduleData {
