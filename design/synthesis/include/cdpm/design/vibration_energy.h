@@ -25,7 +25,7 @@
 namespace cdpm {
 
 struct VibrationWeights {
-  double rate = 0.05;    // w_u [s]: weight of the command u (rate) in z; for length, of ΔL [-]
+  double rate = 0.3;     // w_u [s]: weight of the command u (rate) in z; for length, of ΔL [-]
   double offset = 1.0;   // w_L [-]: weight of the winch offsets ΔL in z
   // ωᵢ of the impulse directions along x, y, z [1/(N·s)²] and of the start direction [-];
   // 0 drops a direction (the start direction is dropped when L̇_nom is absent or zero).
