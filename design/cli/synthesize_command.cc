@@ -165,10 +165,12 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    "when the robot has none and the actuator is rate");
   parser.AddOption("solver", "NAME", kSolverChoices.List(), SolverBackendName(defaults.synthesis.solver));
   parser.AddOption("decay-min", "SIGMA",
-                   "max-damping: decay rate floor on EE modes [1/s]; default: derived from the "
-                   "robot, min(0.5, 0.1 x the slowest open-loop EE mode's rad/s) (docs/synthesis.md)");
-  parser.AddOption("damping-target", "ZETA", "max-decay, min-effort: damping floor on EE modes",
-                   FormatSignificant(defaults.synthesis.damping_target, 6));
+                   "max-damping, min-vibration: decay rate floor on EE modes [1/s]; default: derived "
+                   "from the robot, min(0.5, 0.1 x the slowest open-loop EE mode's rad/s) (docs/synthesis.md)");
+  parser.AddOption("damping-target", "ZETA",
+                   "max-decay, min-effort, min-vibration: damping floor on EE modes (default " +
+                       FormatSignificant(defaults.synthesis.damping_target, 6) +
+                       "; min-vibration: " + FormatSignificant(kMinVibrationDampingFloor, 6) + ")");
   parser.AddOption("participation-min", "PI",
                    "EE participation of an EE mode; default: derived from the robot, min(0.2, half "
                    "the least largest open-loop EE participation over the samples)");
@@ -181,6 +183,20 @@ int RunSynthesize(const std::vector<std::string>& args) {
   parser.AddOption("tie-tolerance", "DZ",
                    "max-damping: the min-norm second run keeps min zeta >= zeta* - DZ (0: skip it)",
                    FormatSignificant(defaults.synthesis.tie_tolerance, 6));
+  parser.AddOption("rate-weight", "WU",
+                   "min-vibration: weight w_u [s] of the commanded winch rate in z (length: of the "
+                   "offset)",
+                   FormatSignificant(defaults.synthesis.vibration.rate, 6));
+  parser.AddOption("offset-weight", "WL", "min-vibration: weight w_L [-] of the winch offsets in z",
+                   FormatSignificant(defaults.synthesis.vibration.offset, 6));
+  parser.AddOption("impulse-weights", "WX,WY,WZ",
+                   "min-vibration: weights of the unit EE force impulses along x, y, z (0: drop)",
+                   FormatSignificant(defaults.synthesis.vibration.impulse_x, 6) + "," +
+                       FormatSignificant(defaults.synthesis.vibration.impulse_y, 6) + "," +
+                       FormatSignificant(defaults.synthesis.vibration.impulse_z, 6));
+  parser.AddOption("start-weight", "WS",
+                   "min-vibration: weight of the trajectory's quasi-static start direction (0: drop)",
+                   FormatSignificant(defaults.synthesis.vibration.start, 6));
   parser.AddOption("max-iterations", "N", "per optimiser run",
                    std::to_string(defaults.synthesis.max_iterations));
   parser.AddOption("interpolation", "KIND",
@@ -218,10 +234,25 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.goal = kGoalChoices.Parse(parser, "goal");
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
+  const bool vibration = synthesis.goal == SynthesisGoal::kMinVibration;
   // Not given: derived from the robot by the design (design_targets.h), stated in its notes.
   options.derive_decay_min = !parser.Has("decay-min");
   if (!options.derive_decay_min) synthesis.decay_min = parser.Number("decay-min", 0.0, lim.max_rate_gain, "1/s");
-  synthesis.damping_target = parser.Number("damping-target", 0.0, 1.0);
+  synthesis.damping_target =
+      parser.Has("damping-target")
+          ? parser.Number("damping-target", 0.0, 1.0)
+          : (vibration ? kMinVibrationDampingFloor : defaults.synthesis.damping_target);
+  synthesis.vibration.rate = parser.Number("rate-weight", 0.0, lim.max_gain_bound, "s");
+  synthesis.vibration.offset = parser.Number("offset-weight", 0.0, lim.max_gain_bound);
+  const Eigen::VectorXd impulse = parser.Numbers("impulse-weights", 3, lim.max_gain_bound);
+  if (impulse.minCoeff() < 0.0) {
+    throw InputError("synthesize: --impulse-weights " + parser.String("impulse-weights") +
+                     ": expected three numbers >= 0");
+  }
+  synthesis.vibration.impulse_x = impulse(0);
+  synthesis.vibration.impulse_y = impulse(1);
+  synthesis.vibration.impulse_z = impulse(2);
+  synthesis.vibration.start = parser.Number("start-weight", 0.0, lim.max_gain_bound);
   options.derive_participation_min = !parser.Has("participation-min");
   if (!options.derive_participation_min) {
     synthesis.participation_min = parser.Number("participation-min", 0.0, 1.0);
@@ -251,7 +282,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
        {"synthesis.participation_min", "participation-min"}, {"synthesis.decay_min", "decay-min"},
        {"synthesis.damping_target", "damping-target"}, {"synthesis.gain_bound", "gain-bound"},
        {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
-       {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"}});
+       {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"},
+       {"synthesis.vibration.start", "start-weight"}});
   if (parser.Has("region")) return RunWorkspaceSynthesize(parser, robot, options, out_path, json);
   // Working memory: the linear models at the samples and between them (mass, stiffness,
   // damping and their products, dense ndof x ndof).

@@ -37,7 +37,13 @@ const std::vector<std::string>& ScheduleDesignKeys() {
   static const std::vector<std::string> keys = {"trajectory",     "ik",          "goal",
                                                 "structure",      "samples",     "damping_target",
                                                 "decay_min",      "participation_min", "gain_bound",
-                                                "structural_damping"};
+                                                "structural_damping", "vibration"};
+  return keys;
+}
+
+const std::vector<std::string>& ScheduleVibrationKeys() {
+  static const std::vector<std::string> keys = {"rate_weight", "offset_weight", "impulse_weights",
+                                                "start_weight"};
   return keys;
 }
 
@@ -70,6 +76,9 @@ void RejectUnknownScheduleKeys(const nlohmann::json& document, const std::string
     CheckMember(*provenance, where + ".provenance", "structural_damping", ScheduleStructuralDampingKeys());
   }
   CheckMember(document, where, "design", ScheduleDesignKeys());
+  if (const auto design = document.find("design"); design != document.end() && design->is_object()) {
+    CheckMember(*design, where + ".design", "vibration", ScheduleVibrationKeys());
+  }
   if (const auto samples = document.find("samples"); samples != document.end() && samples->is_array()) {
     for (std::size_t k = 0; k < samples->size(); ++k) {
       const nlohmann::json& sample = (*samples)[k];

@@ -86,7 +86,7 @@ bool SmoothColour(DesignState* state, int colour) {
   state->progress.Start("smoothing", static_cast<int>(unsolved.size()));
   ParallelFor(static_cast<int>(unsolved.size()), options.threads, [&](int j) {
     DesignState::SmoothingTrial& trial = trials[unsolved[j]];
-    trial.result = SynthesizeGains(state->Linear(trial.k), options.actuator, options.synthesis, &trial.start);
+    trial.result = SynthesizeGains(state->Linear(trial.k), options.actuator, state->SynthesisAt(trial.k), &trial.start);
     state->progress.Tick();
   });
   for (std::size_t j = 0; j < tasks.size(); ++j) tasks[j].result = trials[source[j]].result;
