@@ -14,11 +14,13 @@
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/schedule_validation.h"
 #include "cdpm/design/paper_controller.h"
+#include "cdpm/design/scenario_study.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/study_report.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
+#include "cdpm/runtime/schedule_interpolator.h"
 #include "command.h"
 #include "option_limits.h"
 #include "schedule_context_flags.h"
@@ -71,8 +73,16 @@ int RunReport(const std::vector<std::string>& args) {
                    "the seed's controller: hand-set decentralised length feedback K_T = G I [m/N]", "-1e-5");
   parser.AddFlag("paper-synthesis",
                  "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
+  parser.AddOption("scenario-duration", "S",
+                   "scenarios: cap every scenario run's window at S [s]; 0: the full durations (hammer and payload\n"
+                   "10 s, gust 60 s, smooth start its trajectory's 13 s)", "0");
+  parser.AddOption("smooth-start-samples", "K",
+                   "samples of our schedule designed along the smooth-start circle", "40");
   if (!parser.Parse(args)) return 0;
   const std::string out = parser.String("out");
+  const double scenario_duration =
+      parser.Number("scenario-duration", 0.0, kOptionLimits.max_duration, "s");
+  const int smooth_samples = parser.Integer("smooth-start-samples", 2, kOptionLimits.max_samples);
   const double duration = parser.Number("duration", 0.0, kOptionLimits.max_duration, "s");
   CheckOutputDirectory(out, "out");
   const auto start = Clock::now();
@@ -130,9 +140,28 @@ int RunReport(const std::vector<std::string>& args) {
   double seed_lane = 0.0, ours_lane = 0.0;
   ValidationReport report;
   std::vector<std::string> our_failures;
+  // The smooth start (docs/trajectory-format.md, ramp_time): our stored schedule is designed
+  // along the plain circle (s = t at its positions), so it cannot drive the ramped one; a schedule
+  // is designed along the ramped circle here, with the defaults.
+  const Trajectory smooth_start = Trajectory::RampedCircle(Eigen::Vector3d::Zero(), 1.0, 10.0, 0.0, 3.0,
+                                                           "smooth-start circle, ramp 3 s");
+  std::optional<GainSchedule> ours_smooth;
+  std::string smooth_note;
+  double smooth_time = 0.0;
   InParallel(
       [&] {
         const auto lane = Clock::now();
+        try {
+          DesignOptions options;
+          options.threads = 1;
+          options.samples = smooth_samples;
+          ScheduleDesign design = DesignSchedule(robot, smooth_start, options);
+          for (const auto& f : design.failures) smooth_note += (smooth_note.empty() ? "" : "; ") + f;
+          if (design.failures.empty()) ours_smooth = GainSchedule::FromData(std::move(design.schedule));
+        } catch (const InputError& e) {
+          smooth_note = e.what();
+        }
+        smooth_time = Since(lane);
         if (parser.Flag("paper-synthesis")) {
           try {
             paper = DesignPaperController(robot, trajectory, IkMethod::kMassless);
@@ -209,6 +238,91 @@ int RunReport(const std::vector<std::string>& args) {
   in.ours = {std::string("our schedule (") + ActuatorKindName(ours->data().actuator) + ", " +
                  IkMethodName(report.context.ik) + " IK)",
              "#0072B2", false, std::move(report.scheduled)};
+
+  // The scenarios (scenario_study.h): no control, the seed's law and our schedule. The seed's law
+  // runs with its hand-set gain on the sag IK, so that every run of a comparison has the same
+  // nominal lengths and robot damping as the no-control one.
+  const auto scenarios_start = Clock::now();
+  {
+    const int n = robot.num_cables();
+    const Eigen::MatrixXd G = paper_gain * Eigen::MatrixXd::Identity(n, n);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    const IkMethod ik = report.context.ik;
+    const Trajectory hold = Trajectory::Hold(Eigen::Vector3d::Zero(), kTrajectoryLimits.max_duration, "hold-centre");
+    const GainSchedule paper_circle = ConstantGainSchedule(robot, trajectory, ik, ActuatorKind::kLength, 0.0, G, zero);
+    const GainSchedule paper_smooth = ConstantGainSchedule(robot, smooth_start, ik, ActuatorKind::kLength, 0.0, G, zero);
+    const GainSchedule paper_hold = ConstantGainSchedule(robot, hold, ik, ActuatorKind::kLength, 0.0, G, zero, 2);
+    // Held: our gains at the schedule's first sample (the circle's start), frozen, about the
+    // hold point's nominal configuration, as `simulate` holds with a schedule.
+    ScheduleWorkspace workspace(*ours);
+    ScheduleEvaluation at(*ours);
+    Evaluate(*ours, ours->s_min(), &workspace, &at);
+    const GainSchedule ours_hold = ConstantGainSchedule(robot, hold, ik, ours->actuator(), ours->data().winch_lag,
+                                                        at.K_T, at.K_L, 2);
+    ScenarioStudyInputs scenario_in;
+    scenario_in.model = &model;
+    scenario_in.circle = trajectory;
+    scenario_in.smooth_start = smooth_start;
+    scenario_in.damping = {report.context.structural_alpha, report.context.structural_beta};
+    scenario_in.actuator = ActuatorModel{ours->actuator(), ours->data().winch_lag};
+    scenario_in.start_gains = Gains{at.K_T, at.K_L};
+    scenario_in.ik = ik;
+    scenario_in.participation_min = report.context.targets.participation_min;
+    const std::string ours_label = std::string("max-damping schedule (") + ActuatorKindName(ours->actuator()) + ")";
+    scenario_in.controllers.push_back({"none", "no control", "#000000", false, ControllerKind::kNone, ik,
+                                       nullptr, nullptr, nullptr, ""});
+    scenario_in.controllers.push_back({"paper", "seed's law (length, G = " + FormatSignificant(paper_gain, 3) + " m/N)",
+                                       "#D55E00", false, ControllerKind::kPaper, ik, &paper_circle, &paper_smooth,
+                                       &paper_hold, ""});
+    scenario_in.controllers.push_back(
+        {"max_damping", ours_label, "#0072B2", false, ControllerKind::kSchedule, ik, &*ours,
+         ours_smooth ? &*ours_smooth : nullptr, &ours_hold,
+         "the synthesis along the smooth-start circle failed: " + smooth_note});
+    // MIN-VIBRATION: when SynthesisGoal::kMinVibration exists, its schedule is one more entry here
+    // ({"min_vibration", ...}: the circle's schedule, the one along the smooth-start circle and its
+    // gains frozen at the hold point, built as for max_damping above); nothing else changes.
+    const double residual_from = 5.0;
+    scenario_in.start_at_rest = {
+        MotionRow("none", in.uncontrolled_ours.label, in.uncontrolled_ours.result, residual_from),
+        MotionRow("max_damping", in.ours.label, in.ours.result, residual_from),
+        MotionRow("none_massless", in.uncontrolled_seed.label, in.uncontrolled_seed.result, residual_from),
+        MotionRow("paper", in.paper.label, in.paper.result, residual_from)};
+    scenario_in.start_at_rest[0].reference = scenario_in.start_at_rest[1].reference = 0;
+    scenario_in.start_at_rest[2].reference = scenario_in.start_at_rest[3].reference = 2;
+    ScenarioStudyOptions scenario_options;
+    scenario_options.residual_from = residual_from;
+    if (scenario_duration > 0.0) {
+      scenario_options.window = std::min(scenario_options.window, scenario_duration);
+      scenario_options.gust_duration = std::min(scenario_options.gust_duration, scenario_duration);
+      scenario_options.smooth_start_duration = std::min(smooth_start.duration(), scenario_duration);
+    }
+    in.scenarios = RunScenarioStudy(scenario_in, scenario_options);
+    in.scenarios.notes.push_back(
+        "Controllers: no control; the seed's law, the hand-set static tension feedback dL = -G dT of the "
+        "study above, here on the " + std::string(IkMethodName(ik)) + " IK like the no-control runs; our "
+        "max-damping schedule: along the circle the stored schedule, held at the centre its gains at s = " +
+        FormatSignificant(at.s_used, 3) + " s (designed at the circle's start, 1 m away) frozen about the "
+        "centre's nominal configuration (as `simulate` holds with a schedule), and on the smooth start a "
+        "schedule designed now along the ramped circle (" + std::to_string(smooth_samples) + " samples, the "
+        "defaults; the stored one follows the plain circle's s = t and would drive the EE along it from full "
+        "speed)" + (ours_smooth ? "" : ": that synthesis failed, so the row is missing") + ".");
+    if (!smooth_note.empty() && ours_smooth) {
+      in.scenarios.notes.push_back("The smooth-start synthesis reported: " + smooth_note);
+    }
+    in.scenarios.notes.push_back(
+        "Runs: the nonlinear FE model, the robot's own damping (as the study's runs), 1 kHz control; each "
+        "disturbed run with its undisturbed twin. Hammer and payload at t = 1 s, figures over the " +
+        FormatSignificant(scenario_options.window, 3) + " s after; gust over " +
+        FormatSignificant(scenario_options.gust_duration, 3) + " s (seed 1). The LQR reference rows are the "
+        "linear model at the centre with the design's assumed damping (beta = " +
+        FormatSignificant(report.context.structural_beta, 3) + " s), its reductions against the same linear "
+        "model without control; it applies to the held hammer only (the moving circle is time-varying, the "
+        "payload step a static shift).");
+  }
+  in.timings_s.push_back({"smooth-start schedule designed (in the seed's lane)", smooth_time});
+  in.timings_s.push_back({"scenarios: " + std::to_string(in.scenarios.scenarios.size()) +
+                              " scenarios, LQR reference, mode limits (2 threads)",
+                          Since(scenarios_start)});
   in.timings_s.push_back({"total", Since(start)});
 
   const std::string index = WriteStudyReport(out, in);

@@ -10,6 +10,7 @@
 #include "cdpm/design/svg_plot.h"
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
+#include "scenario_sections.h"
 
 namespace cdpm {
 namespace {
@@ -235,6 +236,8 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
                "nominal configuration recomputed");
   }
 
+  detail::RenderScenarioSections(&doc, in.scenarios);
+
   // Validation.
   if (!in.validation.empty()) {
     doc.Heading("Validation of our schedule (cdpm-design validate)");
@@ -292,7 +295,7 @@ std::string StudySummaryJson(const StudyInputs& in, const SeedFigures& seed) {
   }
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [stage, seconds] : in.timings_s) timings[stage] = seconds;
-  const nlohmann::json root = {
+  nlohmann::json root = {
       {"schedule_source", in.schedule_source},
       {"seed", {{"max_uncontrolled_mm", Vec(seed.max_uncontrolled_mm)},
                 {"max_controlled_mm", Vec(seed.max_controlled_mm)},
@@ -305,6 +308,7 @@ std::string StudySummaryJson(const StudyInputs& in, const SeedFigures& seed) {
                       {"ours", Reductions(in.uncontrolled_ours, in.ours)}}},
       {"validation", {{"passed", validation_passed}, {"failed", failed}}},
       {"timings_s", timings}};
+  if (!in.scenarios.empty()) root["scenarios"] = nlohmann::json::parse(ScenarioStudyJson(in.scenarios));
   return root.dump(2) + "\n";
 }
 

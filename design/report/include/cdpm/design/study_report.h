@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "cdpm/design/scenario_study.h"
 #include "cdpm/design/schedule_validation.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/runtime/robot_description.h"
@@ -52,6 +53,9 @@ struct StudyInputs {
   ScheduleScan ours_scan;
   std::vector<double> paper_damping_s, paper_damping;
   double damping_target = 0.0;  // the limit the validation used
+
+  // The scenario tables, spectra and the per-mode limit chart (scenario_study.h; empty: left out).
+  ScenarioStudy scenarios;
 
   std::vector<ValidationCheck> validation;  // of our schedule
   std::vector<std::pair<std::string, double>> timings_s;  // stage, wall time [s]

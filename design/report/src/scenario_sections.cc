@@ -1,0 +1,261 @@
+#include "scenario_sections.h"
+
+#include <cmath>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "cdpm/design/number_format.h"
+#include "cdpm/design/svg_plot.h"
+
+namespace cdpm {
+namespace detail {
+namespace {
+
+const char* kAxes[] = {"x", "y", "z"};
+constexpr int kPlotWidth = 960;  // [px] as the study's plots
+
+std::string Fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return value > 0 ? "inf" : (value < 0 ? "-inf" : "n/a");
+  return FormatFixed(value, decimals);
+}
+
+std::string Triple(const Eigen::Vector3d& v, int decimals) {
+  return Fixed(v[0], decimals) + " / " + Fixed(v[1], decimals) + " / " + Fixed(v[2], decimals);
+}
+
+std::vector<std::vector<std::string>> Rows(const ScenarioResult& s, bool motion) {
+  std::vector<std::vector<std::string>> rows;
+  for (const ScenarioRow& r : s.rows) {
+    std::vector<std::string> row = {s.title, r.label};
+    if (!r.ran) {
+      const std::size_t cells = motion ? 6 : 7;
+      for (std::size_t i = 0; i + 1 < cells; ++i) row.push_back("n/a");
+      row.push_back(r.note.empty() ? "not run" : r.note);
+      rows.push_back(row);
+      continue;
+    }
+    row.push_back(Triple(r.rms_mm, 3));
+    row.push_back(Triple(r.peak_mm, 2));
+    if (!motion) row.push_back(Triple(r.settling_s, 2));
+    row.push_back(Triple(r.rms_reduction_percent, 1));
+    row.push_back(Triple(r.peak_reduction_percent, 1));
+    std::string detail = r.linear_model ? "linear model" : r.status;
+    if (!r.linear_model) detail += ", slack events " + std::to_string(r.slack_events);
+    if (!r.note.empty()) detail += "; " + r.note;
+    row.push_back(detail);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+LinePlot Plot(const std::string& title, const std::string& x_label, const std::string& x_unit,
+              const std::string& y_label, const std::string& y_unit) {
+  LinePlot plot;
+  plot.title = title;
+  plot.x_label = x_label;
+  plot.x_unit = x_unit;
+  plot.y_label = y_label;
+  plot.y_unit = y_unit;
+  plot.width = kPlotWidth;
+  return plot;
+}
+
+void TimeFigure(HtmlDocument* doc, const ScenarioResult& s, int axis, const std::string& what,
+                const std::string& caption) {
+  LinePlot plot = Plot(s.title + ": " + what + " " + kAxes[axis], "time", "s", what + " " + kAxes[axis], "mm");
+  for (const ScenarioTrace& t : s.traces) {
+    if (t.time.empty() || t.error.cols() != static_cast<Eigen::Index>(t.time.size())) continue;
+    PlotSeries series{t.label, t.time, std::vector<double>(t.time.size()), t.color, t.dashed};
+    for (std::size_t k = 0; k < t.time.size(); ++k) series.y[k] = 1000.0 * t.error(axis, static_cast<Eigen::Index>(k));
+    plot.series.push_back(std::move(series));
+  }
+  if (plot.series.empty()) return;
+  doc->Figure(RenderSvgLinePlot(plot), caption);
+}
+
+// log10 of a PSD; bins of zero power are breaks.
+std::vector<double> Log10(const std::vector<double>& v) {
+  std::vector<double> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out[i] = v[i] > 0 ? std::log10(v[i]) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
+void PsdFigure(HtmlDocument* doc, const ScenarioResult& s, int axis, const std::string& caption) {
+  LinePlot plot = Plot(s.title + ": PSD of the caused EE error " + kAxes[axis], "frequency", "Hz",
+                       std::string("log10 PSD ") + kAxes[axis], "log10 mm^2/Hz");
+  for (const ScenarioTrace& t : s.traces) {
+    if (t.psd.size() != 3) continue;
+    plot.series.push_back({t.label, t.psd[axis].frequency_hz, Log10(t.psd[axis].density), t.color, t.dashed});
+  }
+  if (plot.series.empty()) return;
+  std::string detail;
+  for (const ScenarioTrace& t : s.traces) {
+    if (t.psd.size() == 3) {
+      detail = " (Hann window, " + std::to_string(t.psd[axis].segments) + " segment(s), resolution " +
+               FormatSignificant(t.psd[axis].resolution_hz, 3) + " Hz)";
+      break;
+    }
+  }
+  doc->Figure(RenderSvgLinePlot(plot), caption + detail);
+}
+
+void LimitChart(HtmlDocument* doc, const ModeLimitChart& limits) {
+  if (limits.modes.empty()) return;
+  LinePlot plot = Plot("Damping per mode below 10 Hz at " + limits.where, "mode (index, ascending frequency)", "",
+                       "log10 zeta", "");
+  plot.height = 380;
+  struct Kind {
+    const char* label;
+    const char* color;
+    double offset;
+    double ModeLimit::*value;
+  };
+  const Kind kinds[] = {{"open loop", "#999999", -0.27, &ModeLimit::open_loop_damping},
+                        {"with the schedule", "#0072B2", 0.0, &ModeLimit::scheduled_damping},
+                        {"best full-state LQR aimed at the mode (effort <= 1 m/s)", "#D55E00", 0.27,
+                         &ModeLimit::lqr_best_damping}};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Kind& kind : kinds) {
+    PlotSeries series{kind.label, {}, {}, kind.color, false};
+    for (const ModeLimit& m : limits.modes) {
+      const double zeta = m.*kind.value;
+      if (!(zeta > 0)) continue;
+      const double y = std::log10(zeta);
+      series.x.insert(series.x.end(), {m.index + kind.offset - 0.12, m.index + kind.offset + 0.12, nan});
+      series.y.insert(series.y.end(), {y, y, nan});
+    }
+    if (!series.x.empty()) plot.series.push_back(std::move(series));
+  }
+  doc->Figure(RenderSvgLinePlot(plot),
+              "Per-mode limit chart (cdpm-design limits, docs/limits-command.md): for every undamped mode below "
+              "10 Hz at " + limits.where + ", a short bar at log10 of its damping ratio zeta: open loop, with the "
+              "schedule's gains there, and the best a full-state LQR of the same winches reaches when aimed at "
+              "that mode alone. EE modes are the last ones (about 4.7, 7.2 and 9.5 Hz); the others are cable "
+              "swing modes.");
+  std::vector<std::vector<std::string>> rows;
+  for (const ModeLimit& m : limits.modes) {
+    rows.push_back({std::to_string(m.index), FormatFixed(m.frequency_hz, 3), FormatFixed(m.ee_participation, 3),
+                    m.is_ee_mode ? "EE" : "", FormatSignificant(m.open_loop_damping, 3),
+                    std::isfinite(m.scheduled_damping) ? FormatSignificant(m.scheduled_damping, 3) : "n/a",
+                    std::isfinite(m.lqr_best_damping) ? FormatSignificant(m.lqr_best_damping, 3) : "n/a"});
+  }
+  doc->Table({"mode", "f [Hz]", "pi", "", "zeta open", "zeta schedule", "zeta LQR best"}, rows,
+             "The numbers of the chart");
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {Num(v[0]), Num(v[1]), Num(v[2])}; }
+
+}  // namespace
+
+void RenderScenarioSections(HtmlDocument* doc, const ScenarioStudy& study) {
+  if (study.empty()) return;
+  doc->Heading("Scenarios: starts, hammer, payload, gust (model.md §11)");
+  for (const auto& note : study.notes) doc->Paragraph(note);
+
+  std::vector<std::vector<std::string>> motion, disturbed;
+  for (const ScenarioResult& s : study.scenarios) {
+    auto rows = Rows(s, s.motion);
+    auto& into = s.motion ? motion : disturbed;
+    into.insert(into.end(), rows.begin(), rows.end());
+  }
+  if (!motion.empty()) {
+    doc->Table({"scenario", "controller", "residual RMS e x/y/z [mm] (t >= 5 s)", "max |e| x/y/z [mm]",
+                "RMS reduction [%]", "max reduction [%]", "run"},
+               motion,
+               "Motion scenarios: the EE error e = x_EE - p(t); reductions 100 (1 - c/u) against the no-control "
+               "run of the same start and IK (the start at rest repeats the study's runs above)");
+  }
+  if (!disturbed.empty()) {
+    doc->Table({"scenario", "controller", "caused RMS x/y/z [mm]", "caused peak x/y/z [mm]",
+                "settling time x/y/z [s]", "RMS reduction [%]", "peak reduction [%]", "run"},
+               disturbed,
+               "Disturbance scenarios: the vibration caused, disturbed run minus its undisturbed twin "
+               "(docs/simulate-command.md), over the window from the disturbance to the end; settling: the last "
+               "instant beyond 5 % of the peak (the window's length: never settled); reductions 100 (1 - c/u) "
+               "against no control (the linear model's LQR row against the linear model without control)");
+  }
+
+  for (const ScenarioResult& s : study.scenarios) {
+    if (s.traces.empty()) continue;
+    if (s.motion) {
+      for (int a = 0; a < 3; ++a) TimeFigure(doc, s, a, "EE error", s.title + ": EE error " + kAxes[a] + ".");
+    } else if (s.excited_axis >= 0) {
+      TimeFigure(doc, s, s.excited_axis, "caused EE error",
+                 s.title + ": the EE error caused (disturbed minus twin) along " + kAxes[s.excited_axis] + ".");
+    } else {
+      for (int a = 0; a < 3; ++a) {
+        TimeFigure(doc, s, a, "caused EE error", s.title + ": the EE error caused along " + kAxes[a] + ".");
+      }
+    }
+  }
+  doc->Heading("Spectra of the caused EE error", 3);
+  for (const ScenarioResult& s : study.scenarios) {
+    if (s.traces.empty() || s.traces.front().psd.empty()) continue;
+    if (s.excited_axis >= 0) {
+      PsdFigure(doc, s, s.excited_axis, s.title + ": one-sided PSD along the hit axis over the window");
+    } else {
+      for (int a = 0; a < 3; ++a) PsdFigure(doc, s, a, s.title + ": one-sided PSD along " + std::string(kAxes[a]));
+    }
+  }
+  doc->Heading("What winch control can reach, per mode", 3);
+  for (const auto& note : study.limits.notes) doc->Paragraph("Limits: " + note);
+  LimitChart(doc, study.limits);
+}
+
+}  // namespace detail
+
+std::string ScenarioStudyJson(const ScenarioStudy& study) {
+  using detail::Num;
+  using detail::Vec;
+  nlohmann::json scenarios = nlohmann::json::object();
+  for (const ScenarioResult& s : study.scenarios) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const ScenarioRow& r : s.rows) {
+      rows.push_back({{"controller", r.controller},
+                      {"label", r.label},
+                      {"ran", r.ran},
+                      {"linear_model", r.linear_model},
+                      {"status", r.status},
+                      {"note", r.note},
+                      {"rms_mm", Vec(r.rms_mm)},
+                      {"peak_mm", Vec(r.peak_mm)},
+                      {"settling_time_s", Vec(r.settling_s)},
+                      {"reference", r.reference >= 0 ? nlohmann::json(s.rows[r.reference].controller) : nlohmann::json(nullptr)},
+                      {"rms_reduction_percent", Vec(r.rms_reduction_percent)},
+                      {"peak_reduction_percent", Vec(r.peak_reduction_percent)},
+                      {"slack_events", r.slack_events},
+                      {"min_tension_n", Num(r.min_tension_n)},
+                      {"winch_rate_peak_m_s", Num(r.winch_rate_peak_m_s)}});
+    }
+    scenarios[s.key] = {{"title", s.title}, {"motion", s.motion}, {"rows", rows}};
+  }
+  nlohmann::json modes = nlohmann::json::array();
+  for (const ModeLimit& m : study.limits.modes) {
+    modes.push_back({{"index", m.index},
+                     {"frequency_hz", m.frequency_hz},
+                     {"ee_participation", m.ee_participation},
+                     {"is_ee_mode", m.is_ee_mode},
+                     {"open_loop_damping", Num(m.open_loop_damping)},
+                     {"scheduled_damping", Num(m.scheduled_damping)},
+                     {"lqr_best_damping", Num(m.lqr_best_damping)}});
+  }
+  const LinearHammerReference& l = study.lqr;
+  const nlohmann::json root = {
+      {"controllers", study.controllers},
+      {"scenarios", scenarios},
+      {"lqr_reference", {{"solved", l.solved},
+                         {"message", l.message},
+                         {"structural_beta_s", l.structural_beta},
+                         {"impulse_cost", Vec(l.impulse_cost)},
+                         {"h2_cost", Num(l.h2_cost)}}},
+      {"mode_limits", {{"where", study.limits.where}, {"modes", modes}}},
+      {"notes", study.notes},
+      {"wall_time_s", study.wall_time_s}};
+  return root.dump();
+}
+
+}  // namespace cdpm
