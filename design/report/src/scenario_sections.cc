@@ -29,8 +29,8 @@ std::vector<std::vector<std::string>> Rows(const ScenarioResult& s, bool motion)
   for (const ScenarioRow& r : s.rows) {
     std::vector<std::string> row = {s.title, r.label};
     if (!r.ran) {
-      const std::size_t cells = motion ? 6 : 7;
-      for (std::size_t i = 0; i + 1 < cells; ++i) row.push_back("n/a");
+      const int values = motion ? 4 : 5;  // the figure columns
+      for (int i = 0; i < values; ++i) row.push_back("n/a");
       row.push_back(r.note.empty() ? "not run" : r.note);
       rows.push_back(row);
       continue;
