@@ -26,7 +26,7 @@ TEST(ReportCommand, WritesTheStudyPageAndSummary) {
   const std::string dir = testing::TempDir() + "/report_command_test";
   std::filesystem::remove_all(dir);
   const std::string log = testing::TempDir() + "/report_command_test.log";
-  const int status = std::system((binary + " report --duration 2 --out " + dir + " > " + log + " 2>&1").c_str());
+  const int status = std::system((binary + " report --duration 2 --scenario-duration 0.5 --smooth-start-samples 4 --out " + dir + " > " + log + " 2>&1").c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log);
   EXPECT_NE(Slurp(log).find("report: " + dir + "/index.html"), std::string::npos) << Slurp(log);
 
@@ -43,6 +43,22 @@ TEST(ReportCommand, WritesTheStudyPageAndSummary) {
     for (int a = 0; a < 3; ++a) EXPECT_GT(j["runs"][run]["ee_error_max_mm"][a].get<double>(), 0.0) << run;
   }
   EXPECT_TRUE(j["validation"].contains("passed"));
+  // The scenarios (shortened to 0.5 s windows): every scenario, no control first, our schedule ran.
+  EXPECT_NE(html.find("Disturbance scenarios"), std::string::npos);
+  EXPECT_NE(html.find("Per-mode limit chart"), std::string::npos);
+  const auto& scenarios = j["scenarios"]["scenarios"];
+  for (const char* key : {"start_at_rest", "smooth_start", "hammer_hold_x", "hammer_hold_y", "hammer_hold_z",
+                          "hammer_circle_x", "hammer_circle_y", "hammer_circle_z", "payload_hold", "gust_hold"}) {
+    ASSERT_TRUE(scenarios.contains(key)) << key;
+    const auto& rows = scenarios[key]["rows"];
+    EXPECT_EQ(rows[0]["controller"], "none") << key;
+    for (const auto& row : rows) {
+      if (row["controller"] == "paper" || row["controller"] == "max_damping") {
+        EXPECT_TRUE(row["ran"].get<bool>()) << key << " " << row["controller"] << ": " << row["note"];
+      }
+    }
+  }
+  EXPECT_EQ(scenarios["hammer_hold_y"]["rows"].back()["controller"], "lqr");
 }
 
 }  // namespace
