@@ -213,7 +213,7 @@ int RunReport(const std::vector<std::string>& args) {
         report = ValidateSchedule(*ours, validation);
         ours_lane = Since(lane);
       });
-  in.timings_s.push_back({"seed's lane: its controller designed, nominal (massless IK), 2 runs", seed_lane});
+  in.timings_s.push_back({"seed's lane: the smooth-start schedule, its controller, nominal (massless IK), 2 runs", seed_lane});
   in.timings_s.push_back({"our lane: schedule loaded or synthesized, nominal (sag IK), validation with 2 runs",
                           ours_lane});
 

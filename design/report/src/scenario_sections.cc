@@ -27,7 +27,7 @@ std::string Triple(const Eigen::Vector3d& v, int decimals) {
 std::vector<std::vector<std::string>> Rows(const ScenarioResult& s, bool motion) {
   std::vector<std::vector<std::string>> rows;
   for (const ScenarioRow& r : s.rows) {
-    std::vector<std::string> row = {s.title, r.label};
+    std::vector<std::string> row = {rows.empty() ? s.title : "", r.label};  // the title once per scenario
     if (!r.ran) {
       const int values = motion ? 4 : 5;  // the figure columns
       for (int i = 0; i < values; ++i) row.push_back("n/a");
