@@ -11,6 +11,7 @@
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
 #include "robot_sections.h"
+#include "scenario_sections.h"
 
 namespace cdpm {
 namespace {
@@ -236,6 +237,8 @@ std::string RenderStudyReport(const StudyInputs& in, const SeedFigures& seed) {
                "nominal configuration recomputed");
   }
 
+  detail::RenderScenarioSections(&doc, in.scenarios);
+
   // Validation.
   if (!in.validation.empty()) {
     doc.Heading("Validation of our schedule (cdpm-design validate)");
@@ -294,7 +297,7 @@ std::string StudySummaryJson(const StudyInputs& in, const SeedFigures& seed) {
   }
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [stage, seconds] : in.timings_s) timings[stage] = seconds;
-  const nlohmann::json root = {
+  nlohmann::json root = {
       {"schedule_source", in.schedule_source},
       {"seed", {{"max_uncontrolled_mm", Vec(seed.max_uncontrolled_mm)},
                 {"max_controlled_mm", Vec(seed.max_controlled_mm)},
@@ -308,6 +311,7 @@ std::string StudySummaryJson(const StudyInputs& in, const SeedFigures& seed) {
       {"validation", {{"passed", validation_passed}, {"failed", failed}}},
       {"robots", detail::RobotSectionsJson(in.robots)},
       {"timings_s", timings}};
+  if (!in.scenarios.empty()) root["scenarios"] = nlohmann::json::parse(ScenarioStudyJson(in.scenarios));
   return root.dump(2) + "\n";
 }
 
