@@ -87,6 +87,11 @@ FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
   }
   mass_base_ -= mass_per_length_.rowwise().sum();
   gravity_base_ -= gravity_per_length_.rowwise().sum();
+  // Each entry depends on one cable's length (the EE's on all): sparse, for the per-step update.
+  mass_per_length_sparse_ = mass_per_length_.sparseView(0.0, 0.0);
+  gravity_per_length_sparse_ = gravity_per_length_.sparseView(0.0, 0.0);
+  mass_per_length_sparse_.makeCompressed();
+  gravity_per_length_sparse_.makeCompressed();
   L_ = ones;
   terms_lengths_ = Eigen::VectorXd::Constant(num_cables, NAN);
   gravity_.setZero(ndof);
@@ -104,7 +109,7 @@ void FeDynamics::AssembleMass(const Eigen::VectorXd& L, Eigen::SparseMatrix<doub
   CDPM_DEMAND(mass->nonZeros() == pattern_.nonZeros());
   Eigen::Map<Eigen::VectorXd> values(mass->valuePtr(), mass->nonZeros());
   values = mass_base_;
-  values.noalias() += mass_per_length_ * L;
+  values.noalias() += mass_per_length_sparse_ * L;
 }
 
 void FeDynamics::UpdateLengthTerms(const Eigen::VectorXd& L) {
@@ -112,7 +117,7 @@ void FeDynamics::UpdateLengthTerms(const Eigen::VectorXd& L) {
   if (L == terms_lengths_) return;
   AssembleMass(L, &mass_);
   gravity_ = gravity_base_;
-  gravity_.noalias() += gravity_per_length_ * L;
+  gravity_.noalias() += gravity_per_length_sparse_ * L;
   terms_lengths_ = L;
 }
 
@@ -138,6 +143,17 @@ void FeDynamics::Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& L,
     for (int k = 1; k <= n; ++k) {
       // The element's nodes as FeModel::NodePosition gives them (the dofs kept from construction).
       const auto [a, b] = element_dofs_[i * n + k - 1];
+      if (!kv && !damp) {
+        // Residual only: the force without the element's tangent (same tension, bit for bit).
+        const CableElementForce s = EvaluateCableElementForce(
+            a >= 0 ? Eigen::Vector3d(x.segment<3>(a)) : anchor, x.segment<3>(b), l, ea);
+        element_tension_(i, k - 1) = s.tension;
+        if (s.slack || !force) continue;
+        const Eigen::Vector3d f = s.tension * s.direction;
+        if (a >= 0) force->segment<3>(a) += f;
+        force->segment<3>(b) -= f;
+        continue;
+      }
       const CableElementState s = EvaluateCableElement(
           a >= 0 ? Eigen::Vector3d(x.segment<3>(a)) : anchor, x.segment<3>(b), l, ea);
       element_tension_(i, k - 1) = s.tension;

@@ -5,7 +5,8 @@
 // fixed sparse pattern of ComputeForcesSparse through a precomputed scatter map, so the step loop
 // is allocation-free (ComputeForcesSparse rebuilds its matrix from triplets on every call).
 // M(L) and the gravity forces are affine in L: M = M_0 + Σ_i L_i M_i, taken from the model's own
-// MassMatrix / GravityForces once at construction.
+// MassMatrix / GravityForces once at construction. Residual-only evaluations use the element's
+// force without its tangent (EvaluateCableElementForce).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
@@ -69,6 +70,8 @@ class FeDynamics final : public SecondOrderSystem {
   Eigen::MatrixXd mass_per_length_;   // nnz × N: M_i values
   Eigen::VectorXd gravity_base_;      // ndof
   Eigen::MatrixXd gravity_per_length_;  // ndof × N
+  // The same two, sparse (what the step loop multiplies by the lengths).
+  Eigen::SparseMatrix<double> mass_per_length_sparse_, gravity_per_length_sparse_;
   // The lengths-only parts, kept for the lengths they were formed at (a step's Newton iterations
   // all evaluate at the same t, so at the same lengths): M(L) values and the gravity forces.
   void UpdateLengthTerms(const Eigen::VectorXd& L);

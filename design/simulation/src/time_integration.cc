@@ -1,6 +1,7 @@
 #include "cdpm/design/time_integration.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -77,6 +78,55 @@ GeneralizedAlphaIntegrator::GeneralizedAlphaIntegrator(SecondOrderSystem* system
   jacobian_ = mass_;
   damping_.coeffs().setZero();
   solver_.analyzePattern(jacobian_);
+  if (system_->mass_is_diagonal()) {
+    CDPM_DEMAND(mass_.isCompressed());
+    mass_diagonal_index_.assign(n, -1);
+    for (int col = 0; col < n; ++col) {
+      for (int e = mass_.outerIndexPtr()[col]; e < mass_.outerIndexPtr()[col + 1]; ++e) {
+        if (mass_.innerIndexPtr()[e] == col) mass_diagonal_index_[col] = e;
+      }
+      CDPM_DEMAND(mass_diagonal_index_[col] >= 0);
+    }
+  }
+}
+
+void GeneralizedAlphaIntegrator::NewmarkIterate(double h) {
+  const double beta = p_.beta, gamma = p_.gamma;
+  if (mass_diagonal_index_.empty()) {
+    a1_ = (x1_ - x_ - h * v_ - (h * h * (0.5 - beta)) * a_) / (beta * h * h);
+    v1_ = v_ + (h * (1.0 - gamma)) * a_ + (h * gamma) * a1_;
+    return;
+  }
+  // The same expressions in one pass, element by element in the same order of operations.
+  const double ca = h * h * (0.5 - beta), bh2 = beta * h * h, cv0 = h * (1.0 - gamma), cv1 = h * gamma;
+  const Eigen::Index n = x_.size();
+  const double *x = x_.data(), *v = v_.data(), *a = a_.data(), *x1 = x1_.data();
+  double *a1 = a1_.data(), *v1 = v1_.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    a1[i] = (x1[i] - x[i] - h * v[i] - ca * a[i]) / bh2;
+    v1[i] = v[i] + cv0 * a[i] + cv1 * a1[i];
+  }
+}
+
+void GeneralizedAlphaIntegrator::NegativeResidual() {
+  const double am = p_.alpha_m, af = p_.alpha_f;
+  if (mass_diagonal_index_.empty()) {
+    residual_ = (1.0 - af) * f1_ + af * f_;
+    inertia_ = (1.0 - am) * a1_ + am * a_;
+    residual_.noalias() -= mass_ * inertia_;
+    return;
+  }
+  // Diagonal M: M·inertia is the diagonal times it (the pattern's other entries are zeros, whose
+  // products add nothing), in one pass.
+  const Eigen::Index n = x_.size();
+  const double *f1 = f1_.data(), *f = f_.data(), *a1 = a1_.data(), *a = a_.data();
+  const double* m = mass_.valuePtr();
+  const Eigen::Index* diagonal = mass_diagonal_index_.data();
+  double* r = residual_.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double inertia = (1.0 - am) * a1[i] + am * a[i];
+    r[i] = ((1.0 - af) * f1[i] + af * f[i]) - m[diagonal[i]] * inertia;
+  }
 }
 
 void GeneralizedAlphaIntegrator::Initialize(double t, const Eigen::VectorXd& x,
@@ -122,14 +172,11 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   double previous_correction = INFINITY;
   for (int it = 1; it <= max_iterations_; ++it) {
     // x̂ = x0 + h v0 + h² (1/2 − β) a0, v̂ = v0 + h (1 − γ) a0.
-    a1_ = (x1_ - x_ - h * v_ - (h * h * (0.5 - beta)) * a_) / (beta * h * h);
-    v1_ = v_ + (h * (1.0 - gamma)) * a_ + (h * gamma) * a1_;
+    NewmarkIterate(h);
     const bool refresh = !factorized_;
     system_->Evaluate(t1, x1_, v1_, &f1_, refresh ? &stiffness_ : nullptr,
                       refresh && damped ? &damping_ : nullptr);
-    residual_ = (1.0 - af) * f1_ + af * f_;
-    inertia_ = (1.0 - am) * a1_ + am * a_;
-    residual_.noalias() -= mass_ * inertia_;  // = −R
+    NegativeResidual();  // = −R
     if (refresh) {
       RequireSamePattern(stiffness_, jacobian_);
       double* j = jacobian_.valuePtr();
@@ -149,9 +196,19 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
       ++stats.factorizations;
     }
     dx_ = solver_.solve(residual_);
-    x1_ += dx_;
     stats.iterations = it;
-    stats.correction = dx_.lpNorm<Eigen::Infinity>();
+    {
+      double* x1 = x1_.data();
+      const double* dx = dx_.data();
+      double correction = 0.0;
+      bool nan = false;
+      for (Eigen::Index i = 0; i < dx_.size(); ++i) {
+        x1[i] += dx[i];
+        nan = nan || std::isnan(dx[i]);
+        correction = std::max(correction, std::abs(dx[i]));
+      }
+      stats.correction = nan ? NAN : correction;  // max |Δx| (x1 += Δx in the same pass)
+    }
     if (!std::isfinite(stats.correction)) break;
     if (stats.correction <= tolerance_) {
       stats.converged = true;
@@ -165,8 +222,7 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   if (!stats.converged) factorized_ = false;
   // Not converged: the state stays at t (the caller may retry with smaller steps).
   if (!stats.converged) return stats;
-  a1_ = (x1_ - x_ - h * v_ - (h * h * (0.5 - beta)) * a_) / (beta * h * h);
-  v1_ = v_ + (h * (1.0 - gamma)) * a_ + (h * gamma) * a1_;
+  NewmarkIterate(h);
   system_->Evaluate(t1, x1_, v1_, &f1_, nullptr, nullptr);
   t_ = t1;
   x_.swap(x1_);

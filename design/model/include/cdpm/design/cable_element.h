@@ -15,7 +15,18 @@ struct CableElementState {
   double dtension_dlength = 0.0;       // ∂T/∂l = −EA·Lc/l² when taut, else 0 [N/m]
 };
 
+// The element's force only (no tangent), for residual-only evaluations: the same chord,
+// direction, tension and slack as EvaluateCableElement, bit for bit.
+struct CableElementForce {
+  double chord = 0.0;         // Lc [m]
+  Eigen::Vector3d direction;  // e
+  double tension = 0.0;       // T [N]; 0 when slack
+  bool slack = true;          // Lc <= l
+};
+
 // x_a, x_b: node positions [m]; unstressed_length l > 0 [m]; axial_stiffness EA > 0 [N].
+CableElementForce EvaluateCableElementForce(const Eigen::Vector3d& x_a, const Eigen::Vector3d& x_b,
+                                            double unstressed_length, double axial_stiffness);
 CableElementState EvaluateCableElement(const Eigen::Vector3d& x_a, const Eigen::Vector3d& x_b,
                                        double unstressed_length, double axial_stiffness);
 

@@ -95,6 +95,11 @@ class GeneralizedAlphaIntegrator final {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> solver_;
   bool factorized_ = false;      // solver_ holds a usable Jacobian
   double factorized_c_m_ = 0.0;  // its mass coefficient (depends on h)
+  // With a diagonal mass: the position of each diagonal entry in mass_'s values (empty: not
+  // diagonal), for the one-pass residual.
+  std::vector<Eigen::Index> mass_diagonal_index_;
+  void NewmarkIterate(double h);  // a1_, v1_ from x1_ (Newmark, the step's predictors)
+  void NegativeResidual();        // residual_ = −R at the iterate (f1_, a1_)
 };
 
 class Rk4Integrator final {
