@@ -102,6 +102,22 @@ TEST(CableElement, TensionLengthSensitivityMatchesDifferences) {
   EXPECT_NEAR(EvaluateCableElement(a, b, l, ea).dtension_dlength, fd, 1e-7 * std::abs(fd));
 }
 
+TEST(CableElement, ForceOnlyLawIsTheFullLawsForce) {
+  // Taut (two stretches) and slack: the same chord, direction, tension and slack, exactly.
+  const Eigen::Vector3d a(0.3, -1, 2), b(1.9, 0.4, -3);
+  const double chord = (b - a).norm();
+  for (const double l : {0.98 * chord, 0.999 * chord, 1.01 * chord}) {
+    const CableElementState full = EvaluateCableElement(a, b, l, 8.6e5);
+    const CableElementForce force = EvaluateCableElementForce(a, b, l, 8.6e5);
+    EXPECT_EQ(force.slack, full.slack) << l;
+    EXPECT_EQ(force.chord, full.chord) << l;
+    EXPECT_EQ(force.tension, full.tension) << l;
+    EXPECT_EQ(force.direction, full.direction) << l;
+  }
+  EXPECT_TRUE(EvaluateCableElementForce(a, b, 1.01 * chord, 8.6e5).slack);
+  EXPECT_GT(EvaluateCableElementForce(a, b, 0.98 * chord, 8.6e5).tension, 0.0);
+}
+
 TEST(MassMatrix, ConsistentRowSumsAreTheLumpedMasses) {
   RobotDescription robot = testing::ThreeCableRobot();
   robot.mass_model = MassModel::kConsistent;

@@ -38,7 +38,9 @@ class SpringChain final : public SecondOrderSystem {
   int num_dofs() const override { return n_; }
   const Eigen::SparseMatrix<double>& pattern() const override { return pattern_; }
   bool has_damping() const override { return c_ > 0; }
-  bool mass_is_diagonal() const override { return true; }
+  bool mass_is_diagonal() const override { return report_diagonal_; }
+  // false: the integrators take the general (non-diagonal mass) path for the same diagonal M.
+  void set_report_diagonal(bool diagonal) { report_diagonal_ = diagonal; }
 
   void Evaluate(double, const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd* f,
                 Eigen::SparseMatrix<double>* stiffness,
@@ -94,6 +96,7 @@ class SpringChain final : public SecondOrderSystem {
  private:
   int n_;
   double m_, k_, k3_, c_;
+  bool report_diagonal_ = true;
   Eigen::SparseMatrix<double> pattern_;
 };
 
@@ -248,6 +251,32 @@ TEST(Integrators, ImplicitAndExplicitAgreeOnANonlinearDampedChain) {
   }
   // Generalised-α's global error is O(h²) (ω_max h ≈ 0.16 here): ~1e-5 of the 5e-2 amplitude.
   EXPECT_LT(max_diff, 5e-2 * 1e-3);
+}
+
+TEST(GeneralizedAlphaIntegrator, DiagonalMassPassesAreTheGeneralPathBitForBit) {
+  // The one-pass Newmark update and residual for a diagonal mass keep the general path's order of
+  // operations: the same states, exactly, undamped and damped, through slow and fast contraction.
+  for (const double c : {0.0, 0.5}) {
+    SpringChain diagonal(8, 0.5, 800.0, 2.0e6, c), general(8, 0.5, 800.0, 2.0e6, c);
+    general.set_report_diagonal(false);
+    const Eigen::VectorXd x0 = 0.05 * diagonal.Shape(1), v0 = 0.3 * diagonal.Shape(2);
+    GeneralizedAlphaIntegrator a(&diagonal, 0.6, 20, 1e-12), b(&general, 0.6, 20, 1e-12);
+    a.Initialize(0.0, x0, v0);
+    b.Initialize(0.0, x0, v0);
+    int iterations = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const IntegratorStats sa = a.Step(2e-4), sb = b.Step(2e-4);
+      ASSERT_TRUE(sa.converged && sb.converged);
+      ASSERT_EQ(sa.iterations, sb.iterations) << i;
+      ASSERT_EQ(sa.correction, sb.correction) << i;
+      iterations += sa.iterations;
+    }
+    EXPECT_GT(iterations, 2000);  // Newton did iterate (the residual path was exercised)
+    EXPECT_EQ(a.x(), b.x()) << c;
+    EXPECT_EQ(a.v(), b.v()) << c;
+    EXPECT_EQ(a.a(), b.a()) << c;
+    EXPECT_GT(a.x().lpNorm<Eigen::Infinity>(), 1e-3);  // still moving
+  }
 }
 
 }  // namespace
