@@ -13,8 +13,10 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/schedule_interpolator.h"
+#include "cdpm/runtime/workspace_schedule.h"
 #include "command.h"
 #include "enum_choices.h"
+#include "json/json_field.h"
 #include "option_limits.h"
 #include "schedule_context_flags.h"
 
@@ -154,19 +156,35 @@ int RunSimulate(const std::vector<std::string>& given_args) {
                        {"simulation.rho_inf", "rho-inf"}, {"simulation.winch_lag", "winch-lag"},
                        {"simulation.output_interval", "output-interval"}});
 
+  // A time schedule, or a workspace schedule (docs/schedule-format.md, "Workspace schedules")
+  // evaluated at the trajectory's commanded position and acceleration.
   std::optional<GainSchedule> schedule;
-  if (parser.Has("schedule")) schedule = LoadGainSchedule(parser.String("schedule"));
-  if (kind == "schedule" && !schedule) throw InputError("simulate: --controller schedule needs --schedule FILE");
+  std::optional<WorkspaceSchedule> workspace;
+  if (parser.Has("schedule")) {
+    const std::string path = parser.String("schedule");
+    if (IsWorkspaceScheduleText(detail::ReadTextFile(path))) {
+      workspace = LoadWorkspaceSchedule(path);
+    } else {
+      schedule = LoadGainSchedule(path);
+    }
+  }
+  if (workspace && kind == "paper") {
+    throw InputError("simulate: --controller paper needs a length time schedule; " + parser.String("schedule") +
+                     " is a workspace schedule (use --controller schedule)");
+  }
+  if (kind == "schedule" && !schedule && !workspace) throw InputError("simulate: --controller schedule needs --schedule FILE");
   if (kind == "none") schedule.reset();
 
   RobotDescription robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot"))
                            : schedule          ? schedule->data().robot
+                           : workspace         ? workspace->data().robot
                                                : PaperRobot();
   if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1, lim.max_elements);
   if (parser.Has("beta")) robot.rayleigh_beta = parser.Number("beta", 0.0, lim.max_beta, "s");
-  if (schedule && RobotFingerprint(robot) != schedule->fingerprint()) {
+  const std::string* schedule_fingerprint = schedule ? &schedule->fingerprint() : workspace ? &workspace->fingerprint() : nullptr;
+  if (schedule_fingerprint && RobotFingerprint(robot) != *schedule_fingerprint) {
     std::fprintf(stderr, "simulate: note: the simulated robot differs from the schedule's (fingerprint %s, schedule %s)\n",
-                 RobotFingerprint(robot).c_str(), schedule->fingerprint().c_str());
+                 RobotFingerprint(robot).c_str(), schedule_fingerprint->c_str());
   }
   // The trajectory and IK: the flags, else the schedule's design record, else the paper circle
   // and sag (noted). A `hold` with a schedule is not the schedule's trajectory: the EE is held
@@ -192,6 +210,11 @@ int RunSimulate(const std::vector<std::string>& given_args) {
     if (parser.Has("ik")) context.ik = kIkChoices.Parse(parser, "ik");
   } else {
     context = ContextFromSchedule(parser, schedule ? &*schedule : nullptr);
+    // A workspace schedule records no trajectory: --trajectory, else the paper circle (noted);
+    // its design IK for the nominal lengths of `none`.
+    if (workspace && workspace->data().design && !parser.Has("ik")) {
+      IkMethodFromName(workspace->data().design->ik, &context.ik);
+    }
   }
   for (const auto& note : context.notes) std::fprintf(stderr, "simulate: note: %s\n", note.c_str());
   if (context.assumed_beta && !parser.Has("beta") &&
@@ -264,6 +287,7 @@ int RunSimulate(const std::vector<std::string>& given_args) {
                     : kind == "paper" ? ControllerKind::kPaper
                                       : ControllerKind::kSchedule;
   controller.schedule = schedule ? &*schedule : nullptr;
+  if (kind == "schedule" && workspace) controller.workspace = &*workspace;
   const SimulationResult result = Simulate(model, trajectory, controller, options);
 
   WriteSimulationFiles(result, out_dir);

@@ -15,6 +15,7 @@
 #include "fe_dynamics.h"
 #include "json/json_field.h"
 #include "nominal_lengths.h"
+#include "schedule_control.h"
 #include "simulation_integrator.h"
 #include "simulation_recorder.h"
 #include "winch.h"
@@ -116,6 +117,16 @@ void QuasiStaticStart(const FeModel& model, const Trajectory& trajectory, detail
 
 void CheckController(const SimulationController& controller, int num_cables) {
   if (controller.kind == ControllerKind::kNone) return;
+  if (controller.workspace != nullptr) {
+    if (controller.kind != ControllerKind::kSchedule || controller.schedule != nullptr) {
+      throw InputError("simulation: a workspace schedule drives the 'schedule' controller alone");
+    }
+    if (controller.workspace->num_cables() != num_cables) {
+      throw InputError("simulation: the schedule has " + std::to_string(controller.workspace->num_cables()) +
+                       " cables, the robot " + std::to_string(num_cables));
+    }
+    return;
+  }
   const GainSchedule* schedule = controller.schedule;
   if (schedule == nullptr) {
     throw InputError(std::string("simulation: controller '") + ControllerKindName(controller.kind) +
@@ -149,12 +160,19 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   const GainSchedule* schedule = controller.schedule;
   const double duration = options.duration > 0 ? options.duration : trajectory.duration();
   if (!(duration > 0)) throw InputError("simulation.duration: the trajectory has no duration");
-  const ActuatorKind actuator = schedule ? schedule->actuator() : ActuatorKind::kRate;
-  const double lag = options.winch_lag >= 0 ? options.winch_lag : (schedule ? schedule->data().winch_lag : 0.0);
+  const WorkspaceSchedule* workspace = controller.workspace;
+  const ActuatorKind actuator = schedule    ? schedule->actuator()
+                                : workspace ? workspace->actuator()
+                                            : ActuatorKind::kRate;
+  const double schedule_lag = schedule ? schedule->data().winch_lag : workspace ? workspace->data().winch_lag : 0.0;
+  const double lag = options.winch_lag >= 0 ? options.winch_lag : schedule_lag;
+  if (workspace) detail::CheckTrajectoryInRegion(*workspace, trajectory, duration, 1e-3);
 
   // Nominal lengths: the schedule's, or the IK's along the trajectory.
   std::unique_ptr<detail::LengthProgram> nominal;
-  if (controller.kind == ControllerKind::kSchedule) {
+  if (workspace) {
+    nominal = detail::MakeWorkspaceLengths(*workspace, trajectory);
+  } else if (controller.kind == ControllerKind::kSchedule) {
     nominal = detail::MakeScheduleLengths(*schedule);
   } else {
     nominal = detail::MakeIkLengths(model, trajectory, options.ik, duration, options.ik_sample_interval);
@@ -186,8 +204,11 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   }
 
   // Controller (through the runtime's public API, as a machine runs it).
-  std::unique_ptr<VibrationController> vibration_controller;
-  if (controlled) vibration_controller = std::make_unique<VibrationController>(*schedule);
+  std::unique_ptr<detail::ScheduleControl> vibration_controller;
+  if (controlled) {
+    vibration_controller = workspace ? detail::MakeWorkspaceControl(*workspace, trajectory)
+                                     : detail::MakeTimeScheduleControl(*schedule);
+  }
 
   const std::unique_ptr<detail::SimulationIntegrator> integrator =
       detail::MakeSimulationIntegrator(options, &dynamics, x0, v0);

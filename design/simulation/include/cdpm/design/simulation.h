@@ -31,6 +31,7 @@
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/workspace_schedule.h"
 
 namespace cdpm {
 
@@ -73,10 +74,15 @@ struct SimulationOptions {
 //  kNone: ΔL ≡ 0.
 //  kPaper: the seed's static tension feedback, a kLength schedule (ΔL = −K_T(s) ΔT), typically
 //          designed by the `length` synthesis; nominal lengths from options.ik.
-//  kSchedule: any schedule (rate or length); nominal lengths from the schedule.
+//  kSchedule: any schedule (rate or length); nominal lengths from the schedule. With `workspace`
+//             instead of `schedule`: the workspace schedule evaluated at the commanded position
+//             and acceleration p(t), p̈(t) every control period (docs/model.md §10); the
+//             trajectory must stay inside its region (sampled every ms before the run; InputError
+//             naming the first point and time outside).
 struct SimulationController {
   ControllerKind kind = ControllerKind::kNone;
   const GainSchedule* schedule = nullptr;  // required for kPaper and kSchedule; not owned
+  const WorkspaceSchedule* workspace = nullptr;  // kSchedule only, instead of schedule; not owned
 };
 
 // An explicit initial state (replaces options.start when given), e.g. a perturbation along a
