@@ -5,8 +5,11 @@
 
 #include "arg_parser.h"
 #include "cdpm/design/schedule_validation.h"
+#include "cdpm/design/workspace_validation.h"
 #include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/robot_description.h"
+#include "cdpm/runtime/workspace_schedule.h"
 #include "command.h"
 #include "enum_choices.h"
 #include "option_limits.h"
@@ -34,6 +37,10 @@ int RunValidate(const std::vector<std::string>& args) {
   parser.AddOption("ik", "METHOD", "the nominal configuration's IK: " + kIkChoices.List() +
                                        "; default: the schedule's design.ik, else as the docs say");
   parser.AddOption("between", "P", "evaluation points between neighbouring samples", "4");
+  parser.AddOption("points", "K",
+                   "workspace schedule: random evaluation points in the region (fixed seed), besides\n"
+                   "the nodes and the cell and face centres",
+                   "200");
   parser.AddOption("duration", "S", "simulated time [s]; 0: the schedule's range (one period)", "0");
   parser.AddFlag("no-robustness", "skip (c), the robustness variants");
   parser.AddFlag("no-simulation", "skip (d), the nonlinear simulation");
@@ -59,7 +66,27 @@ int RunValidate(const std::vector<std::string>& args) {
   std::vector<ValidationCheck> checks{CheckScheduleFingerprint(text, robot ? &*robot : nullptr)};
   std::vector<std::string> notes;
   double wall_time = 0.0;
-  if (checks.front().passed) {
+  if (checks.front().passed && IsWorkspaceScheduleText(text)) {
+    // A workspace schedule (docs/validate-command.md, "Workspace schedules").
+    if (parser.Has("trajectory") || parser.Has("ik")) {
+      throw InputError("validate: --trajectory and --ik do not apply to a workspace schedule (its design record "
+                       "names the IK; the trajectories are the validation's own)");
+    }
+    const WorkspaceSchedule schedule = ParseWorkspaceSchedule(text, path);
+    WorkspaceValidationOptions workspace_options;
+    workspace_options.random_points = parser.Integer("points", 0, lim.max_samples);
+    workspace_options.simulate = options.simulate;
+    workspace_options.threads = options.threads;
+    if (options.robustness) notes.push_back("robustness variants: not run for a workspace schedule (not implemented)");
+    const WorkspaceValidationReport report = ValidateWorkspaceSchedule(schedule, workspace_options);
+    checks.insert(checks.end(), report.checks.begin(), report.checks.end());
+    notes.insert(notes.end(), report.notes.begin(), report.notes.end());
+    char timing[160];
+    std::snprintf(timing, sizeof(timing), "wall time: closed loop %.2f s, simulation %.2f s", report.scan_time_s,
+                  report.simulation_time_s);
+    notes.push_back(timing);
+    wall_time = report.wall_time_s;
+  } else if (checks.front().passed) {
     const GainSchedule schedule = ParseGainSchedule(text, path);
     // A given trajectory must agree with the design record; without a record it replaces the
     // reconstructed one (ReadScheduleContext's notes say what is assumed otherwise).
