@@ -56,6 +56,7 @@ int RunValidate(const std::vector<std::string>& args) {
   options.robustness = !parser.Flag("no-robustness");
   options.simulate = !parser.Flag("no-simulation");
   options.threads = parser.Integer("threads", 0, lim.max_threads);
+  const int random_points = parser.Integer("points", 0, lim.max_samples);  // workspace schedules
   if (parser.Has("ik")) options.ik = kIkChoices.Parse(parser, "ik");
   const std::string path = parser.String("schedule");
   const std::string text = ReadScheduleFile(path);
@@ -74,7 +75,7 @@ int RunValidate(const std::vector<std::string>& args) {
     }
     const WorkspaceSchedule schedule = ParseWorkspaceSchedule(text, path);
     WorkspaceValidationOptions workspace_options;
-    workspace_options.random_points = parser.Integer("points", 0, lim.max_samples);
+    workspace_options.random_points = random_points;
     workspace_options.simulate = options.simulate;
     workspace_options.threads = options.threads;
     if (options.robustness) notes.push_back("robustness variants: not run for a workspace schedule (not implemented)");
