@@ -16,6 +16,20 @@ option(CDPM_BUILD_TESTS "Build the test suites" ON)
 option(CDPM_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
 option(CDPM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDPM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# `mpirun -np K cdpm-design synthesize --region ...` (docs/cluster.md): on when Open MPI is found.
+set(CDPM_MPI_DEFAULT OFF)
+if(CDPM_BUILD_DESIGN)
+  set(MPI_DETERMINE_LIBRARY_VERSION TRUE)  # to tell Open MPI from others
+  set(MPI_CXX_SKIP_MPICXX TRUE)            # the C API only, not the removed C++ bindings
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND AND MPI_CXX_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+    set(CDPM_MPI_DEFAULT ON)
+  endif()
+endif()
+option(CDPM_MPI "Distribute the workspace synthesis across processes with MPI (Open MPI)" ${CDPM_MPI_DEFAULT})
+if(CDPM_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "CDPM_MPI=ON but MPI (C++) was not found: install libopenmpi-dev or set -DCDPM_MPI=OFF")
+endif()
 
 add_library(cdpm_warnings INTERFACE)
 target_compile_options(cdpm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)

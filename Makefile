@@ -5,7 +5,8 @@ CDPM := $(BUILD_DIR)/bin/cdpm-design
 DEMO_DIR ?= $(BUILD_DIR)/demo
 
 DEBIAN_PACKAGES := g++ make cmake pkg-config libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev \
-                   nlohmann-json3-dev libgtest-dev libbenchmark-dev
+                   nlohmann-json3-dev libgtest-dev libbenchmark-dev \
+                   libopenmpi-dev openmpi-bin
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 
 .PHONY: all deps build test bench demo schedules fuzz sanitize clean fuzz-deps

@@ -41,7 +41,16 @@ add_library(cdpm::design ALIAS cdpm_design)
 target_link_libraries(cdpm_design INTERFACE cdpm::report cdpm::pipeline)
 
 # The command: every subcommand is one file in cli/ that registers itself.
+# The MPI calls are in cli/workspace_mpi.cc only; without MPI, cli/workspace_mpi_none.cc.
 file(GLOB CDPM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+if(CDPM_MPI)
+  list(REMOVE_ITEM CDPM_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/workspace_mpi_none.cc)
+else()
+  list(REMOVE_ITEM CDPM_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/workspace_mpi.cc)
+endif()
 add_executable(cdpm-design ${CDPM_CLI_SOURCES})
 target_include_directories(cdpm-design PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(cdpm-design PRIVATE cdpm::design cdpm::json_internal cdpm_warnings)
+if(CDPM_MPI)
+  target_link_libraries(cdpm-design PRIVATE MPI::MPI_CXX)
+endif()

@@ -13,6 +13,7 @@
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/workspace_schedule.h"
 #include "option_limits.h"
+#include "workspace_mpi.h"
 
 namespace cdpm::cli {
 namespace {
@@ -55,6 +56,9 @@ void AddWorkspaceOptions(ArgParser* parser) {
   parser->AddOption("workspace-nominal", "KIND", "workspace: interpolation of L0: linear | cubic", "cubic");
 }
 
+static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws, const std::string& out_path,
+                       bool json, WorkspaceDistribution* distribution);
+
 int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robot,
                            const DesignOptions& options, const std::string& out_path, bool json) {
   if (options.baseline) throw InputError("synthesize: --baseline is not available with --region (yet)");
@@ -78,15 +82,47 @@ int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robo
   ws.warm_start = !parser.Flag("no-warm-start");
   const std::string nominal = parser.Choice("workspace-nominal", {"linear", "cubic"});
   WorkspaceInterpolationFromName(nominal, &ws.nominal_interpolation);
-  const int count = static_cast<int>(grid[0] * grid[1] * grid[2]);
-  std::fprintf(stderr, "synthesize: workspace region [%g, %g] x [%g, %g] x [%g, %g] m, grid %d x %d x %d (%d nodes), "
-               "%s warm starts, %d thread(s)\n",
-               region[0], region[1], region[2], region[3], region[4], region[5], static_cast<int>(grid[0]),
-               static_cast<int>(grid[1]), static_cast<int>(grid[2]), count, ws.warm_start ? "comb-tree" : "no",
-               options.threads);
+  // Under mpirun: the chains across the ranks (docs/cluster.md); rank 0 prints and writes.
+  std::unique_ptr<WorkspaceDistribution> mpi;
+  if (StartedByMpiLauncher()) mpi = JoinMpiWorld();
+  if (mpi && mpi->processes() > 1) {
+    try {
+      const int code = RunWorkspaceDesign(robot, ws, out_path, json, mpi.get());
+      return code;
+    } catch (const WorkspaceRunAborted&) {
+      return 1;  // rank 0 names the failure
+    } catch (const InputError&) {
+      if (mpi->process() == 0) throw;
+      return 1;  // the same input on every rank: rank 0 says it
+    } catch (const std::exception& e) {
+      if (mpi->process() == 0) throw;
+      std::fprintf(stderr, "cdpm-design synthesize: error: rank %d: %s\n", mpi->process(), e.what());
+      AbortMpiWorld(1);
+    }
+  }
+  return RunWorkspaceDesign(robot, ws, out_path, json, nullptr);
+}
+
+static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws, const std::string& out_path,
+                       bool json, WorkspaceDistribution* distribution) {
+  const DesignOptions& options = ws.design;
+  const bool root = distribution == nullptr || distribution->process() == 0;
+  const int processes = distribution ? distribution->processes() : 1;
+  const std::vector<double>& ax = ws.axes[0], &ay = ws.axes[1], &az = ws.axes[2];
+  const int count = static_cast<int>(ax.size() * ay.size() * az.size());
+  if (root) {
+      std::fprintf(stderr,
+                 "synthesize: workspace region [%g, %g] x [%g, %g] x [%g, %g] m, grid %d x %d x %d (%d nodes), "
+                 "%s warm starts, %d thread(s)\n",
+                 ax.front(), ax.back(), ay.front(), ay.back(), az.front(), az.back(), static_cast<int>(ax.size()),
+                 static_cast<int>(ay.size()), static_cast<int>(az.size()), count,
+                 ws.warm_start ? "comb-tree" : "no", options.threads);
+    if (processes > 1) std::fprintf(stderr, "synthesize: %d MPI processes, chains handed out by rank 0\n", processes);
+  }
   EtaPrinter printer;
   const WorkspaceDesign design =
-      DesignWorkspaceSchedule(robot, ws, [&](int done, int total) { printer(done, total); });
+      DesignWorkspaceSchedule(robot, ws, [&](int done, int total) { printer(done, total); }, distribution);
+  if (!root) return design.ok() ? 0 : 1;
   for (const std::string& note : design.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
   double z_min = INFINITY, s_min = INFINITY, abscissa = -INFINITY, node_time = 0.0;
   int feasible = 0;
@@ -117,12 +153,14 @@ int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robo
                                     {"wall_time_s", design.wall_time_s},
                                     {"seconds_per_node", feasible > 0 ? node_time / feasible : 0.0},
                                     {"threads", design.threads},
+                                    {"processes", design.processes},
                                     {"ok", design.ok()},
                                     {"failures", design.failures},
                                     {"notes", design.notes},
                                     {"out", design.ok() ? nlohmann::json(out_path) : nlohmann::json()}};
     std::fputs((summary.dump(2) + "\n").c_str(), stdout);
   }
+  if (design.processes > 1) std::fprintf(out, "processes: %d (MPI)\n", design.processes);
   if (!design.ok()) {
     for (const std::string& f : design.failures) std::fprintf(stderr, "failed: %s\n", f.c_str());
     std::fprintf(stderr, "cdpm-design synthesize: error: %zu node(s) fail; %s not written\n",

@@ -9,11 +9,13 @@
 #include <ctime>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/design/version.h"
+#include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "design_criteria.h"
 
@@ -185,8 +187,12 @@ void AccelerationSensitivity(const FeModel& model, const NominalPoint& nominal,
 }
 
 WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const WorkspaceDesignOptions& options,
-                                        const WorkspaceProgressCallback& progress) {
+                                        const WorkspaceProgressCallback& progress,
+                                        WorkspaceDistribution* distribution) {
   options.Validate();
+  ThreadedWorkspaceDistribution threaded(options.design.threads);
+  if (distribution == nullptr) distribution = &threaded;
+  const bool root = distribution->process() == 0;
   const Clock::time_point start = Clock::now();
   const DesignOptions& design_options = options.design;
   const FeModel model(robot);
@@ -195,6 +201,7 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
   const int count = nx * ny * nz;
   WorkspaceDesign design;
   design.threads = design_options.threads;
+  design.processes = distribution->processes();
 
   // The structural damping, as the trajectory synthesis chooses it (docs/model.md §6).
   StructuralDamping damping = RobotDamping(robot);
@@ -215,10 +222,10 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
   std::mutex progress_mutex;
   int done = 0;
   const int total = 2 * count;
-  const auto tick = [&] {
+  const auto tick = [&](int steps) {
     std::lock_guard<std::mutex> lock(progress_mutex);
-    ++done;
-    if (progress) progress(done, total);
+    done += steps;
+    if (progress && root) progress(done, total);
   };
 
   // 1–2. Nominal points and sensitivities: independent per node.
@@ -246,7 +253,7 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
       node.reason = e.what();
       nominal[index].reset();
     }
-    tick();
+    tick(1);
   });
   int feasible = 0;
   for (const auto& n : nominal) feasible += n.has_value();
@@ -254,33 +261,64 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
     throw InputError("workspace: no node of the region is feasible (first: " + data.nodes[0].reason + ")");
   }
 
-  // 3. Gains along the tree, stage by stage; the chains of a stage in parallel.
+  // 3. Gains along the tree, stage by stage; the chains of a stage in parallel (threads or
+  // processes: the distribution).
   std::vector<SynthesisResult> results(count);
   std::vector<bool> solved(count, false);
   design.nodes.assign(count, WorkspaceNodeDesign());
+  const int process = distribution->process();
   for (const std::vector<Chain>& stage : CombTree(nx, ny, nz)) {
-    detail::ParallelFor(static_cast<int>(stage.size()), design_options.threads, [&](int c) {
+    const auto solve_chain = [&](int c) {
       const Chain& chain = stage[c];
+      WorkspaceChainOutcome outcome;
+      outcome.reserve(chain.nodes.size());  // `previous` may point into it
       // The last usable node of this branch (the chain's origin, then its own nodes).
-      int previous = chain.from >= 0 && solved[chain.from] && detail::Usable(results[chain.from]) ? chain.from : -1;
+      const SynthesisResult* previous =
+          chain.from >= 0 && solved[chain.from] && detail::Usable(results[chain.from]) ? &results[chain.from] : nullptr;
+      int previous_index = previous ? chain.from : -1;
       for (const int index : chain.nodes) {
-        if (nominal[index]) {
-          const Clock::time_point node_start = Clock::now();
-          const Gains* warm = options.warm_start && previous >= 0 ? &results[previous].gains : nullptr;
-          results[index] = SolveNode(nominal[index]->linear, design_options, warm);
-          solved[index] = true;
-          WorkspaceNodeDesign& record = design.nodes[index];
-          record.parent = warm ? previous : -1;
-          record.status = results[index].status;
-          record.message = results[index].message;
-          record.iterations = results[index].iterations;
-          record.gain_norm = NormalizedGainNorm(nominal[index]->linear, results[index].gains);
-          record.wall_time_s = SecondsSince(node_start);
-          if (detail::Usable(results[index])) previous = index;
+        if (!nominal[index]) continue;
+        const Clock::time_point node_start = Clock::now();
+        const Gains* warm = options.warm_start && previous ? &previous->gains : nullptr;
+        WorkspaceNodeOutcome node;
+        node.index = index;
+        node.parent = warm ? previous_index : -1;
+        node.process = process;
+        try {
+          node.result = SolveNode(nominal[index]->linear, design_options, warm);
+        } catch (const InputError& e) {
+          throw InputError(NodeLabel(index, nx, ny, data.nodes[index].ee_position) + ": " + e.what());
+        } catch (const std::exception& e) {
+          throw std::runtime_error(NodeLabel(index, nx, ny, data.nodes[index].ee_position) + ": " + e.what());
         }
-        tick();
+        node.wall_time_s = SecondsSince(node_start);
+        outcome.push_back(std::move(node));
+        if (detail::Usable(outcome.back().result)) {
+          previous = &outcome.back().result;
+          previous_index = index;
+        }
       }
-    });
+      return outcome;
+    };
+    std::vector<WorkspaceChainOutcome> outcomes;
+    distribution->RunStage(
+        static_cast<int>(stage.size()), solve_chain, [&](int c) { tick(static_cast<int>(stage[c].nodes.size())); }, &outcomes);
+    for (const WorkspaceChainOutcome& outcome : outcomes) {
+      for (const WorkspaceNodeOutcome& node : outcome) {
+        const int index = node.index;
+        CDPM_DEMAND(index >= 0 && index < count && nominal[index]);
+        results[index] = node.result;
+        solved[index] = true;
+        WorkspaceNodeDesign& record = design.nodes[index];
+        record.parent = node.parent;
+        record.process = node.process;
+        record.status = node.result.status;
+        record.message = node.result.message;
+        record.iterations = node.result.iterations;
+        record.gain_norm = NormalizedGainNorm(nominal[index]->linear, node.result.gains);
+        record.wall_time_s = node.wall_time_s;
+      }
+    }
   }
 
   // The nodes' gains and figures; failures; neighbour jumps.
@@ -296,7 +334,9 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
     const std::string violation =
         detail::Usable(r) ? detail::ConstraintViolation(design_options.synthesis, r.figures) : r.message;
     if (!violation.empty()) {
-      design.failures.push_back(NodeLabel(index, nx, ny, node.ee_position) + ": " + violation);
+      const std::string rank =
+          design.processes > 1 ? "rank " + std::to_string(design.nodes[index].process) + ", " : "";
+      design.failures.push_back(rank + NodeLabel(index, nx, ny, node.ee_position) + ": " + violation);
     }
   }
   double jump_sum = 0.0;

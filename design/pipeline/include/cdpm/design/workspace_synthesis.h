@@ -19,6 +19,7 @@
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/nominal_point.h"
 #include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/design/workspace_distribution.h"
 #include "cdpm/runtime/workspace_schedule.h"
 
 namespace cdpm {
@@ -43,6 +44,7 @@ struct WorkspaceNodeDesign {
   int parent = -1;       // the node whose gains started this one's synthesis (-1: none)
   double gain_norm = 0.0;  // NormalizedGainNorm
   double wall_time_s = 0.0;
+  int process = 0;       // the process (MPI rank) that solved it
 };
 
 struct WorkspaceDesign {
@@ -58,6 +60,7 @@ struct WorkspaceDesign {
   double mean_neighbour_jump = 0.0;
   double wall_time_s = 0.0;
   int threads = 1;
+  int processes = 1;  // of the distribution
   bool ok() const { return failures.empty(); }
 };
 
@@ -73,7 +76,12 @@ void AccelerationSensitivity(const FeModel& model, const NominalPoint& nominal,
 using WorkspaceProgressCallback = std::function<void(int done, int total)>;
 
 // Runs the design. Throws InputError for invalid options, and when no node is feasible.
+// distribution: who solves the chains of the tree (workspace_distribution.h); null: this
+// process on options.design.threads threads. With several processes every process calls this
+// with the same arguments; steps 1–2 run on each, the result is complete on every process, and
+// progress is reported on the root only. An exception while solving a node names the node.
 WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const WorkspaceDesignOptions& options,
-                                        const WorkspaceProgressCallback& progress = {});
+                                        const WorkspaceProgressCallback& progress = {},
+                                        WorkspaceDistribution* distribution = nullptr);
 
 }  // namespace cdpm
