@@ -15,6 +15,7 @@
 
 namespace {
 
+#ifdef CDPM_MPIEXEC
 const std::string kScratch = std::string(CDPM_BINARY_DIR) + "/tests/workspace_mpi_test." + std::to_string(getpid());
 
 std::string SmallRobotFile() {
@@ -25,13 +26,12 @@ std::string SmallRobotFile() {
   return path;
 }
 
-#ifdef CDPM_MPIEXEC
-// mpirun refuses root unless told; CI runs the tests as root.
+// mpirun refuses root unless told (CI runs the tests as root); --timeout turns a hang into a failure.
 cdpm::testing::CommandRun RunMpi(int processes, const std::string& arguments) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   const std::string stem = kScratch + ".run";
-  const std::string command = std::string(CDPM_MPIEXEC) + " --oversubscribe -np " + std::to_string(processes) + " " +
+  const std::string command = std::string(CDPM_MPIEXEC) + " --oversubscribe --timeout 120 -np " + std::to_string(processes) + " " +
                               CDPM_BINARY_DIR + "/bin/cdpm-design " + arguments + " > " + stem + ".out 2> " + stem +
                               ".err";
   const int status = std::system(command.c_str());
