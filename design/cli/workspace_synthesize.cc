@@ -56,8 +56,8 @@ void AddWorkspaceOptions(ArgParser* parser) {
   parser->AddOption("workspace-nominal", "KIND", "workspace: interpolation of L0: linear | cubic", "cubic");
 }
 
-static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws, const std::string& out_path,
-                       bool json, WorkspaceDistribution* distribution);
+static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws,
+                              const std::string& out_path, bool json, WorkspaceDistribution* distribution);
 
 int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robot,
                            const DesignOptions& options, const std::string& out_path, bool json) {
@@ -103,8 +103,8 @@ int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robo
   return RunWorkspaceDesign(robot, ws, out_path, json, nullptr);
 }
 
-static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws, const std::string& out_path,
-                       bool json, WorkspaceDistribution* distribution) {
+static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws,
+                              const std::string& out_path, bool json, WorkspaceDistribution* distribution) {
   const DesignOptions& options = ws.design;
   const bool root = distribution == nullptr || distribution->process() == 0;
   const int processes = distribution ? distribution->processes() : 1;

@@ -31,9 +31,9 @@ cdpm::testing::CommandRun RunMpi(int processes, const std::string& arguments) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   const std::string stem = kScratch + ".run";
-  const std::string command = std::string(CDPM_MPIEXEC) + " --oversubscribe --timeout 120 -np " + std::to_string(processes) + " " +
-                              CDPM_BINARY_DIR + "/bin/cdpm-design " + arguments + " > " + stem + ".out 2> " + stem +
-                              ".err";
+  const std::string command = std::string(CDPM_MPIEXEC) + " --oversubscribe --timeout 120 -np " +
+                              std::to_string(processes) + " " + CDPM_BINARY_DIR + "/bin/cdpm-design " + arguments +
+                              " > " + stem + ".out 2> " + stem + ".err";
   const int status = std::system(command.c_str());
   cdpm::testing::CommandRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -301,8 +301,8 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
       return outcome;
     };
     std::vector<WorkspaceChainOutcome> outcomes;
-    distribution->RunStage(
-        static_cast<int>(stage.size()), solve_chain, [&](int c) { tick(static_cast<int>(stage[c].nodes.size())); }, &outcomes);
+    const auto chain_done = [&](int c) { tick(static_cast<int>(stage[c].nodes.size())); };
+    distribution->RunStage(static_cast<int>(stage.size()), solve_chain, chain_done, &outcomes);
     for (const WorkspaceChainOutcome& outcome : outcomes) {
       for (const WorkspaceNodeOutcome& node : outcome) {
         const int index = node.index;
