@@ -77,6 +77,11 @@ int RunModes(const std::vector<std::string>& args) {
   const Equilibrium& eq = ik.equilibrium;
   const IkCertificate& cert = ik.certificate;
   const Modes modes = ComputeModes(Linearize(model, eq));
+  for (int i : cert.anchor_end_below_min) {
+    std::fprintf(stderr, "warning: cable %d carries %.9g N at its anchor end, below T_min = %g N (T_min "
+                 "bounds the EE-end tensions, docs/modes-command.md)\n",
+                 i, eq.tension_anchor_end[i], robot.tension_min);
+  }
 
   if (parser.Flag("json")) {
     const nlohmann::json out = {
@@ -98,6 +103,9 @@ int RunModes(const std::vector<std::string>& args) {
           {"length_to_chord", ToVector(cert.length_to_chord)},
           {"tension_slope_n_per_m", ToVector(cert.tension_slope)},
           {"hanging_cables", cert.hanging_cables},
+          {"drop_below_ee_m", ToVector(cert.drop_below_ee_m)},
+          {"anchor_end_min_n", cert.anchor_end_min_n},
+          {"anchor_end_below_min", cert.anchor_end_below_min},
           {"lower_bounds", ToVector(cert.lower_bounds)},
           {"raised_lower_bounds", cert.raised_lower_bounds},
           {"active_bounds", std::vector<int>(cert.active.data(), cert.active.data() + cert.active.size())},

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/tension_distribution.h"
@@ -74,6 +76,10 @@ void ExpectCertified(const FeModel& model, const Eigen::Vector3d& p, const IkRes
   EXPECT_LT(ik.certificate.kkt_residual_rel, 1e-9) << where;
   EXPECT_LT(ik.certificate.ee_error_m, 1e-9) << where;
   for (int i = 0; i < N; ++i) {
+    // How far the cable's lowest node is below the EE, from the re-solved equilibrium.
+    double lowest = eq.ee_position().z();
+    for (int k = 1; k < n; ++k) lowest = std::min(lowest, model.NodePosition(eq.x, i, k).z());
+    EXPECT_NEAR(ik.certificate.drop_below_ee_m[i], eq.ee_position().z() - lowest, 1e-8) << where << " cable " << i;
     EXPECT_TRUE(TensionWithinLimits(eq.tension_ee_end[i], model.robot().tension_min, model.robot().tension_max)) << where;
   }
 }
@@ -119,6 +125,16 @@ TEST(SagIkCertificate, ActiveLowerBoundsHoldWithinTheTolerance) {
     }
   }
   EXPECT_EQ(active, 4);
+  // T_min bounds the EE-end tensions (docs/model.md §3); the lower cables, anchored below the EE,
+  // carry less at their anchor end, where winch and sensor sit: reported in the certificate.
+  EXPECT_EQ(ik.certificate.anchor_end_min_n, ik.equilibrium.tension_anchor_end.minCoeff());
+  EXPECT_LT(ik.certificate.anchor_end_min_n, 50.0 - 1.0);
+  std::vector<int> below;
+  for (int i = 0; i < 8; ++i) {
+    if (ik.equilibrium.tension_anchor_end[i] < 50.0 - TensionBoundTolerance(50.0, 20000.0)) below.push_back(i);
+  }
+  EXPECT_EQ(ik.certificate.anchor_end_below_min, below);
+  EXPECT_EQ(below.size(), 4u);
   EXPECT_FALSE(TensionWithinLimits(50.0 - 3e-5, 50.0, 20000.0));
   EXPECT_TRUE(TensionWithinLimits(49.9999999988, 50.0, 20000.0));
 }

@@ -32,12 +32,22 @@ IkCertificate Certify(const FeModel& model, const Eigen::Vector3d& p, IkMethod m
   cert.kkt_residual_rel = std::max(natural.cwiseAbs().maxCoeff(), (W * T - w).cwiseAbs().maxCoeff()) / scale;
   cert.length_to_chord.resize(N);
   cert.tension_slope.resize(N);
+  cert.drop_below_ee_m.resize(N);
+  const int n = model.elements_per_cable();
   for (int i = 0; i < N; ++i) {
     cert.length_to_chord[i] = eq.L[i] / (model.anchor(i) - ee).norm();
     CableState state;
     const bool ok = EvaluateCable(model.anchor(i), ee, eq.L[i], detail::CableSpecOf(model, i), nullptr, &state);
     cert.tension_slope[i] = ok ? state.slope : std::numeric_limits<double>::quiet_NaN();
     if (!(cert.tension_slope[i] < 0)) cert.hanging_cables.push_back(i);
+    double lowest = ee.z();
+    for (int k = 1; k < n; ++k) lowest = std::min(lowest, model.NodePosition(eq.x, i, k).z());
+    cert.drop_below_ee_m[i] = ee.z() - lowest;
+  }
+  cert.anchor_end_min_n = eq.tension_anchor_end.size() ? eq.tension_anchor_end.minCoeff() : 0.0;
+  for (int i = 0; i < eq.tension_anchor_end.size(); ++i) {
+    const double tmin = model.robot().tension_min, tmax = model.robot().tension_max;
+    if (eq.tension_anchor_end[i] < tmin - TensionBoundTolerance(tmin, tmax)) cert.anchor_end_below_min.push_back(i);
   }
   cert.lower_bounds = lo;
   return cert;

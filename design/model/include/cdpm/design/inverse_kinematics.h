@@ -30,6 +30,13 @@ struct IkCertificate {
   // Cables on the hanging branch at the equilibrium: ∂T_ee/∂L >= 0 with the EE held (a longer
   // cable would pull harder: its loop hangs below the EE end). Empty for every sag result.
   std::vector<int> hanging_cables;
+  // N: EE height − the cable's lowest node height, >= 0 [m]. > 0 for a cable anchored above the
+  // EE: its lowest point is below its EE end (a loop), even while ∂T_ee/∂L < 0 (docs/model.md §3).
+  Eigen::VectorXd drop_below_ee_m;
+  // Anchor-end tensions: T_min and T_max bound the EE-end tensions (the criterion's); the anchor
+  // end, where winch and tension sensor sit, carries T_ee ± the cable's weight component.
+  double anchor_end_min_n = 0.0;         // min_i T_anchor,i [N]
+  std::vector<int> anchor_end_below_min; // cables whose anchor-end tension is below T_min [-]
   Eigen::VectorXd tension_slope;         // N: ∂T_ee,i/∂L_i with the EE held [N/m] (< 0: taut branch)
   Eigen::VectorXd lower_bounds;          // N: lower tension bounds the criterion used [N]
   // Cables whose weight does not allow T_min at p: their bound is (1 + 1e-4) × their least
