@@ -4,6 +4,7 @@
 #include <complex>
 
 #include "cdpm/runtime/demand.h"
+#include "matrix_balancing.h"
 
 namespace cdpm {
 namespace {
@@ -11,47 +12,13 @@ namespace {
 // A pivot λ_i + conj(λ_j) smaller than this times ‖T‖ makes the equation numerically singular.
 constexpr double kSingularRelative = 1e-14;
 
-// Diagonal similarity scaling by powers of 2 equalising row and column norms (the
-// Parlett–Reinsch balancing of LAPACK's dgebal, without permutations): *a ← D⁻¹ A D exactly, so
-// the closed loop's widely spread rows (fast axial modes next to slow winch states) do not
-// dominate the Schur form's rounding. The same scaling as the spectrum's (spectrum.cc).
-void Balance(Eigen::MatrixXd* a, Eigen::VectorXd* scale) {
-  const int n = static_cast<int>(a->rows());
-  scale->setOnes(n);
-  for (bool converged = false; !converged;) {
-    converged = true;
-    for (int i = 0; i < n; ++i) {
-      const double c = a->col(i).cwiseAbs().sum() - std::abs((*a)(i, i));
-      const double r = a->row(i).cwiseAbs().sum() - std::abs((*a)(i, i));
-      if (c == 0.0 || r == 0.0) continue;
-      double f = 1.0, cf = c, rf = r;
-      while (cf < rf / 2) {
-        f *= 2;
-        cf *= 2;
-        rf /= 2;
-      }
-      while (cf >= rf * 2) {
-        f /= 2;
-        cf /= 2;
-        rf *= 2;
-      }
-      if (cf + rf < 0.95 * (c + r)) {
-        converged = false;
-        (*scale)(i) *= f;
-        a->row(i) /= f;
-        a->col(i) *= f;
-      }
-    }
-  }
-}
-
 }  // namespace
 
 LyapunovSolver::LyapunovSolver(const Eigen::Ref<const Eigen::MatrixXd>& a) {
   CDPM_DEMAND(a.rows() == a.cols());
   if (!a.allFinite()) return;
   Eigen::MatrixXd balanced = a;
-  Balance(&balanced, &scale_);
+  detail::Balance(&balanced, &scale_);
   schur_.compute(balanced, /*computeU=*/true);
   ok_ = schur_.info() == Eigen::Success;
 }

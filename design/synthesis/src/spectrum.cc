@@ -6,44 +6,9 @@
 
 #include "cdpm/design/ee_participation.h"
 #include "cdpm/runtime/demand.h"
+#include "matrix_balancing.h"
 
 namespace cdpm::detail {
-namespace {
-
-// Diagonal similarity scaling by powers of 2 that equalises row and column norms (the
-// Parlett–Reinsch balancing of LAPACK's dgebal, without permutations): A ← S⁻¹ A S, exactly,
-// so eigenvalues are unchanged but their rounding errors scale with the balanced norm.
-void Balance(Eigen::MatrixXd* a, Eigen::VectorXd* scale) {
-  const int n = static_cast<int>(a->rows());
-  scale->setOnes(n);
-  for (bool converged = false; !converged;) {
-    converged = true;
-    for (int i = 0; i < n; ++i) {
-      const double c = a->col(i).cwiseAbs().sum() - std::abs((*a)(i, i));
-      const double r = a->row(i).cwiseAbs().sum() - std::abs((*a)(i, i));
-      if (c == 0.0 || r == 0.0) continue;
-      double f = 1.0, cf = c, rf = r;
-      while (cf < rf / 2) {
-        f *= 2;
-        cf *= 2;
-        rf /= 2;
-      }
-      while (cf >= rf * 2) {
-        f /= 2;
-        cf /= 2;
-        rf *= 2;
-      }
-      if (cf + rf < 0.95 * (c + r)) {
-        converged = false;
-        (*scale)(i) *= f;
-        a->row(i) /= f;
-        a->col(i) *= f;
-      }
-    }
-  }
-}
-
-}  // namespace
 
 double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
                          double winch_norm) {
