@@ -3,7 +3,9 @@
 #include "cdpm/runtime/workspace_schedule.h"
 
 #include <cmath>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "schedule_format.h"
 #include "workspace_interpolation.h"
@@ -100,6 +102,70 @@ void Pack(const WorkspaceNode& x, int n, Eigen::Ref<Eigen::VectorXd> column) {
   column.segment(at, n) = x.lengths;
 }
 
+// Each axis: 2 … kMaxAxisNodes coordinates, finite, within the robot's coordinate range, strictly
+// increasing. Returns the node count nx · ny · nz.
+std::size_t ValidateAxes(const std::array<std::vector<double>, 3>& axes, const std::string& prefix) {
+  std::size_t count = 1;
+  for (int d = 0; d < 3; ++d) {
+    const auto& axis = axes[static_cast<std::size_t>(d)];
+    const std::string path = prefix + detail::kAxisNames[d];
+    if (axis.size() < 2) {
+      Fail(path, "expected at least 2 coordinates, got " + std::to_string(axis.size()));
+    }
+    if (axis.size() > detail::kMaxAxisNodes) {
+      Fail(path, "expected at most " + std::to_string(detail::kMaxAxisNodes) + " coordinates, got " +
+                     std::to_string(axis.size()));
+    }
+    for (std::size_t i = 0; i < axis.size(); ++i) {
+      const std::string at = path + "[" + std::to_string(i) + "]";
+      if (!std::isfinite(axis[i]) || std::fabs(axis[i]) > kRobotLimits.anchor_coordinate.max) {
+        Fail(at, "expected a number in [-1e4, 1e4] m, got " + Num(axis[i]));
+      }
+      if (i > 0 && !(axis[i] > axis[i - 1])) {
+        Fail(at, "expected coordinates strictly increasing (greater than " + Num(axis[i - 1]) +
+                     "), got " + Num(axis[i]));
+      }
+    }
+    count *= axis.size();
+  }
+  return count;
+}
+
+// Per cell of a grid (i + (nx − 1) (j + (ny − 1) k)): are its 8 corners, and the nodes its cubic
+// weights use, all feasible (WorkspaceSchedule::kCellCornersFeasible, kCellStencilFeasible)?
+std::vector<std::uint8_t> CellFlags(const std::array<std::vector<double>, 3>& axes,
+                                    const std::vector<std::uint8_t>& feasible) {
+  const std::size_t nx = axes[0].size(), ny = axes[1].size();
+  const int cells[3] = {static_cast<int>(nx) - 1, static_cast<int>(ny) - 1,
+                        static_cast<int>(axes[2].size()) - 1};
+  std::vector<std::uint8_t> flags(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]), 0);
+  const auto feasible_at = [&](int i, int j, int k) {
+    return feasible[static_cast<std::size_t>(i) + nx * (j + ny * static_cast<std::size_t>(k))] != 0;
+  };
+  for (int k = 0; k < cells[2]; ++k) {
+    for (int j = 0; j < cells[1]; ++j) {
+      for (int i = 0; i < cells[0]; ++i) {
+        bool corners = true, stencil = true;
+        for (int c = 0; c < 8; ++c) corners &= feasible_at(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2));
+        int start[3], size[3];
+        const int at[3] = {i, j, k};
+        for (int d = 0; d < 3; ++d) {
+          detail::CubicWindow(cells[d] + 1, at[d], &start[d], &size[d]);
+        }
+        for (int c = 0; c < size[2]; ++c) {
+          for (int b = 0; b < size[1]; ++b) {
+            for (int a = 0; a < size[0]; ++a) stencil &= feasible_at(start[0] + a, start[1] + b, start[2] + c);
+          }
+        }
+        flags[static_cast<std::size_t>(i + cells[0] * (j + cells[1] * k))] = static_cast<std::uint8_t>(
+            (corners ? WorkspaceSchedule::kCellCornersFeasible : 0) |
+            (stencil ? WorkspaceSchedule::kCellStencilFeasible : 0));
+      }
+    }
+  }
+  return flags;
+}
+
 }  // namespace
 
 const char* WorkspaceInterpolationName(WorkspaceInterpolation interpolation) {
@@ -136,29 +202,7 @@ WorkspaceSchedule WorkspaceSchedule::FromData(WorkspaceScheduleData data) {
   if (data.actuator == ActuatorKind::kLength && data.winch_lag != 0) {
     Fail(lag_path, "expected 0 (only the rate actuator has a winch lag), got " + Num(data.winch_lag));
   }
-  std::size_t count = 1;
-  for (int d = 0; d < 3; ++d) {
-    const auto& axis = data.axes[static_cast<std::size_t>(d)];
-    const std::string path = root + ".scheduling.axes." + detail::kAxisNames[d];
-    if (axis.size() < 2) {
-      Fail(path, "expected at least 2 coordinates, got " + std::to_string(axis.size()));
-    }
-    if (axis.size() > detail::kMaxAxisNodes) {
-      Fail(path, "expected at most " + std::to_string(detail::kMaxAxisNodes) + " coordinates, got " +
-                     std::to_string(axis.size()));
-    }
-    for (std::size_t i = 0; i < axis.size(); ++i) {
-      const std::string at = path + "[" + std::to_string(i) + "]";
-      if (!std::isfinite(axis[i]) || std::fabs(axis[i]) > kRobotLimits.anchor_coordinate.max) {
-        Fail(at, "expected a number in [-1e4, 1e4] m, got " + Num(axis[i]));
-      }
-      if (i > 0 && !(axis[i] > axis[i - 1])) {
-        Fail(at, "expected coordinates strictly increasing (greater than " + Num(axis[i - 1]) +
-                     "), got " + Num(axis[i]));
-      }
-    }
-    count *= axis.size();
-  }
+  const std::size_t count = ValidateAxes(data.axes, root + ".scheduling.axes.");
   if (data.nodes.size() != count) {
     Fail(root + ".nodes", "expected " + std::to_string(count) + " nodes (nx · ny · nz), got " +
                               std::to_string(data.nodes.size()));
@@ -195,32 +239,37 @@ WorkspaceSchedule WorkspaceSchedule::FromData(WorkspaceScheduleData data) {
   if (!(schedule.packed_.cwiseAbs().maxCoeff() < 1e300)) {
     Fail(root + ".nodes", "values too large to interpolate (overflow)");
   }
-  // Per cell: are its 8 corners, and the nodes its cubic weights use, all feasible?
-  const int cells[3] = {static_cast<int>(nx) - 1, static_cast<int>(ny) - 1,
-                        static_cast<int>(data.axes[2].size()) - 1};
-  schedule.cell_flags_.assign(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]), 0);
-  const auto feasible_at = [&](int i, int j, int k) {
-    return schedule.feasible_[static_cast<std::size_t>(i) + nx * (j + ny * static_cast<std::size_t>(k))] != 0;
-  };
-  for (int k = 0; k < cells[2]; ++k) {
-    for (int j = 0; j < cells[1]; ++j) {
-      for (int i = 0; i < cells[0]; ++i) {
-        bool corners = true, stencil = true;
-        for (int c = 0; c < 8; ++c) corners &= feasible_at(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2));
-        int start[3], size[3];
-        const int at[3] = {i, j, k};
-        for (int d = 0; d < 3; ++d) {
-          detail::CubicWindow(cells[d] + 1, at[d], &start[d], &size[d]);
-        }
-        for (int c = 0; c < size[2]; ++c) {
-          for (int b = 0; b < size[1]; ++b) {
-            for (int a = 0; a < size[0]; ++a) stencil &= feasible_at(start[0] + a, start[1] + b, start[2] + c);
-          }
-        }
-        schedule.cell_flags_[static_cast<std::size_t>(i + cells[0] * (j + cells[1] * k))] =
-            static_cast<std::uint8_t>((corners ? kCellCornersFeasible : 0) | (stencil ? kCellStencilFeasible : 0));
+  schedule.cell_flags_ = CellFlags(data.axes, schedule.feasible_);
+  if (data.nominal_grid) {
+    // The finer grid of L₀ (version 2): the gain grid's box, N positive lengths or none per node.
+    WorkspaceNominalGrid& grid = *data.nominal_grid;
+    const std::string path = root + ".nominal_grid";
+    const std::size_t nominal_count = ValidateAxes(grid.axes, path + ".axes.");
+    for (int d = 0; d < 3; ++d) {
+      const auto& axis = grid.axes[static_cast<std::size_t>(d)];
+      const auto& gains = data.axes[static_cast<std::size_t>(d)];
+      if (axis.front() != gains.front() || axis.back() != gains.back()) {
+        Fail(path + ".axes." + detail::kAxisNames[d],
+             "expected the gain grid's range [" + Num(gains.front()) + ", " + Num(gains.back()) + "], got [" +
+                 Num(axis.front()) + ", " + Num(axis.back()) + "]");
       }
     }
+    if (grid.lengths.size() != nominal_count) {
+      Fail(path + ".lengths", "expected " + std::to_string(nominal_count) + " entries (nx · ny · nz), got " +
+                                  std::to_string(grid.lengths.size()));
+    }
+    schedule.nominal_packed_.setZero(n, static_cast<Eigen::Index>(nominal_count));
+    schedule.nominal_feasible_.assign(nominal_count, 0);
+    for (std::size_t index = 0; index < nominal_count; ++index) {
+      const Eigen::VectorXd& lengths = grid.lengths[index];
+      if (lengths.size() == 0) continue;
+      const std::string at = path + ".lengths[" + std::to_string(index) + "]";
+      RequireVectorSize(lengths, n, at);
+      RequireEntries(lengths, at, "a positive number below 1e300", [](double v) { return v > 0 && v < 1e300; });
+      schedule.nominal_feasible_[index] = 1;
+      schedule.nominal_packed_.col(static_cast<Eigen::Index>(index)) = lengths;
+    }
+    schedule.nominal_cell_flags_ = CellFlags(grid.axes, schedule.nominal_feasible_);
   }
   schedule.fingerprint_ = RobotFingerprint(data.robot);
   schedule.data_ = std::move(data);

@@ -9,6 +9,10 @@
 namespace cdpm::detail {
 
 constexpr int kWorkspaceFormatVersion = 1;
+// Version 2: version 1 plus the nominal grid of L₀ (WorkspaceNominalGrid), written only by a
+// schedule that has one, so a version-1 reader refuses it in one line instead of interpolating L₀
+// on the coarse gain grid.
+constexpr int kWorkspaceNominalGridVersion = 2;
 constexpr const char* kWorkspaceFormatName = "cdpm-workspace-schedule";
 constexpr const char* kWorkspaceRoot = "workspace_schedule";  // FromData's paths start here
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};

@@ -16,6 +16,69 @@ WorkspaceEvaluation::WorkspaceEvaluation(const WorkspaceSchedule& schedule)
       lengths(Eigen::VectorXd::Zero(schedule.num_cables())),
       tensions_ref(Eigen::VectorXd::Zero(schedule.num_cables())) {}
 
+namespace {
+
+// Adds the tensor-product cubic Hermite interpolant of the rows [row, row + n) of `table` (one
+// column of `rows` entries per node, x fastest) on cell `cell` at local coordinates t to out.
+void AddCubic(const std::array<std::vector<double>, 3>& axes, const int cell[3], const double t[3],
+              const double* table, Eigen::Index rows, int row, int n, double* out) noexcept {
+  double wx[4], wy[4], wz[4];
+  int start[3], count[3];
+  detail::CubicWeights(axes[0], cell[0], t[0], &start[0], &count[0], wx);
+  detail::CubicWeights(axes[1], cell[1], t[1], &start[1], &count[1], wy);
+  detail::CubicWeights(axes[2], cell[2], t[2], &start[2], &count[2], wz);
+  const int nx = static_cast<int>(axes[0].size()), ny = static_cast<int>(axes[1].size());
+  for (int cz = 0; cz < count[2]; ++cz) {
+    for (int cy = 0; cy < count[1]; ++cy) {
+      const double wyz = wy[cy] * wz[cz];
+      if (wyz == 0.0) continue;
+      for (int cx = 0; cx < count[0]; ++cx) {
+        const double w = wx[cx] * wyz;
+        if (w == 0.0) continue;
+        const int node = start[0] + cx + nx * (start[1] + cy + ny * (start[2] + cz));
+        const double* column = table + rows * node + row;
+        for (int r = 0; r < n; ++r) out[r] += w * column[r];
+      }
+    }
+  }
+}
+
+// L₀ at p (inside the box) on the nominal grid, added to out: cubic when asked for and the cell's
+// stencil is feasible, trilinear when its corners are. False (out untouched) when a corner of
+// the nominal cell is infeasible: the caller then uses the gain grid's L₀.
+bool AddNominalGridLengths(const WorkspaceSchedule& schedule, const double p[3], bool cubic_kind,
+                           double* out) noexcept {
+  const std::array<std::vector<double>, 3>& axes = schedule.data().nominal_grid->axes;
+  int cell[3];
+  double t[3];
+  for (int d = 0; d < 3; ++d) {
+    const std::vector<double>& x = axes[static_cast<std::size_t>(d)];
+    cell[d] = detail::FindCell(x, p[d]);
+    t[d] = (p[d] - x[cell[d]]) / (x[cell[d] + 1] - x[cell[d]]);
+  }
+  const int nx = static_cast<int>(axes[0].size()), ny = static_cast<int>(axes[1].size());
+  const std::uint8_t flags =
+      schedule.nominal_cell_flags()[static_cast<std::size_t>(cell[0] + (nx - 1) * (cell[1] + (ny - 1) * cell[2]))];
+  if ((flags & WorkspaceSchedule::kCellCornersFeasible) == 0) return false;
+  const int n = schedule.num_cables();
+  const double* table = schedule.nominal_packed().data();
+  const Eigen::Index rows = schedule.nominal_packed().rows();
+  if (cubic_kind && (flags & WorkspaceSchedule::kCellStencilFeasible) != 0) {
+    AddCubic(axes, cell, t, table, rows, 0, n, out);
+    return true;
+  }
+  for (int c = 0; c < 8; ++c) {
+    const int bx = c & 1, by = (c >> 1) & 1, bz = c >> 2;
+    const double w = (bx ? t[0] : 1.0 - t[0]) * (by ? t[1] : 1.0 - t[1]) * (bz ? t[2] : 1.0 - t[2]);
+    if (w == 0.0) continue;
+    const double* column = table + rows * (cell[0] + bx + nx * (cell[1] + by + ny * (cell[2] + bz)));
+    for (int r = 0; r < n; ++r) out[r] += w * column[r];
+  }
+  return true;
+}
+
+}  // namespace
+
 void EvaluateWorkspace(const WorkspaceSchedule& schedule, const Eigen::Vector3d& p_cmd,
                        const Eigen::Vector3d& a_cmd, WorkspaceEvaluation* out, unsigned parts) noexcept {
   const int n = schedule.num_cables();
@@ -124,27 +187,11 @@ void EvaluateWorkspace(const WorkspaceSchedule& schedule, const Eigen::Vector3d&
         length[r] += w * (acc[0] * a[0] + acc[n] * a[1] + acc[2 * n] * a[2]);
       }
     }
-    const bool cubic = schedule.data().nominal_interpolation == WorkspaceInterpolation::kCubic &&
-                       (flags & WorkspaceSchedule::kCellStencilFeasible) != 0;
+    const bool cubic_kind = schedule.data().nominal_interpolation == WorkspaceInterpolation::kCubic;
+    if (schedule.has_nominal_grid() && AddNominalGridLengths(schedule, p, cubic_kind, length)) return;
+    const bool cubic = cubic_kind && (flags & WorkspaceSchedule::kCellStencilFeasible) != 0;
     if (cubic) {
-      double wx[4], wy[4], wz[4];
-      int start[3], count[3];
-      detail::CubicWeights(schedule.axis(0), cell[0], t[0], &start[0], &count[0], wx);
-      detail::CubicWeights(schedule.axis(1), cell[1], t[1], &start[1], &count[1], wy);
-      detail::CubicWeights(schedule.axis(2), cell[2], t[2], &start[2], &count[2], wz);
-      for (int cz = 0; cz < count[2]; ++cz) {
-        for (int cy = 0; cy < count[1]; ++cy) {
-          const double wyz = wy[cy] * wz[cz];
-          if (wyz == 0.0) continue;
-          for (int cx = 0; cx < count[0]; ++cx) {
-            const double w = wx[cx] * wyz;
-            if (w == 0.0) continue;
-            const double* column =
-                table + rows * schedule.NodeIndex(start[0] + cx, start[1] + cy, start[2] + cz) + length_row;
-            for (int r = 0; r < n; ++r) length[r] += w * column[r];
-          }
-        }
-      }
+      AddCubic(schedule.data().axes, cell, t, table, rows, length_row, n, length);
     } else {
       for (int c = 0; c < 8; ++c) {
         const double w = weight[c];

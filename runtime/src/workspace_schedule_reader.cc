@@ -59,6 +59,16 @@ WorkspaceNode ParseNode(const JsonField& f, int n, ActuatorKind actuator,
   return x;
 }
 
+std::vector<double> ParseAxis(const JsonField& axis) {
+  const std::size_t size = axis.ArraySize();
+  if (size < 2) axis.FailExpected("an array of at least 2 coordinates");
+  if (size > detail::kMaxAxisNodes) {
+    axis.FailExpected("an array of at most " + std::to_string(detail::kMaxAxisNodes) + " coordinates");
+  }
+  const Eigen::VectorXd values = axis.Vector(size);
+  return std::vector<double>(values.data(), values.data() + values.size());
+}
+
 // As the time schedule's provenance (gain_schedule_reader.cc).
 ScheduleProvenance ParseProvenance(const JsonField& f) {
   f.RequireObject();
@@ -97,6 +107,26 @@ WorkspaceDesignRecord ParseDesignRecord(const JsonField& f) {
   return r;
 }
 
+// The nominal grid of version 2: "axes" {x, y, z} and "lengths", one entry per node (x fastest):
+// N numbers, or null where the node is infeasible. FromData checks the rules.
+WorkspaceNominalGrid ParseNominalGrid(const JsonField& f, int n) {
+  f.RequireObject();
+  WorkspaceNominalGrid grid;
+  const JsonField axes = f["axes"];
+  axes.RequireObject();
+  for (std::size_t d = 0; d < 3; ++d) grid.axes[d] = ParseAxis(axes[detail::kAxisNames[d]]);
+  const JsonField lengths = f["lengths"];
+  const std::size_t count = lengths.ArraySize();
+  const std::size_t expected = grid.axes[0].size() * grid.axes[1].size() * grid.axes[2].size();
+  if (count != expected) lengths.FailExpected("an array of " + std::to_string(expected) + " entries (nx · ny · nz)");
+  grid.lengths.resize(count);
+  for (std::size_t index = 0; index < count; ++index) {
+    const JsonField entry = lengths[index];
+    if (!entry.json().is_null()) grid.lengths[index] = entry.Vector(n);
+  }
+  return grid;
+}
+
 WorkspaceSchedule Parse(const nlohmann::json& document, const std::string& where) {
   const JsonField root(document, where);
   root.RequireObject();
@@ -104,10 +134,12 @@ WorkspaceSchedule Parse(const nlohmann::json& document, const std::string& where
     root["format"].FailExpected(std::string("\"") + detail::kWorkspaceFormatName + "\"");
   }
   const JsonField version = root["version"];
-  if (version.Integer(1) != detail::kWorkspaceFormatVersion) {
-    version.Fail("unsupported major version " + std::to_string(version.Integer(1)) +
-                 " (this library reads workspace schedules of version " +
-                 std::to_string(detail::kWorkspaceFormatVersion) + ")");
+  const int major = version.Integer(1);
+  if (major != detail::kWorkspaceFormatVersion && major != detail::kWorkspaceNominalGridVersion) {
+    version.Fail("unsupported major version " + std::to_string(major) +
+                 " (this library reads workspace schedules of versions " +
+                 std::to_string(detail::kWorkspaceFormatVersion) + " and " +
+                 std::to_string(detail::kWorkspaceNominalGridVersion) + ")");
   }
   WorkspaceScheduleData data;
   const JsonField robot = root["robot"];
@@ -133,21 +165,22 @@ WorkspaceSchedule Parse(const nlohmann::json& document, const std::string& where
   }
   const JsonField axes = scheduling["axes"];
   axes.RequireObject();
-  for (std::size_t d = 0; d < 3; ++d) {
-    const JsonField axis = axes[detail::kAxisNames[d]];
-    const std::size_t size = axis.ArraySize();
-    if (size < 2) axis.FailExpected("an array of at least 2 coordinates");
-    if (size > detail::kMaxAxisNodes) {
-      axis.FailExpected("an array of at most " + std::to_string(detail::kMaxAxisNodes) + " coordinates");
-    }
-    const Eigen::VectorXd values = axis.Vector(size);
-    data.axes[d].assign(values.data(), values.data() + values.size());
-  }
+  for (std::size_t d = 0; d < 3; ++d) data.axes[d] = ParseAxis(axes[detail::kAxisNames[d]]);
   WorkspaceInterpolationFromName(scheduling["nominal_interpolation"].OneOf({"linear", "cubic"}),
                                  &data.nominal_interpolation);
   const JsonField gains = scheduling["interpolation"];
   gains.OneOf({"linear"});
   data.provenance = ParseProvenance(root["provenance"]);
+  const auto nominal_grid = root.Optional("nominal_grid");
+  if (major == detail::kWorkspaceNominalGridVersion && !nominal_grid) {
+    (void)root["nominal_grid"];  // required by version 2: fails naming it
+  }
+  if (nominal_grid) {
+    if (major != detail::kWorkspaceNominalGridVersion) {
+      nominal_grid->Fail("a nominal grid needs \"version\": " + std::to_string(detail::kWorkspaceNominalGridVersion));
+    }
+    data.nominal_grid = ParseNominalGrid(*nominal_grid, data.robot.num_cables());
+  }
   if (auto design = root.Optional("design")) data.design = ParseDesignRecord(*design);
 
   const JsonField nodes = root["nodes"];

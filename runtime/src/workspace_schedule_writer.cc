@@ -80,7 +80,7 @@ std::string WorkspaceScheduleToJson(const WorkspaceSchedule& schedule) {
   }
   OrderedJson document = {
       {"format", detail::kWorkspaceFormatName},
-      {"version", detail::kWorkspaceFormatVersion},
+      {"version", d.nominal_grid ? detail::kWorkspaceNominalGridVersion : detail::kWorkspaceFormatVersion},
       {"robot", OrderedJson::parse(RobotToJson(d.robot))},
       {"robot_fingerprint", schedule.fingerprint()},
       {"actuator", {{"model", ActuatorKindName(d.actuator)}, {"winch_lag", d.winch_lag}}},
@@ -114,6 +114,20 @@ std::string WorkspaceScheduleToJson(const WorkspaceSchedule& schedule) {
   for (std::size_t index = 0; index < d.nodes.size(); ++index) {
     const int at = static_cast<int>(index);
     nodes.push_back(NodeJson(d.nodes[index], {{at % nx, (at / nx) % ny, at / (nx * ny)}}, d.actuator));
+  }
+  if (d.nominal_grid) {
+    // Last, one node's lengths a line (PrettyJson would put the whole array on one line).
+    OrderedJson nominal_axes = OrderedJson::object();
+    for (std::size_t a = 0; a < 3; ++a) nominal_axes[detail::kAxisNames[a]] = OrderedJson(d.nominal_grid->axes[a]);
+    std::string text = PrettyJson(document, 0);
+    text.erase(text.size() - 2);  // "\n}"
+    text += ",\n  \"nominal_grid\": {\n    \"axes\": " + PrettyJson(nominal_axes, 4) + ",\n    \"lengths\": [\n";
+    const std::vector<Eigen::VectorXd>& lengths = d.nominal_grid->lengths;
+    for (std::size_t i = 0; i < lengths.size(); ++i) {
+      text += "      " + (lengths[i].size() == 0 ? std::string("null") : VectorJson(lengths[i]).dump());
+      text += i + 1 < lengths.size() ? ",\n" : "\n";
+    }
+    return text + "    ]\n  }\n}\n";
   }
   return PrettyJson(document, 0) + "\n";
 }

@@ -59,6 +59,18 @@ struct WorkspaceDesignRecord {
   std::string structural_damping;  // "robot" | "given" | "assumed" | "none"
 };
 
+// An optional finer grid for L₀ alone (format version 2; docs/schedule-format.md, "The nominal
+// grid"): the 0.1 mm of docs/model.md §10 needs ≈ 0.5 m spacing, but the gains only ≈ 2 m, and a
+// node of L₀ is one sag IK (≈ 1 ms) against ≈ 0.2 s of gain synthesis. Its box is the gain
+// grid's (the same first and last coordinate per axis); L₀ is then interpolated on it (with
+// `nominal_interpolation`), everything else on the gain grid.
+struct WorkspaceNominalGrid {
+  std::array<std::vector<double>, 3> axes;  // [m], strictly increasing, >= 2 entries each
+  // nx · ny · nz, x fastest; N unstressed lengths [m], or empty where the node is infeasible
+  // (the IK fails or the tensions leave the limits there).
+  std::vector<Eigen::VectorXd> lengths;
+};
+
 struct WorkspaceScheduleData {
   RobotDescription robot;
   ActuatorKind actuator = ActuatorKind::kRate;
@@ -70,6 +82,7 @@ struct WorkspaceScheduleData {
   ScheduleProvenance provenance;
   std::optional<WorkspaceDesignRecord> design;
   std::vector<WorkspaceNode> nodes;  // nx · ny · nz, at least one feasible
+  std::optional<WorkspaceNominalGrid> nominal_grid;  // present: the file is version 2
 };
 
 // Node storage of the interpolator: one column per node, packed as K_T (N², column-major), K_L
@@ -102,6 +115,15 @@ class WorkspaceSchedule final {
   // Per cell (i + (nx − 1) (j + (ny − 1) k)): kCellCornersFeasible | kCellStencilFeasible.
   static constexpr std::uint8_t kCellCornersFeasible = 1, kCellStencilFeasible = 2;
   const std::vector<std::uint8_t>& cell_flags() const { return cell_flags_; }
+  // The nominal grid's tables (has_nominal_grid() only): L₀ per node (N × nodes, zero where
+  // infeasible), feasibility per node, cell flags as above.
+  bool has_nominal_grid() const { return data_.nominal_grid.has_value(); }
+  const std::vector<double>& nominal_axis(int d) const {
+    return data_.nominal_grid->axes[static_cast<std::size_t>(d)];
+  }
+  const Eigen::MatrixXd& nominal_packed() const { return nominal_packed_; }
+  const std::vector<std::uint8_t>& nominal_feasible() const { return nominal_feasible_; }
+  const std::vector<std::uint8_t>& nominal_cell_flags() const { return nominal_cell_flags_; }
 
  private:
   WorkspaceSchedule() = default;
@@ -110,6 +132,9 @@ class WorkspaceSchedule final {
   Eigen::MatrixXd packed_;  // WorkspacePackedSize(N) × num_nodes
   std::vector<std::uint8_t> feasible_;
   std::vector<std::uint8_t> cell_flags_;
+  Eigen::MatrixXd nominal_packed_;
+  std::vector<std::uint8_t> nominal_feasible_;
+  std::vector<std::uint8_t> nominal_cell_flags_;
   int num_feasible_ = 0;
 };
 
