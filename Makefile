@@ -32,18 +32,21 @@ test: build
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done
 
-# The main job on the embedded default (the paper's robot and trajectory).
+# The main job on the embedded default (the paper's robot and trajectory), then the stored
+# workspace schedule driving a line across its region (cmake/demo.sh).
 demo: build
 	./cmake/demo.sh $(CDPM) $(DEMO_DIR)
 
 # Regenerates the schedules stored in schedules/ from the current code.
-# The example robots' schedules use the targets derived from each robot (docs/synthesis.md).
+# The example robots' schedules use the targets derived from each robot (docs/synthesis.md);
+# paper-workspace.json is the paper case's default workspace (docs/synthesize-command.md).
 schedules: build
 	$(CDPM) synthesize --out schedules/paper-circle.json
 	$(CDPM) synthesize --robot examples/robots/three-cable.json \
 	  --trajectory examples/trajectories/three-cable-circle.json --samples 24 --out schedules/three-cable.json
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
+	$(CDPM) synthesize --workspace --out schedules/paper-workspace.json
 # long-span has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
 #   $(CDPM) synthesize --robot examples/robots/long-span.json \
 #     --trajectory examples/trajectories/long-span-line.json --samples 12 --out /tmp/long-span.json

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on the embedded default (paper robot, circle trajectory).
+# `make demo`: the main job on the embedded default (paper robot, circle trajectory), then the
+# stored workspace schedule driving a line across its region.
 # Each stage runs only when its command exists in this build, so the demo grows with the tool.
 # A failed synthesis (then the stored schedule is used) or validation does not stop the demo, but
 # it then exits non-zero after printing where the report is and what failed.
@@ -27,6 +28,18 @@ fi
 if has validate && [ ${#schedule_args[@]} -gt 0 ]; then
   echo "== validate it"
   "$cdpm" validate "${schedule_args[@]}" || failed+=("validate")
+fi
+if has simulate && [ -f "$(dirname "$0")/../schedules/paper-workspace.json" ]; then
+  # The stored workspace schedule (schedules/paper-workspace.json, docs/model.md §10) drives a
+  # trajectory it was never designed on: a diagonal line with a quintic time law across the region.
+  root="$(dirname "$0")/.."
+  echo "== the workspace schedule driving a diagonal line (not the circle)"
+  "$cdpm" simulate --controller schedule --schedule "$root/schedules/paper-workspace.json" \
+    --trajectory "$root/examples/trajectories/workspace-diagonal.json" --out "$out/workspace-diagonal" \
+    || failed+=("simulate workspace")
+  echo "   the same line without control:"
+  "$cdpm" simulate --controller none --trajectory "$root/examples/trajectories/workspace-diagonal.json" \
+    --out "$out/workspace-diagonal-none" || failed+=("simulate none")
 fi
 if has report; then
   echo "== the seed's study, side by side"

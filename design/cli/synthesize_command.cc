@@ -284,7 +284,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
        {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
        {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"},
        {"synthesis.vibration.start", "start-weight"}});
-  if (parser.Has("region")) return RunWorkspaceSynthesize(parser, robot, options, out_path, json);
+  if (WantsWorkspaceSchedule(parser)) return RunWorkspaceSynthesize(parser, robot, options, out_path, json);
   // Working memory: the linear models at the samples and between them (mass, stiffness,
   // damping and their products, dense ndof x ndof).
   const double ndof = 3.0 * (robot.num_cables() * (robot.elements_per_cable - 1) + 1);

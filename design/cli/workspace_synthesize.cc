@@ -11,6 +11,7 @@
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/workspace_synthesis.h"
 #include "cdpm/runtime/input_error.h"
+#include "cdpm/runtime/robot_description.h"
 #include "cdpm/runtime/workspace_schedule.h"
 #include "option_limits.h"
 #include "workspace_mpi.h"
@@ -51,34 +52,71 @@ class EtaPrinter final {
 void AddWorkspaceOptions(ArgParser* parser) {
   parser->AddOption("region", "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
                     "design a workspace schedule over this box [m] instead of along a trajectory");
-  parser->AddOption("grid", "NX,NY,NZ", "workspace: nodes per axis (uniform), each >= 2", "5,5,3");
+  parser->AddFlag("workspace",
+                  "design the paper case's default workspace schedule ([-5,5]x[-4,4]x[-3,1] m, gains on "
+                  "--grid 6,5,3, L0 on --nominal-grid 21,17,9); --region, --grid, --nominal-grid override");
+  parser->AddOption("grid", "NX,NY,NZ", "workspace: gain nodes per axis (uniform), each >= 2 (default 5,5,3)");
+  parser->AddOption("nominal-grid", "NX,NY,NZ",
+                    "workspace: a finer grid for L0 alone (uniform over the region), each >= 2");
   parser->AddFlag("no-warm-start", "workspace: every node from the synthesis' own start (no sweep)");
   parser->AddOption("workspace-nominal", "KIND", "workspace: interpolation of L0: linear | cubic", "cubic");
 }
 
+bool WantsWorkspaceSchedule(const ArgParser& parser) { return parser.Has("region") || parser.Flag("workspace"); }
+
 static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesignOptions& ws,
                               const std::string& out_path, bool json, WorkspaceDistribution* distribution);
+
+namespace {
+
+// "NX,NY,NZ" of --<name>: integers in [2, 1000].
+std::array<int, 3> GridCounts(const ArgParser& parser, const std::string& name) {
+  const Eigen::VectorXd grid = parser.Numbers(name, 3, 1000);
+  std::array<int, 3> counts{};
+  for (int d = 0; d < 3; ++d) {
+    const double n = grid[d];
+    if (!(n >= 2 && n <= 1000 && n == std::floor(n))) {
+      throw InputError("synthesize: --" + name + " " + parser.String(name) + ": expected integers in [2, 1000]");
+    }
+    counts[static_cast<std::size_t>(d)] = static_cast<int>(n);
+  }
+  return counts;
+}
+
+}  // namespace
 
 int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robot,
                            const DesignOptions& options, const std::string& out_path, bool json) {
   if (options.baseline) throw InputError("synthesize: --baseline is not available with --region (yet)");
-  const Eigen::VectorXd region = parser.Numbers("region", 6, kOptionLimits.max_position);
-  const Eigen::VectorXd grid = parser.Numbers("grid", 3, 1000);
   WorkspaceDesignOptions ws;
   ws.design = options;
-  const char* names = "xyz";
-  for (int d = 0; d < 3; ++d) {
-    const double lo = region[2 * d], hi = region[2 * d + 1];
-    if (!(hi > lo)) {
-      throw InputError(std::string("synthesize: --region: ") + names[d] + "max = " + FormatShortest(hi) +
-                       " must be greater than " + names[d] + "min = " + FormatShortest(lo));
+  const bool workspace = parser.Flag("workspace");
+  if (workspace) {
+    if (RobotFingerprint(robot) != RobotFingerprint(PaperRobot())) {
+      throw InputError("synthesize: --workspace is the paper robot's default region; give --region and --grid "
+                       "for this robot");
     }
-    const double n = grid[d];
-    if (!(n >= 2 && n <= 1000 && n == std::floor(n))) {
-      throw InputError(std::string("synthesize: --grid ") + parser.String("grid") + ": expected integers in [2, 1000]");
-    }
-    ws.axes[static_cast<std::size_t>(d)] = UniformAxis(lo, hi, static_cast<int>(n));
+    SetPaperWorkspaceDefault(&ws);
   }
+  const char* names = "xyz";
+  if (parser.Has("region")) {
+    const Eigen::VectorXd region = parser.Numbers("region", 6, kOptionLimits.max_position);
+    for (int d = 0; d < 3; ++d) {
+      const double lo = region[2 * d], hi = region[2 * d + 1];
+      if (!(hi > lo)) {
+        throw InputError(std::string("synthesize: --region: ") + names[d] + "max = " + FormatShortest(hi) +
+                         " must be greater than " + names[d] + "min = " + FormatShortest(lo));
+      }
+      const std::size_t a = static_cast<std::size_t>(d);
+      ws.axes[a] = UniformAxis(lo, hi, workspace ? static_cast<int>(ws.axes[a].size()) : 5 - 2 * (d == 2));
+      if (ws.has_nominal_grid()) ws.nominal_axes[a] = UniformAxis(lo, hi, static_cast<int>(ws.nominal_axes[a].size()));
+    }
+  }
+  const auto regrid = [&](std::array<std::vector<double>, 3>* axes, const std::array<int, 3>& counts) {
+    for (std::size_t d = 0; d < 3; ++d) (*axes)[d] = UniformAxis(ws.axes[d].front(), ws.axes[d].back(), counts[d]);
+  };
+  if (parser.Has("grid")) regrid(&ws.axes, GridCounts(parser, "grid"));
+  if (parser.Has("nominal-grid")) regrid(&ws.nominal_axes, GridCounts(parser, "nominal-grid"));
   ws.warm_start = !parser.Flag("no-warm-start");
   const std::string nominal = parser.Choice("workspace-nominal", {"linear", "cubic"});
   WorkspaceInterpolationFromName(nominal, &ws.nominal_interpolation);

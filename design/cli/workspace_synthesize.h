@@ -9,8 +9,10 @@
 
 namespace cdpm::cli {
 
-// Declares --region, --grid, --no-warm-start and --workspace-nominal on the synthesize parser.
+// Declares --region, --workspace, --grid, --nominal-grid, --no-warm-start and --workspace-nominal on the synthesize parser.
 void AddWorkspaceOptions(ArgParser* parser);
+// True when the command asks for a workspace schedule (--region or --workspace).
+bool WantsWorkspaceSchedule(const ArgParser& parser);
 // Runs the design with the trajectory synthesis' `options` (already validated) and writes
 // `out_path` atomically unless a node fails; returns the exit code.
 int RunWorkspaceSynthesize(const ArgParser& parser, const RobotDescription& robot,

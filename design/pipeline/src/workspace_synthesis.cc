@@ -3,6 +3,7 @@
 #include "cdpm/design/workspace_synthesis.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
@@ -69,11 +71,14 @@ std::vector<std::vector<Chain>> CombTree(int nx, int ny, int nz) {
   return stages;
 }
 
-// Warm-started synthesis; if that run is not usable, also from the synthesis' own start,
-// keeping the better (as the trajectory synthesis does).
+// Warm-started synthesis; if that run is not usable (as the trajectory synthesis does), or its
+// min EE ζ misses the damping target (the branch followed from the parent can end in a poorer
+// local optimum: on the paper case's default region 5 of the 90 nodes, at the top z = 1 m, got
+// 0.66–0.69 warm and 0.75–0.80 cold), also from the synthesis' own start, keeping the better.
 SynthesisResult SolveNode(const LinearModel& model, const DesignOptions& options, const Gains* start) {
   SynthesisResult result = SynthesizeGains(model, options.actuator, options.synthesis, start);
-  if (start != nullptr && !detail::Usable(result)) {
+  if (start != nullptr &&
+      (!detail::Usable(result) || result.figures.min_ee_damping < options.synthesis.damping_target)) {
     SynthesisResult cold = SynthesizeGains(model, options.actuator, options.synthesis, nullptr);
     cold.iterations += result.iterations;
     if (detail::Better(options.synthesis, model, cold, result)) return cold;
@@ -97,6 +102,16 @@ std::vector<double> UniformAxis(double lo, double hi, int n) {
   return axis;
 }
 
+void SetPaperWorkspaceDefault(WorkspaceDesignOptions* options) {
+  constexpr double kBox[3][2] = {{-5.0, 5.0}, {-4.0, 4.0}, {-3.0, 1.0}};
+  constexpr double kGainSpacing = 2.0, kNominalSpacing = 0.5;  // [m]
+  for (std::size_t d = 0; d < 3; ++d) {
+    const double lo = kBox[d][0], hi = kBox[d][1];
+    options->axes[d] = UniformAxis(lo, hi, static_cast<int>(std::lround((hi - lo) / kGainSpacing)) + 1);
+    options->nominal_axes[d] = UniformAxis(lo, hi, static_cast<int>(std::lround((hi - lo) / kNominalSpacing)) + 1);
+  }
+}
+
 void WorkspaceDesignOptions::Validate() const {
   const char* names[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
@@ -109,6 +124,27 @@ void WorkspaceDesignOptions::Validate() const {
       if (!std::isfinite(axis[i]) || (i > 0 && !(axis[i] > axis[i - 1]))) {
         throw InputError(field + "[" + std::to_string(i) + "] = " + FormatShortest(axis[i]) +
                          ": must be finite and strictly increasing");
+      }
+    }
+  }
+  if (has_nominal_grid()) {
+    for (int d = 0; d < 3; ++d) {
+      const auto& axis = nominal_axes[static_cast<std::size_t>(d)];
+      const auto& gains = axes[static_cast<std::size_t>(d)];
+      const std::string field = std::string("workspace.nominal_axes.") + names[d];
+      if (axis.size() < 2) {
+        throw InputError(field + " has " + std::to_string(axis.size()) + " nodes: must have >= 2");
+      }
+      for (std::size_t i = 0; i < axis.size(); ++i) {
+        if (!std::isfinite(axis[i]) || (i > 0 && !(axis[i] > axis[i - 1]))) {
+          throw InputError(field + "[" + std::to_string(i) + "] = " + FormatShortest(axis[i]) +
+                           ": must be finite and strictly increasing");
+        }
+      }
+      if (axis.front() != gains.front() || axis.back() != gains.back()) {
+        throw InputError(field + " spans [" + FormatShortest(axis.front()) + ", " + FormatShortest(axis.back()) +
+                         "]: must span the gain grid's [" + FormatShortest(gains.front()) + ", " +
+                         FormatShortest(gains.back()) + "]");
       }
     }
   }
@@ -259,6 +295,44 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
   for (const auto& n : nominal) feasible += n.has_value();
   if (feasible == 0) {
     throw InputError("workspace: no node of the region is feasible (first: " + data.nodes[0].reason + ")");
+  }
+
+  // The nominal grid: L₀ alone (the IK and the tension check, as ComputeNominalPoint does them),
+  // copied from the gain grid where a node coincides with one of its nodes.
+  if (options.has_nominal_grid()) {
+    WorkspaceNominalGrid& grid = data.nominal_grid.emplace();
+    grid.axes = options.nominal_axes;
+    const int mx = static_cast<int>(grid.axes[0].size()), my = static_cast<int>(grid.axes[1].size()),
+              mz = static_cast<int>(grid.axes[2].size());
+    grid.lengths.assign(static_cast<std::size_t>(mx) * my * mz, Eigen::VectorXd());
+    const auto gain_index = [](const std::vector<double>& gains, double v) {
+      const auto it = std::lower_bound(gains.begin(), gains.end(), v);
+      return it != gains.end() && *it == v ? static_cast<int>(it - gains.begin()) : -1;
+    };
+    detail::ParallelFor(mx * my * mz, design_options.threads, [&](int index) {
+      const int ijk[3] = {index % mx, (index / mx) % my, index / (mx * my)};
+      const Eigen::Vector3d p(grid.axes[0][ijk[0]], grid.axes[1][ijk[1]], grid.axes[2][ijk[2]]);
+      int g[3];
+      for (int d = 0; d < 3; ++d) g[d] = gain_index(options.axes[static_cast<std::size_t>(d)], p[d]);
+      if (g[0] >= 0 && g[1] >= 0 && g[2] >= 0) {
+        const WorkspaceNode& node = data.nodes[g[0] + nx * (g[1] + ny * g[2])];
+        if (node.feasible) grid.lengths[index] = node.lengths;
+        return;
+      }
+      try {
+        const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), design_options.ik);
+        CheckTensionLimits(model, eq, "nominal grid");
+        grid.lengths[index] = eq.L;
+      } catch (const InputError&) {
+        grid.lengths[index].resize(0);
+      }
+    });
+    int infeasible = 0;
+    for (const Eigen::VectorXd& l : grid.lengths) infeasible += l.size() == 0;
+    if (infeasible > 0) {
+      design.notes.push_back("nominal grid: " + std::to_string(infeasible) + " of " +
+                             std::to_string(grid.lengths.size()) + " nodes infeasible");
+    }
   }
 
   // 3. Gains along the tree, stage by stage; the chains of a stage in parallel (threads or

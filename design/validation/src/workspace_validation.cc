@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 #include <thread>
+#include <utility>
 
 #include "cdpm/design/actuator_model.h"
 #include "cdpm/design/closed_loop.h"
@@ -34,6 +35,10 @@ constexpr double kReproductionTolerance = 1e-4;
 // The moving-average window that separates vibration from the quasi-static tracking error [s]:
 // longer than the EE modes' periods (docs/model.md §7).
 constexpr double kVibrationWindow = 1.0;
+// Between the nodes the EE damping may fall this much below the design's target (the targets of
+// docs/model.md §10 as the issue states them: ζ ≥ 0.7 at every node, ≥ 0.6 everywhere in the
+// region); at the nodes the target itself holds.
+constexpr double kBetweenNodesDampingMargin = 0.1;
 
 enum class PointKind { kNode, kCellCentre, kFaceCentre, kRandom };
 const char* PointKindName(PointKind kind) {
@@ -150,6 +155,48 @@ bool InsideBox(const WorkspaceSchedule& schedule, const Trajectory& trajectory) 
   return true;
 }
 
+// The largest |L_nom(p) − L_IK(p)| over the cell centres of the nominal grid (where its
+// interpolant is least accurate): the sag IK alone, no closed loop. Cells that touch an infeasible
+// nominal node are skipped (the gain grid's L₀ serves there). Returns the error and the point.
+std::pair<double, Eigen::Vector3d> NominalGridLengthError(const WorkspaceSchedule& schedule, IkMethod ik,
+                                                          int threads, int* evaluated) {
+  const auto& x = schedule.nominal_axis(0);
+  const auto& y = schedule.nominal_axis(1);
+  const auto& z = schedule.nominal_axis(2);
+  const int cx = static_cast<int>(x.size()) - 1, cy = static_cast<int>(y.size()) - 1,
+            cz = static_cast<int>(z.size()) - 1;
+  const FeModel model(schedule.data().robot);
+  std::vector<double> errors(static_cast<std::size_t>(cx) * cy * cz, -1.0);
+  detail::ParallelFor(cx * cy * cz, threads, [&](int index) {
+    if ((schedule.nominal_cell_flags()[static_cast<std::size_t>(index)] & WorkspaceSchedule::kCellCornersFeasible) == 0) {
+      return;
+    }
+    const int i = index % cx, j = (index / cx) % cy, k = index / (cx * cy);
+    const Eigen::Vector3d p(Mid(x, i), Mid(y, j), Mid(z, k));
+    WorkspaceEvaluation evaluation(schedule);
+    EvaluateWorkspace(schedule, p, Eigen::Vector3d::Zero(), &evaluation, kWorkspaceLengths);
+    try {
+      const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), ik);
+      errors[static_cast<std::size_t>(index)] = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
+    } catch (const InputError&) {
+      errors[static_cast<std::size_t>(index)] = kInf;
+    }
+  });
+  double worst = 0.0;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  *evaluated = 0;
+  for (std::size_t index = 0; index < errors.size(); ++index) {
+    if (errors[index] < 0) continue;
+    ++*evaluated;
+    if (errors[index] > worst) {
+      const int c = static_cast<int>(index);
+      worst = errors[index];
+      at = Eigen::Vector3d(Mid(x, c % cx), Mid(y, (c / cx) % cy), Mid(z, c / (cx * cy)));
+    }
+  }
+  return {worst, at};
+}
+
 void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOptions& options, int threads,
                  WorkspaceValidationReport* report) {
   const WorkspaceScheduleData& data = schedule.data();
@@ -195,7 +242,8 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
 
   // The worst figures over the evaluated points.
   double abscissa = -kInf, zeta = kInf, sigma = kInf, length_error = 0.0, node_length_error = 0.0;
-  double zeta_diff = 0.0, abscissa_diff = 0.0;
+  double zeta_diff = 0.0, abscissa_diff = 0.0, zeta_nodes = kInf;
+  int i_zeta_nodes = -1;
   int i_abscissa = -1, i_zeta = -1, i_sigma = -1, i_length = -1, i_node_length = -1, i_zeta_diff = -1, i_abs_diff = -1;
   int failures = 0, skipped = 0, infeasible_cells = 0;
   std::string first_error;
@@ -219,6 +267,7 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
     if (f.min_ee_decay < sigma) sigma = f.min_ee_decay, i_sigma = index;
     if (r.length_error > length_error) length_error = r.length_error, i_length = index;
     if (points[k].kind != PointKind::kNode) continue;
+    if (f.min_ee_damping < zeta_nodes) zeta_nodes = f.min_ee_damping, i_zeta_nodes = index;
     const WorkspaceNode& node = data.nodes[points[k].node];
     if (r.length_error > node_length_error) node_length_error = r.length_error, i_node_length = index;
     const double dz = std::abs(f.min_ee_damping - node.min_ee_damping);
@@ -226,7 +275,7 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
     const double da = std::abs(f.spectral_abscissa - node.spectral_abscissa) / std::max(1.0, std::abs(node.spectral_abscissa));
     if (da > abscissa_diff) abscissa_diff = da, i_abs_diff = index;
   }
-  if (failures > 0) abscissa = kInf, zeta = sigma = -kInf, length_error = kInf;
+  if (failures > 0) abscissa = kInf, zeta = zeta_nodes = sigma = -kInf, length_error = kInf;
   auto where = [&](int index) {
     if (failures > 0) return std::to_string(failures) + " point(s) failed, first: " + first_error;
     if (index < 0) return std::string("-");
@@ -244,23 +293,41 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
   if (infeasible_cells > 0) {
     report->notes.push_back(std::to_string(infeasible_cells) + " point(s) in cells that touch an infeasible node");
   }
+  std::string length_where = where(i_length);
+  if (schedule.has_nominal_grid() && failures == 0) {
+    int evaluated = 0;
+    const auto [error, at] = NominalGridLengthError(schedule, ik, threads, &evaluated);
+    report->notes.push_back("L0 also at the " + std::to_string(evaluated) + " cell centres of the nominal grid");
+    if (error > length_error) {
+      length_error = error;
+      length_where = "worst at the nominal grid's cell centre " + At(at);
+    }
+  }
   using R = CheckRelation;
   auto& checks = report->checks;
   checks.push_back(detail::MakeCheck("workspace.lengths_at_nodes", node_length_error, R::kLessEqual, kNodeLengthLimit, "m",
                                      std::string("fresh ") + IkMethodName(ik) + " IK vs recorded L0, " + where(i_node_length)));
   checks.push_back(detail::MakeCheck("workspace.lengths_interpolated", length_error, R::kLessEqual, kWorkspaceLengthLimit, "m",
-                                     "runtime's L_nom(p) vs fresh IK, " + where(i_length)));
+                                     "runtime's L_nom(p) vs fresh IK, " + length_where));
   const ClosedLoopTargets limits{damping_target, decay_min};
   ValidationCheck stable = detail::MakeCheck("workspace.spectral_abscissa", abscissa, R::kLess, 0.0, "1/s",
                                              "strict stability, " + where(i_abscissa));
   stable.passed = MeetsStability(abscissa);
-  ValidationCheck zeta_check = detail::MakeCheck("workspace.min_ee_damping", zeta, R::kGreaterEqual, damping_target, "",
-                                                 "limit: " + damping_source + "; " + where(i_zeta));
-  zeta_check.passed = MeetsDamping(zeta, limits);
+  ValidationCheck zeta_nodes_check =
+      detail::MakeCheck("workspace.min_ee_damping_at_nodes", zeta_nodes, R::kGreaterEqual, damping_target, "",
+                        "limit: " + damping_source + "; " + where(i_zeta_nodes));
+  zeta_nodes_check.passed = MeetsDamping(zeta_nodes, limits);
+  const double between_target = std::max(0.0, damping_target - kBetweenNodesDampingMargin);
+  ValidationCheck zeta_check =
+      detail::MakeCheck("workspace.min_ee_damping", zeta, R::kGreaterEqual, between_target, "",
+                        "limit: " + damping_source + " - " + FormatShortest(kBetweenNodesDampingMargin) +
+                            " between the nodes; " + where(i_zeta));
+  zeta_check.passed = MeetsDamping(zeta, ClosedLoopTargets{between_target, decay_min});
   ValidationCheck sigma_check = detail::MakeCheck("workspace.min_ee_decay", sigma, decay_min > 0 ? R::kGreaterEqual : R::kGreater,
                                                   decay_min, "1/s", "limit: " + decay_source + "; " + where(i_sigma));
   sigma_check.passed = MeetsDecay(sigma, limits);
   checks.push_back(std::move(stable));
+  checks.push_back(std::move(zeta_nodes_check));
   checks.push_back(std::move(zeta_check));
   checks.push_back(std::move(sigma_check));
   checks.push_back(detail::MakeCheck("workspace.recorded_damping_reproduced", failures > 0 ? kInf : zeta_diff, R::kLessEqual,

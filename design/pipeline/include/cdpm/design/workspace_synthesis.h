@@ -4,6 +4,7 @@
 //   1. the static nominal configuration (ComputeNominalPoint, a = 0) and its linearisation;
 //   2. the sensitivities L_a = ∂L/∂a, T_a = ∂T/∂a of the inverse kinematics to the commanded
 //      acceleration (AccelerationSensitivity below);
+//   (with nominal_axes: L₀ at every node of that finer grid, for the interpolation of L₀ alone);
 //   3. the gains (SynthesizeGains), warm-started from the node's parent in a fixed spanning
 //      tree of the grid (a "comb": a spine along z through the centre column, from it lines
 //      along y, from those lines along x), so that neighbours lie on one branch of solutions.
@@ -30,9 +31,19 @@ struct WorkspaceDesignOptions {
   std::array<std::vector<double>, 3> axes;  // the grid [m], each strictly increasing, >= 2 nodes
   bool warm_start = true;  // false: every node from the synthesis' own start (for comparison)
   WorkspaceInterpolation nominal_interpolation = WorkspaceInterpolation::kCubic;
+  // Non-empty: a finer grid for L₀ alone (WorkspaceNominalGrid; the sag IK and the tension check
+  // at each of its nodes, no gains), each axis spanning the same range as `axes`.
+  std::array<std::vector<double>, 3> nominal_axes;
+  bool has_nominal_grid() const { return !nominal_axes[0].empty(); }
   // Throws InputError "workspace.axes.x[2] = ...: <rule>", or design.Validate()'s message.
   void Validate() const;
 };
+
+// The default workspace of the paper case (docs/synthesize-command.md, "The default region"):
+// the box [−5, 5] × [−4, 4] × [−3, 1] m around the paper circle, the gains on a 2 m grid
+// (6 × 5 × 3 nodes) and L₀ on a 0.5 m nominal grid (21 × 17 × 9), chosen from the measured
+// accuracy / time trade-off given there. Sets axes and nominal_axes of `options`.
+void SetPaperWorkspaceDefault(WorkspaceDesignOptions* options);
 
 // n uniformly spaced coordinates from lo to hi (n >= 2), the ends exact.
 std::vector<double> UniformAxis(double lo, double hi, int n);
