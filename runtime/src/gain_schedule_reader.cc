@@ -9,11 +9,13 @@
 #include "schedule_design_record.h"
 #include "schedule_format.h"
 #include "schedule_keys.h"
+#include "schedule_provenance_json.h"
 
 namespace cdpm {
 namespace {
 
 using detail::JsonField;
+using detail::ParseProvenance;
 using detail::kScheduleRoot;
 
 Interpolation ParseInterpolation(const JsonField& field) {
@@ -92,28 +94,6 @@ ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
   x.min_ee_damping = NumberField(f, "min_ee_damping");
   x.spectral_abscissa = NumberField(f, "spectral_abscissa");
   return x;
-}
-
-ScheduleProvenance ParseProvenance(const JsonField& f) {
-  f.RequireObject();
-  ScheduleProvenance p;
-  if (auto goal = f.Optional("goal")) p.goal = goal->String();
-  if (auto solver = f.Optional("solver")) p.solver = solver->String();
-  if (auto version = f.Optional("tool_version")) p.tool_version = version->String();
-  if (auto date = f.Optional("date")) p.date = date->String();
-  if (auto damping = f.Optional("structural_damping")) {
-    damping->RequireObject();
-    if (auto alpha = damping->Optional("alpha")) p.structural_alpha = alpha->NonNegativeNumber();
-    if (auto beta = damping->Optional("beta")) p.structural_beta = beta->NonNegativeNumber();
-  }
-  if (auto elements = f.Optional("elements_per_cable")) p.elements_per_cable = elements->Integer(0);
-  if (auto extras = f.Optional("extras")) {
-    extras->RequireObject();
-    for (const auto& item : extras->json().items()) {
-      p.extras[item.key()] = JsonField(item.value(), extras->path() + "." + item.key()).String();
-    }
-  }
-  return p;
 }
 
 // Types only: GainSchedule::FromData checks the rules (schedule_design_record.h).

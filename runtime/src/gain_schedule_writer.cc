@@ -4,10 +4,12 @@
 
 #include "cdpm/runtime/gain_schedule.h"
 #include "schedule_format.h"
+#include "schedule_pretty_json.h"
 
 namespace cdpm {
 namespace {
 
+using detail::PrettyJson;
 using OrderedJson = nlohmann::ordered_json;
 
 OrderedJson VectorJson(const Eigen::VectorXd& v) {
@@ -50,29 +52,6 @@ OrderedJson DesignJson(const ScheduleDesignRecord& r) {
                         {"start_weight", w.start_weight}};
   }
   return out;
-}
-
-// Objects one key per line; arrays of numbers (or of arrays of numbers) on one line; arrays of
-// objects one compact element per line: readable, and diff-friendly for 1000 samples.
-std::string PrettyJson(const OrderedJson& value, int indent) {
-  const std::string pad(indent + 2, ' '), close(indent, ' ');
-  if (value.is_object() && !value.empty()) {
-    std::string text = "{\n";
-    std::size_t i = 0;
-    for (const auto& item : value.items()) {
-      text += pad + OrderedJson(item.key()).dump() + ": " + PrettyJson(item.value(), indent + 2);
-      text += ++i < value.size() ? ",\n" : "\n";
-    }
-    return text + close + "}";
-  }
-  const bool has_objects =
-      value.is_array() && std::any_of(value.begin(), value.end(), [](const OrderedJson& e) { return e.is_object(); });
-  if (!has_objects) return value.dump();
-  std::string text = "[\n";
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    text += pad + value[i].dump() + (i + 1 < value.size() ? ",\n" : "\n");
-  }
-  return text + close + "]";
 }
 
 }  // namespace

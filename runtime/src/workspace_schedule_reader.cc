@@ -9,12 +9,14 @@
 #include "cdpm/runtime/workspace_schedule.h"
 #include "robot_json.h"
 #include "schedule_format.h"
+#include "schedule_provenance_json.h"
 #include "workspace_schedule_format.h"
 
 namespace cdpm {
 namespace {
 
 using detail::JsonField;
+using detail::ParseProvenance;
 using detail::kWorkspaceRoot;
 
 Eigen::MatrixXd Matrix(const JsonField& f, int rows, int cols) {
@@ -67,29 +69,6 @@ std::vector<double> ParseAxis(const JsonField& axis) {
   }
   const Eigen::VectorXd values = axis.Vector(size);
   return std::vector<double>(values.data(), values.data() + values.size());
-}
-
-// As the time schedule's provenance (gain_schedule_reader.cc).
-ScheduleProvenance ParseProvenance(const JsonField& f) {
-  f.RequireObject();
-  ScheduleProvenance p;
-  if (auto goal = f.Optional("goal")) p.goal = goal->String();
-  if (auto solver = f.Optional("solver")) p.solver = solver->String();
-  if (auto version = f.Optional("tool_version")) p.tool_version = version->String();
-  if (auto date = f.Optional("date")) p.date = date->String();
-  if (auto damping = f.Optional("structural_damping")) {
-    damping->RequireObject();
-    if (auto alpha = damping->Optional("alpha")) p.structural_alpha = alpha->NonNegativeNumber();
-    if (auto beta = damping->Optional("beta")) p.structural_beta = beta->NonNegativeNumber();
-  }
-  if (auto elements = f.Optional("elements_per_cable")) p.elements_per_cable = elements->Integer(0);
-  if (auto extras = f.Optional("extras")) {
-    extras->RequireObject();
-    for (const auto& item : extras->json().items()) {
-      p.extras[item.key()] = JsonField(item.value(), extras->path() + "." + item.key()).String();
-    }
-  }
-  return p;
 }
 
 WorkspaceDesignRecord ParseDesignRecord(const JsonField& f) {

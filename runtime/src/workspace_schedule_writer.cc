@@ -5,11 +5,13 @@
 
 #include "cdpm/runtime/workspace_schedule.h"
 #include "schedule_format.h"
+#include "schedule_pretty_json.h"
 #include "workspace_schedule_format.h"
 
 namespace cdpm {
 namespace {
 
+using detail::PrettyJson;
 using OrderedJson = nlohmann::ordered_json;
 
 OrderedJson VectorJson(const Eigen::VectorXd& v) {
@@ -42,29 +44,6 @@ OrderedJson NodeJson(const WorkspaceNode& x, const std::array<int, 3>& index, Ac
   out["min_ee_decay"] = x.min_ee_decay;
   out["spectral_abscissa"] = x.spectral_abscissa;
   return out;
-}
-
-// As the time schedule's writer: objects one key per line, numeric arrays on one line, arrays of
-// objects one compact element per line.
-std::string PrettyJson(const OrderedJson& value, int indent) {
-  const std::string pad(indent + 2, ' '), close(indent, ' ');
-  if (value.is_object() && !value.empty()) {
-    std::string text = "{\n";
-    std::size_t i = 0;
-    for (const auto& item : value.items()) {
-      text += pad + OrderedJson(item.key()).dump() + ": " + PrettyJson(item.value(), indent + 2);
-      text += ++i < value.size() ? ",\n" : "\n";
-    }
-    return text + close + "}";
-  }
-  const bool has_objects =
-      value.is_array() && std::any_of(value.begin(), value.end(), [](const OrderedJson& e) { return e.is_object(); });
-  if (!has_objects) return value.dump();
-  std::string text = "[\n";
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    text += pad + value[i].dump() + (i + 1 < value.size() ? ",\n" : "\n");
-  }
-  return text + close + "]";
 }
 
 }  // namespace
