@@ -82,4 +82,20 @@ TEST(WorkspaceSynthesizeCommand, BadRegionIsOneLine) {
   EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
 }
 
+// --workspace is the paper robot's default region: another robot is refused in one line, and a
+// bad --nominal-grid is named.
+TEST(WorkspaceSynthesizeCommand, DefaultRegionIsThePaperRobotsOnly) {
+  const std::string robot = SmallRobotFile();
+  const cdpm::testing::CommandRun other =
+      cdpm::testing::RunCdpmDesign("synthesize --robot " + robot + " --workspace --out /tmp/never.json");
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.err.find("--workspace is the paper robot's default region"), std::string::npos) << other.err;
+  EXPECT_EQ(other.err.find('\n'), other.err.size() - 1) << other.err;
+  const cdpm::testing::CommandRun bad =
+      cdpm::testing::RunCdpmDesign("synthesize --workspace --nominal-grid 21,1,9 --out /tmp/never.json");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--nominal-grid 21,1,9: expected integers in [2, 1000]"), std::string::npos) << bad.err;
+  std::remove(robot.c_str());
+}
+
 }  // namespace

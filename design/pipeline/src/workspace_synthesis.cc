@@ -114,9 +114,7 @@ void SetPaperWorkspaceDefault(WorkspaceDesignOptions* options) {
 
 void WorkspaceDesignOptions::Validate() const {
   const char* names[3] = {"x", "y", "z"};
-  for (int d = 0; d < 3; ++d) {
-    const auto& axis = axes[static_cast<std::size_t>(d)];
-    const std::string field = std::string("workspace.axes.") + names[d];
+  const auto check_axis = [](const std::vector<double>& axis, const std::string& field) {
     if (axis.size() < 2) {
       throw InputError(field + " has " + std::to_string(axis.size()) + " nodes: must have >= 2");
     }
@@ -126,21 +124,14 @@ void WorkspaceDesignOptions::Validate() const {
                          ": must be finite and strictly increasing");
       }
     }
-  }
+  };
+  for (int d = 0; d < 3; ++d) check_axis(axes[static_cast<std::size_t>(d)], std::string("workspace.axes.") + names[d]);
   if (has_nominal_grid()) {
     for (int d = 0; d < 3; ++d) {
       const auto& axis = nominal_axes[static_cast<std::size_t>(d)];
       const auto& gains = axes[static_cast<std::size_t>(d)];
       const std::string field = std::string("workspace.nominal_axes.") + names[d];
-      if (axis.size() < 2) {
-        throw InputError(field + " has " + std::to_string(axis.size()) + " nodes: must have >= 2");
-      }
-      for (std::size_t i = 0; i < axis.size(); ++i) {
-        if (!std::isfinite(axis[i]) || (i > 0 && !(axis[i] > axis[i - 1]))) {
-          throw InputError(field + "[" + std::to_string(i) + "] = " + FormatShortest(axis[i]) +
-                           ": must be finite and strictly increasing");
-        }
-      }
+      check_axis(axis, field);
       if (axis.front() != gains.front() || axis.back() != gains.back()) {
         throw InputError(field + " spans [" + FormatShortest(axis.front()) + ", " + FormatShortest(axis.back()) +
                          "]: must span the gain grid's [" + FormatShortest(gains.front()) + ", " +
