@@ -62,6 +62,8 @@ TEST(StoredSchedules, EveryOneValidates) {
     // seed"); their closed-loop checks are tests/pipeline/example_schedules_test.cc.
     const std::string name = fs::path(file).filename().string();
     if (name == "three-cable.json" || name == "redundant-eight.json") continue;
+    // The workspace schedule has its own checks: tests/validation/stored_workspace_validation_test.cc.
+    if (name == "paper-workspace.json") continue;
     const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
