@@ -155,6 +155,11 @@ static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesi
                  ax.front(), ax.back(), ay.front(), ay.back(), az.front(), az.back(), static_cast<int>(ax.size()),
                  static_cast<int>(ay.size()), static_cast<int>(az.size()), count,
                  ws.warm_start ? "comb-tree" : "no", options.threads);
+    if (ws.has_nominal_grid()) {
+      const std::size_t mx = ws.nominal_axes[0].size(), my = ws.nominal_axes[1].size(), mz = ws.nominal_axes[2].size();
+      std::fprintf(stderr, "synthesize: L0 also on a nominal grid %zu x %zu x %zu (%zu nodes, sag IK only)\n", mx, my,
+                   mz, mx * my * mz);
+    }
     if (processes > 1) std::fprintf(stderr, "synthesize: %d MPI processes, chains handed out by rank 0\n", processes);
   }
   EtaPrinter printer;
