@@ -1,5 +1,7 @@
 cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::runtime nlohmann_json::nlohmann_json)
 target_link_libraries(allocation_test PRIVATE cdpm_allocation_guard)
+# ParseJsonText of the project's internal JSON helper.
+target_link_libraries(json_field_test PRIVATE cdpm::json_internal)
 
 # The C API from a C program (compiled as C, linked by the C++ driver for the C++ runtime).
 add_executable(c_api_test c_api_test.c)

@@ -67,67 +67,131 @@ std::string DescribeJson(const nlohmann::json& value) {
   return text;
 }
 
-nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
-  // Duplicate keys are rejected (nlohmann keeps the last one silently, so a typo like
-  // `"ee_mass": -5, "ee_mass": 20` would load): a stack of the open containers, each with the
-  // keys seen so far; the path is assembled only for the message (deep nesting stays linear).
+namespace {
+
+// Builds the DOM from nlohmann's SAX events, as nlohmann::json::parse does, and rejects a key
+// given twice in one object (nlohmann keeps the last one silently, so a typo like
+// `"ee_mass": -5, "ee_mass": 20` would load). It replaces parse() with a parser callback: that
+// one (json_sax_dom_callback_parser, nlohmann 3.11) scans every entry of the enclosing container
+// after each object ends, so an array of n objects, e.g. the waypoints of a trajectory, cost n²
+// (10 000 waypoints: 9 s of CPU per run of the ASan fuzzer, now 1.1 s). Here each event is O(1)
+// apart from the key lookup. A stack of the open containers, each with the keys seen so far;
+// the path is assembled only for the message (deep nesting stays linear).
+class DomBuilder final {
+ public:
+  using json = nlohmann::json;
+
+  DomBuilder(json* root, const std::string& where) : root_(root), where_(where) {}
+
+  bool null() { return Add(json(nullptr)); }
+  bool boolean(bool value) { return Add(json(value)); }
+  bool number_integer(json::number_integer_t value) { return Add(json(value)); }
+  bool number_unsigned(json::number_unsigned_t value) { return Add(json(value)); }
+  bool number_float(json::number_float_t value, const json::string_t&) { return Add(json(value)); }
+  bool string(json::string_t& value) { return Add(json(std::move(value))); }
+  bool binary(json::binary_t& value) { return Add(json(std::move(value))); }
+
+  bool start_object(std::size_t) { return Open(json::value_t::object, false); }
+  bool start_array(std::size_t) { return Open(json::value_t::array, true); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+
+  bool key(json::string_t& key) {
+    Frame& frame = stack_.back();
+    if (!frame.keys.insert(key).second) {
+      throw InputError(PathOfTop() + ": duplicate key " + json(key).dump());
+    }
+    frame.last_key = key;
+    object_element_ = &(*frame.value)[key];
+    return true;
+  }
+
+  // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, ...", or
+  // "[json.exception.out_of_range.406] number overflow parsing '1e999'".
+  [[noreturn]] bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    throw InputError(where_ + ": invalid JSON: " + e.what());
+  }
+
+ private:
   struct Frame {
+    json* value = nullptr;
     bool array = false;
     std::size_t index = 0;  // arrays: the entry being read
     std::string last_key;   // objects: the key being read
     std::set<std::string> keys;
   };
-  std::vector<Frame> stack;
-  auto path_of_top = [&]() {
-    std::string path = where;
-    for (std::size_t i = 0; i + 1 < stack.size(); ++i) {
-      path += stack[i].array ? "[" + std::to_string(stack[i].index) + "]" : "." + stack[i].last_key;
+
+  // Where the next value goes: the root, the end of the open array or the key just read. A
+  // pointer into an array stays valid while it is the open container: nothing is appended to
+  // its parent before it closes.
+  json* Place(json value) {
+    if (stack_.empty()) {
+      *root_ = std::move(value);
+      return root_;
+    }
+    Frame& top = stack_.back();
+    if (top.array) {
+      top.value->push_back(std::move(value));
+      return &top.value->back();
+    }
+    *object_element_ = std::move(value);
+    return object_element_;
+  }
+
+  bool Add(json value) {
+    Place(std::move(value));
+    EntryDone();
+    return true;
+  }
+
+  bool Open(json::value_t type, bool array) {
+    Frame frame;
+    frame.value = Place(json(type));
+    frame.array = array;
+    stack_.push_back(std::move(frame));
+    return true;
+  }
+
+  bool Close() {
+    stack_.pop_back();
+    EntryDone();
+    return true;
+  }
+
+  void EntryDone() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+  }
+
+  // The path of the innermost open object, e.g. "robot.json.cables[2]".
+  std::string PathOfTop() const {
+    std::string path = where_;
+    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
+      path += stack_[i].array ? "[" + std::to_string(stack_[i].index) + "]" : "." + stack_[i].last_key;
     }
     return path;
-  };
-  auto entry_done = [&]() {
-    if (!stack.empty() && stack.back().array) ++stack.back().index;
-  };
-  using Event = nlohmann::json::parse_event_t;
-  const nlohmann::json::parser_callback_t callback = [&](int, Event event, nlohmann::json& parsed) {
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start: {
-        Frame frame;
-        frame.array = event == Event::array_start;
-        stack.push_back(std::move(frame));
-        break;
-      }
-      case Event::key: {
-        Frame& frame = stack.back();
-        const std::string key = parsed.get<std::string>();
-        if (!frame.keys.insert(key).second) {
-          throw InputError(path_of_top() + ": duplicate key " + nlohmann::json(key).dump());
-        }
-        frame.last_key = key;
-        break;
-      }
-      case Event::object_end:
-      case Event::array_end:
-        stack.pop_back();
-        entry_done();
-        break;
-      case Event::value:
-        entry_done();
-        break;
-    }
-    return true;
-  };
+  }
+
+  json* root_;
+  const std::string& where_;
+  std::vector<Frame> stack_;
+  json* object_element_ = nullptr;
+};
+
+}  // namespace
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& where) {
   if (const auto nul = text.find('\0'); nul != std::string::npos) {
     throw InputError(where + ": not a text file (a NUL byte at offset " + std::to_string(nul) + ")");
   }
+  nlohmann::json document;
+  DomBuilder builder(&document, where);
   try {
-    return nlohmann::json::parse(text, callback);
+    // strict: the whole text is one value (trailing text is a parse error, as with parse()).
+    nlohmann::json::sax_parse(text, &builder, nlohmann::json::input_format_t::json, /*strict=*/true);
   } catch (const nlohmann::json::exception& e) {
-    // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, ...", or
-    // "[json.exception.out_of_range.406] number overflow parsing '1e999'".
     throw InputError(where + ": invalid JSON: " + e.what());
   }
+  return document;
 }
 
 namespace {
