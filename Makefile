@@ -48,29 +48,49 @@ schedules: build
 #   $(CDPM) synthesize --robot examples/robots/long-span.json \
 #     --trajectory examples/trajectories/long-span-line.json --samples 12 --out /tmp/long-span.json
 
-# ASan + UBSan build in its own folder, running the whole test suite.
+# ASan + UBSan build in its own folder (-O1 -g, Eigen's own asserts on), running the whole test
+# suite; the first UBSan report stops the test (halt_on_error). Suppressions, each with its reason:
+# tests/sanitize/*.supp. Test timeouts are 4 times the normal ones (cmake/CdpmTest.cmake); the
+# fuzz replays (tests/fuzz/) run the libFuzzer targets' checks on their seeds here too.
+# SANITIZE_EXCLUDE: ctest -E regex of tests left out of this run, each with
+# its reason below (none yet).
+SANITIZE_DIR ?= $(BUILD_DIR)-sanitize
+SANITIZE_FLAGS := -O1 -g
+SANITIZE_EXCLUDE ?=
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=$(CURDIR)/tests/sanitize/ubsan.supp \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0
 sanitize: deps
-	cmake -S . -B $(BUILD_DIR)-sanitize -DCMAKE_BUILD_TYPE=Debug -DCDPM_SANITIZE=ON -DCDPM_BUILD_BENCH=OFF
-	cmake --build $(BUILD_DIR)-sanitize -j $(JOBS)
-	cd $(BUILD_DIR)-sanitize && ctest --output-on-failure -j $(JOBS)
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DCDPM_SANITIZE=ON -DCDPM_BUILD_BENCH=OFF \
+	  -DCMAKE_CXX_FLAGS_DEBUG="$(SANITIZE_FLAGS)" -DCMAKE_C_FLAGS_DEBUG="$(SANITIZE_FLAGS)"
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) \
+	  $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
 
 # libFuzzer on the schedule, robot and trajectory readers, each for a bounded time (not part of
 # `make test`); seeds: the malformed corpora and the example files. FUZZ_RUNS=N stops each at N
-# executions instead (-runs).
+# executions instead (-runs). FUZZ_FLAGS: further libFuzzer flags; by default inputs are mutated
+# up to 16 KiB (the big seeds, a 10 000-waypoint trajectory and a deeply nested schedule, are
+# still run whole when loaded, but mutating them would cut the executions per second ~100-fold),
+# crashes go to $(BUILD_DIR)-fuzz/artifacts/, and each run ends with its execution count.
+# A crash found here is fixed and its input kept under tests/fuzz/<reader>/ (tests/fuzz/README.md).
 FUZZ_SECONDS ?= 60
 FUZZ_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS))
+FUZZ_FLAGS ?= -max_len=16384 -timeout=120 -print_final_stats=1
+FUZZ_RUN = -artifact_prefix=$(BUILD_DIR)-fuzz/artifacts/ $(FUZZ_LIMIT) $(FUZZ_FLAGS)
 FUZZERS := schedule_loader_fuzzer robot_loader_fuzzer trajectory_loader_fuzzer
 fuzz: deps fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(BUILD_DIR)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDPM_FUZZ=ON \
 	  -DCDPM_BUILD_TESTS=OFF -DCDPM_BUILD_BENCH=OFF
 	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target $(FUZZERS)
-	mkdir -p $(BUILD_DIR)-fuzz/corpus/schedule $(BUILD_DIR)-fuzz/corpus/robot $(BUILD_DIR)-fuzz/corpus/trajectory
-	$(BUILD_DIR)-fuzz/bin/schedule_loader_fuzzer $(FUZZ_LIMIT) \
-	  $(BUILD_DIR)-fuzz/corpus/schedule tests/runtime/data examples/schedules
-	$(BUILD_DIR)-fuzz/bin/robot_loader_fuzzer $(FUZZ_LIMIT) \
-	  $(BUILD_DIR)-fuzz/corpus/robot tests/cli/hostile/robots examples/robots
-	$(BUILD_DIR)-fuzz/bin/trajectory_loader_fuzzer $(FUZZ_LIMIT) \
-	  $(BUILD_DIR)-fuzz/corpus/trajectory tests/cli/hostile/trajectories examples/trajectories
+	mkdir -p $(BUILD_DIR)-fuzz/corpus/schedule $(BUILD_DIR)-fuzz/corpus/robot $(BUILD_DIR)-fuzz/corpus/trajectory \
+	  $(BUILD_DIR)-fuzz/artifacts
+	$(BUILD_DIR)-fuzz/bin/schedule_loader_fuzzer $(FUZZ_RUN) \
+	  $(BUILD_DIR)-fuzz/corpus/schedule tests/runtime/data examples/schedules $(wildcard tests/fuzz/schedule)
+	$(BUILD_DIR)-fuzz/bin/robot_loader_fuzzer $(FUZZ_RUN) \
+	  $(BUILD_DIR)-fuzz/corpus/robot tests/cli/hostile/robots examples/robots $(wildcard tests/fuzz/robot)
+	$(BUILD_DIR)-fuzz/bin/trajectory_loader_fuzzer $(FUZZ_RUN) \
+	  $(BUILD_DIR)-fuzz/corpus/trajectory tests/cli/hostile/trajectories examples/trajectories $(wildcard tests/fuzz/trajectory)
 
 clean:
 	rm -rf $(BUILD_DIR) $(BUILD_DIR)-sanitize $(BUILD_DIR)-fuzz

@@ -5,6 +5,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/CdpmTest.cmake)
 # so a model test binary does not link Ipopt or NLopt.
 add_subdirectory(support)
 add_subdirectory(runtime)
+add_subdirectory(fuzz)
 if(CDPM_BUILD_DESIGN)
   foreach(layer trajectory model synthesis pipeline simulation validation report cli)
     add_subdirectory(${layer})
