@@ -107,6 +107,22 @@ void BM_Parse1000SamplesJsonOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_Parse1000SamplesJsonOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
+// An array of 32 000 waypoint-like objects: nlohmann's parse with a callback rescans the array
+// after every object (quadratic, ~40x the plain parse at this size); detail::ParseJsonText builds
+// the DOM from SAX events and must stay near the plain parse.
+void BM_ParseArrayOfObjects(benchmark::State& state) {
+  std::string text = "[";
+  for (int k = 0; k < 32000; ++k) text += (k > 0 ? ", {\"t\": " : "{\"t\": ") + std::to_string(k) + ", \"p\": [0.5, 0.25, -1]}";
+  text += "]";
+  const bool checked = state.range(0) != 0;
+  for (auto _ : state) {
+    nlohmann::json document = checked ? detail::ParseJsonText(text, "array") : nlohmann::json::parse(text);
+    benchmark::DoNotOptimize(&document);
+  }
+  state.SetLabel(checked ? "detail::ParseJsonText (duplicate-key check)" : "nlohmann::json::parse");
+}
+BENCHMARK(BM_ParseArrayOfObjects)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
 void BM_Load1000SampleFile(benchmark::State& state) {
   const std::string path = "/tmp/cdpm_runtime_bench_1000.json";
   SaveGainSchedule(GainSchedule::FromData(ParseGainSchedule(Schedule1000Text()).data()), path);

@@ -1,11 +1,10 @@
 // ParseJsonText (runtime/internal/json/json_field.h): the same document and the same syntax
-// errors as nlohmann::json::parse, duplicate keys named by their object's path, and a cost
-// linear in the number of entries (an array of objects was quadratic with nlohmann's parser
-// callback: the fuzzer flagged the 10 000-waypoint trajectory of tests/cli/hostile as slow).
+// errors as nlohmann::json::parse, duplicate keys named by their object's path. Its cost (linear in the entries; an array of objects
+// was quadratic with nlohmann's parser callback) is measured by bench/runtime_bench.cc
+// BM_ParseArrayOfObjects, not asserted here: no test asserts a time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <string>
 #include <vector>
 
@@ -67,40 +66,6 @@ TEST(ParseJsonText, DuplicateKeysAreNamedByTheirObjectsPath) {
   EXPECT_EQ(ParseJsonText(R"([{"a": 1}, {"a": 2}])", "f.json")[1]["a"], 2);
   EXPECT_EQ(ErrorOf(std::string("{\"a\": 1\0}", 10), "f.json"),
             "f.json: not a text file (a NUL byte at offset 7)");
-}
-
-// An array of `count` waypoint-like objects.
-std::string ArrayOfObjects(std::size_t count) {
-  std::string text = "[";
-  for (std::size_t k = 0; k < count; ++k) {
-    if (k > 0) text += ", ";
-    text += "{\"t\": " + std::to_string(k) + ", \"p\": [0.5, 0.25, -1]}";
-  }
-  return text + "]";
-}
-
-template <typename Parse>
-double Seconds(const Parse& parse) {
-  const auto start = std::chrono::steady_clock::now();
-  const nlohmann::json document = parse();
-  const auto stop = std::chrono::steady_clock::now();
-  EXPECT_TRUE(document.is_array() && document.back().is_object());
-  return std::chrono::duration<double>(stop - start).count();
-}
-
-TEST(ParseJsonText, CostsAboutWhatNlohmannsPlainParseCostsOnAnArrayOfObjects) {
-  // nlohmann's parse without a callback is linear; with the callback that checked duplicate
-  // keys it scanned the array after each object: 32 000 objects took ~40 times the plain parse
-  // (more, the longer the array). The per-key set costs a little more than the plain parse; a
-  // ratio of 5 leaves room for a loaded machine: the runs alternate, and the best of seven of
-  // each filters the scheduler's pauses (timings of one size vary 2-3 times here, under load).
-  const std::string text = ArrayOfObjects(32000);
-  double ours = 1e300, plain = 1e300;
-  for (int repeat = 0; repeat < 7; ++repeat) {
-    plain = std::min(plain, Seconds([&] { return nlohmann::json::parse(text); }));
-    ours = std::min(ours, Seconds([&] { return ParseJsonText(text, "f.json"); }));
-  }
-  EXPECT_LT(ours, 5.0 * plain) << "32000 objects: ParseJsonText " << ours << " s, plain parse " << plain << " s";
 }
 
 }  // namespace
