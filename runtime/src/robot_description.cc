@@ -1,5 +1,7 @@
 #include "cdpm/runtime/robot_description.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
@@ -17,6 +19,10 @@ using detail::JsonField;
 using nlohmann::json;
 
 constexpr double kDuplicateAnchorDistance = 1e-6;  // [m]
+constexpr double kCoincidentAttachmentDistance = 1e-6;  // [m]
+constexpr double kInertiaSymmetryTolerance = 1e-12;     // relative to max |I_jk|
+constexpr double kStructureRankTolerance = 1e-9;        // sigma_min / sigma_max of scaled W
+constexpr const char* kPlatformsModesOnly = "rigid platforms are supported by modes only in this version";
 
 std::string Num(double x) { return detail::ShortestDouble(x); }
 
@@ -69,6 +75,67 @@ json CableJson(const CableProperties& c) {
   return json{{"EA", c.axial_stiffness}, {"rho", c.mass_per_length}};
 }
 
+std::string TripleText(const Eigen::Vector3d& v) {
+  return "(" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + ")";
+}
+
+json Vector3Json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json PlatformJson(const RigidPlatform& p) {
+  json inertia = json::array(), attachments = json::array();
+  for (int r = 0; r < 3; ++r) inertia.push_back(Vector3Json(p.inertia.row(r).transpose()));
+  for (const auto& b : p.attachments) attachments.push_back(Vector3Json(b));
+  return json{{"attachments", attachments}, {"inertia", inertia},
+              {"orientation", Vector3Json(p.orientation)}};
+}
+
+void ValidatePlatform(const RobotDescription& r, const std::string& where) {
+  const RobotLimits& lim = kRobotLimits;
+  const RigidPlatform& p = *r.platform;
+  const std::string path = where + ".platform";
+  const int n_cables = r.num_cables();
+  Require(static_cast<int>(p.attachments.size()) == n_cables, path + ".attachments",
+          "expected " + std::to_string(n_cables) + " entries (one per anchor), got " +
+              std::to_string(p.attachments.size()));
+  for (int i = 0; i < n_cables; ++i) {
+    const std::string at = path + ".attachments[" + std::to_string(i) + "]";
+    for (int k = 0; k < 3; ++k) {
+      Require(InRange(p.attachments[i][k], lim.attachment_coordinate), at,
+              "expected 3 numbers " + RangeText(lim.attachment_coordinate) + ", got " +
+                  Num(p.attachments[i][k]));
+    }
+  }
+  const std::string inertia = path + ".inertia";
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      Require(InRange(p.inertia(a, b), lim.inertia),
+              inertia + "[" + std::to_string(a) + "][" + std::to_string(b) + "]",
+              "expected a number " + RangeText(lim.inertia) + ", got " + Num(p.inertia(a, b)));
+    }
+  }
+  const double scale = p.inertia.cwiseAbs().maxCoeff();
+  for (int a = 0; a < 3; ++a) {
+    for (int b = a + 1; b < 3; ++b) {
+      Require(std::abs(p.inertia(a, b) - p.inertia(b, a)) <= kInertiaSymmetryTolerance * scale, inertia,
+              "expected a symmetric matrix, got [" + std::to_string(a) + "][" + std::to_string(b) +
+                  "] = " + Num(p.inertia(a, b)) + " but [" + std::to_string(b) + "][" +
+                  std::to_string(a) + "] = " + Num(p.inertia(b, a)));
+    }
+  }
+  const Eigen::Vector3d moments =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(p.inertia, Eigen::EigenvaluesOnly).eigenvalues();
+  Require(moments.minCoeff() > 0.0, inertia,
+          "expected a positive definite matrix, got eigenvalues " + TripleText(moments) + " kg m^2");
+  // A rigid body's principal moments satisfy the triangle inequality I_3 <= I_1 + I_2.
+  Require(moments[2] <= (moments[0] + moments[1]) * (1.0 + 1e-9), inertia,
+          "expected the inertia of a rigid body (each principal moment at most the sum of the "
+          "two others), got principal moments " + TripleText(moments) + " kg m^2");
+  Require(p.orientation.allFinite() && p.orientation.norm() <= lim.max_orientation_angle,
+          path + ".orientation",
+          "expected a rotation vector of angle <= " + Num(lim.max_orientation_angle) + " rad, got " +
+              TripleText(p.orientation));
+}
+
 }  // namespace
 
 const char* MassModelName(MassModel model) {
@@ -111,7 +178,7 @@ void ValidateRobot(const RobotDescription& r, const std::string& where) {
   Require(static_cast<int>(r.cables.size()) == n_cables, where + ".cables",
           "expected " + std::to_string(n_cables) + " entries (one per anchor), got " +
               std::to_string(r.cables.size()));
-  RequireInRange(r.ee_mass, lim.ee_mass, where + ".ee_mass");
+  RequireInRange(r.ee_mass, lim.ee_mass, where + (r.platform ? ".platform.mass" : ".ee_mass"));
   // Code may go beyond the file's limit by the validation's doubled-elements variant.
   Require(r.elements_per_cable >= 1 && r.elements_per_cable <= 2 * lim.max_elements_per_cable,
           where + ".elements_per_cable",
@@ -138,23 +205,121 @@ void ValidateRobot(const RobotDescription& r, const std::string& where) {
           "expected a number greater than min = " + Num(r.tension_min) + ", got " +
               Num(r.tension_max));
   RequireInRange(r.gravity, lim.gravity, where + ".gravity");
+  if (r.platform) ValidatePlatform(r, where);
+}
+
+Eigen::Matrix3d RotationFromVector(const Eigen::Vector3d& v) {
+  const double angle = v.norm();
+  if (angle == 0.0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
+}
+
+Eigen::Vector3d NominalPlatformPosition(const RobotDescription& r) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& a : r.anchors) centroid += a;
+  centroid /= std::max(1, r.num_cables());
+  double spread = 0.0;
+  for (const auto& a : r.anchors) spread += (a - centroid).head<2>().norm();
+  spread /= std::max(1, r.num_cables());
+  return centroid - Eigen::Vector3d(0.0, 0.0, 0.5 * spread);
+}
+
+void ValidatePlatformStructure(const RobotDescription& r, const std::string& where) {
+  if (!r.platform) return;
+  const int n_cables = r.num_cables();
+  Require(n_cables >= kRobotLimits.min_platform_cables, where + ".anchors",
+          "a rigid platform needs at least " + std::to_string(kRobotLimits.min_platform_cables) +
+              " cables (rank W = 6, docs/model.md §9), got " + std::to_string(n_cables));
+  for (int i = 0; i < n_cables; ++i) {
+    for (int j = 0; j < i; ++j) {
+      Require((r.platform->attachments[i] - r.platform->attachments[j]).norm() >
+                  kCoincidentAttachmentDistance,
+              where + ".platform.attachments[" + std::to_string(i) + "]",
+              "coincides with attachments[" + std::to_string(j) + "] (closer than " +
+                  Num(kCoincidentAttachmentDistance) + " m): every cable needs its own point");
+    }
+  }
+  // W (docs/model.md §9), column i = [u_i; r_i x u_i / rho], rho = max |b_i| so both halves
+  // are of order one and the rank test is scale free.
+  const RigidPlatform& p = *r.platform;
+  const Eigen::Vector3d position = NominalPlatformPosition(r);
+  const Eigen::Matrix3d R = RotationFromVector(p.orientation);
+  double rho = 0.0;
+  for (const auto& b : p.attachments) rho = std::max(rho, b.norm());
+  Eigen::MatrixXd W(6, n_cables);
+  for (int i = 0; i < n_cables; ++i) {
+    const Eigen::Vector3d lever = R * p.attachments[i];
+    const Eigen::Vector3d d = r.anchors[i] - (position + lever);
+    const Eigen::Vector3d u = d.norm() > 0 ? Eigen::Vector3d(d / d.norm()) : Eigen::Vector3d::Zero();
+    W.col(i) << u, (rho > 0 ? Eigen::Vector3d(lever.cross(u) / rho) : Eigen::Vector3d::Zero());
+  }
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(W).singularValues();
+  int rank = 0;
+  for (int k = 0; k < sigma.size(); ++k) rank += sigma[k] > kStructureRankTolerance * sigma[0] ? 1 : 0;
+  Require(rank == 6, where + ".platform.attachments",
+          "the structure matrix W has rank " + std::to_string(rank) + " < 6 at the nominal pose (G at " +
+              TripleText(position) + " m, orientation " + TripleText(p.orientation) +
+              " rad): the cable lines cannot balance every wrench (lines through one point or "
+              "meeting one line, docs/model.md §9)");
 }
 
 RobotDescription ParseRobotJson(const std::string& json_text, const std::string& where) {
   return detail::ParseRobotJsonValue(detail::ParseJsonText(json_text, where), where,
-                                     /*reject_unknown_keys=*/true);
+                                     /*reject_unknown_keys=*/true, /*allow_platform=*/true);
 }
 
+namespace {
+
+Eigen::Vector3d BoundedTriple(const JsonField& field, const RobotLimit& limit) {
+  field.RequireArraySize(3);
+  Eigen::Vector3d v;
+  for (std::size_t k = 0; k < 3; ++k) v[k] = Bounded(field[k], limit);
+  return v;
+}
+
+RigidPlatform ParsePlatform(bool strict, const JsonField& field, std::size_t n_cables,
+                            double* mass) {
+  const RobotLimits& lim = kRobotLimits;
+  RejectUnknownKeys(strict, field, {"mass", "inertia", "attachments", "orientation"});
+  RigidPlatform p;
+  *mass = Bounded(field["mass"], lim.ee_mass);
+  const JsonField inertia = field["inertia"];
+  inertia.RequireArraySize(3);
+  for (std::size_t r = 0; r < 3; ++r) p.inertia.row(r) = BoundedTriple(inertia[r], lim.inertia).transpose();
+  const JsonField attachments = field["attachments"];
+  attachments.RequireArraySize(n_cables);
+  for (std::size_t i = 0; i < n_cables; ++i) {
+    p.attachments.push_back(BoundedTriple(attachments[i], lim.attachment_coordinate));
+  }
+  if (auto orientation = field.Optional("orientation")) {
+    p.orientation = BoundedTriple(*orientation, RobotLimit{-lim.max_orientation_angle,
+                                                           lim.max_orientation_angle, "rad"});
+  }
+  return p;
+}
+
+}  // namespace
+
 RobotDescription detail::ParseRobotJsonValue(const json& document, const std::string& where,
-                                             bool reject_unknown_keys) {
+                                             bool reject_unknown_keys, bool allow_platform) {
   const RobotLimits& lim = kRobotLimits;
   const JsonField root(document, where);
   const bool strict = reject_unknown_keys;
-  RejectUnknownKeys(strict, root, {"format", "version", "name", "anchors", "ee_mass", "cable",
-                           "cable_overrides", "elements_per_cable", "mass_model", "rayleigh",
-                           "tension_limits", "gravity"});
+  RejectUnknownKeys(strict, root, {"format", "version", "name", "anchors", "ee_mass", "platform",
+                           "cable", "cable_overrides", "elements_per_cable", "mass_model",
+                           "rayleigh", "tension_limits", "gravity"});
   if (root["format"].String() != "cdpm-robot") root["format"].FailExpected("\"cdpm-robot\"");
-  if (root["version"].Integer(1) != 1) root["version"].FailExpected("1 (the only version)");
+  const int version = root["version"].Integer(1);
+  if (version != 1 && version != 2) {
+    root["version"].FailExpected("1 (point-mass EE) or 2 (rigid platform)");
+  }
+  if (version == 1 && root.Has("platform")) {
+    root["platform"].Fail("a version-1 robot has a point-mass EE (ee_mass); a platform needs \"version\": 2");
+  }
+  if (version == 2 && root.Has("ee_mass")) {
+    root["ee_mass"].Fail("a version-2 robot gives its mass as platform.mass");
+  }
+  if (version == 2 && !allow_platform) root["platform"].Fail(kPlatformsModesOnly);
 
   RobotDescription r;
   if (auto name = root.Optional("name")) r.name = name->String();
@@ -171,7 +336,11 @@ RobotDescription detail::ParseRobotJsonValue(const json& document, const std::st
     for (std::size_t k = 0; k < 3; ++k) a[k] = Bounded(anchor[k], lim.anchor_coordinate);
     r.anchors.push_back(a);
   }
-  r.ee_mass = Bounded(root["ee_mass"], lim.ee_mass);
+  if (version == 1) {
+    r.ee_mass = Bounded(root["ee_mass"], lim.ee_mass);
+  } else {
+    r.platform = ParsePlatform(strict, root["platform"], n_cables, &r.ee_mass);
+  }
   const JsonField cable = root["cable"];
   cable.RequireObject();
   RejectUnknownKeys(strict, cable, {"EA", "rho"});
@@ -218,6 +387,7 @@ RobotDescription detail::ParseRobotJsonValue(const json& document, const std::st
   }
   if (auto g = root.Optional("gravity")) r.gravity = Bounded(*g, lim.gravity);
   ValidateRobot(r, where);
+  ValidatePlatformStructure(r, where);
   return r;
 }
 
@@ -229,14 +399,16 @@ std::string CanonicalRobotJson(const RobotDescription& r) {
   json anchors = json::array(), cables = json::array();
   for (const auto& a : r.anchors) anchors.push_back({a.x(), a.y(), a.z()});
   for (const auto& c : r.cables) cables.push_back(CableJson(c));
-  const json canonical = {{"anchors", anchors},
-                          {"cables", cables},
-                          {"ee_mass", r.ee_mass},
-                          {"elements_per_cable", r.elements_per_cable},
-                          {"gravity", r.gravity},
-                          {"mass_model", MassModelName(r.mass_model)},
-                          {"rayleigh", {{"alpha", r.rayleigh_alpha}, {"beta", r.rayleigh_beta}}},
-                          {"tension_limits", {{"min", r.tension_min}, {"max", r.tension_max}}}};
+  json canonical = {{"anchors", anchors},
+                    {"cables", cables},
+                    {"ee_mass", r.ee_mass},
+                    {"elements_per_cable", r.elements_per_cable},
+                    {"gravity", r.gravity},
+                    {"mass_model", MassModelName(r.mass_model)},
+                    {"rayleigh", {{"alpha", r.rayleigh_alpha}, {"beta", r.rayleigh_beta}}},
+                    {"tension_limits", {{"min", r.tension_min}, {"max", r.tension_max}}}};
+  // Point-mass robots keep their version-1 text (and fingerprint) unchanged.
+  if (r.platform) canonical["platform"] = PlatformJson(*r.platform);
   return canonical.dump();  // std::map keys: sorted; numbers: shortest round trip
 }
 
@@ -263,16 +435,25 @@ std::string RobotToJson(const RobotDescription& r) {
   }
   // Ordered keys: the file reads in the documented order (format and version first).
   nlohmann::ordered_json out = {{"format", "cdpm-robot"},
-                                {"version", 1},
+                                {"version", r.platform ? 2 : 1},
                                 {"name", r.name},
-                                {"anchors", anchors},
-                                {"ee_mass", r.ee_mass},
-                                {"cable", CableJson(r.cables.front())},
+                                {"anchors", anchors}};
+  if (r.platform) {
+    const json platform = PlatformJson(*r.platform);
+    out["platform"] = {{"mass", r.ee_mass},
+                       {"inertia", platform["inertia"]},
+                       {"attachments", platform["attachments"]},
+                       {"orientation", platform["orientation"]}};
+  } else {
+    out["ee_mass"] = r.ee_mass;
+  }
+  const nlohmann::ordered_json rest = {{"cable", CableJson(r.cables.front())},
                                 {"elements_per_cable", r.elements_per_cable},
                                 {"mass_model", MassModelName(r.mass_model)},
                                 {"rayleigh", {{"alpha", r.rayleigh_alpha}, {"beta", r.rayleigh_beta}}},
                                 {"tension_limits", {{"min", r.tension_min}, {"max", r.tension_max}}},
                                 {"gravity", r.gravity}};
+  for (const auto& item : rest.items()) out[item.key()] = item.value();
   if (any_override) out["cable_overrides"] = overrides;
   return out.dump(2) + "\n";
 }

@@ -9,8 +9,10 @@ namespace cdpm::detail {
 
 // ParseRobotJson without the text step: same validation, same messages under `where`. A robot
 // file rejects unknown keys (ParseRobotJson), and so does the gain schedule for its embedded robot
-// (docs/schedule-format.md); `reject_unknown_keys` false accepts them.
+// (docs/schedule-format.md); `reject_unknown_keys` false accepts them. A version-2 robot (a rigid
+// platform) is refused unless `allow_platform`: a schedule cannot carry one in this version
+// ("rigid platforms are supported by modes only in this version").
 RobotDescription ParseRobotJsonValue(const nlohmann::json& document, const std::string& where,
-                                     bool reject_unknown_keys = false);
+                                     bool reject_unknown_keys = false, bool allow_platform = false);
 
 }  // namespace cdpm::detail

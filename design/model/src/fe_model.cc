@@ -10,6 +10,10 @@ namespace cdpm {
 
 FeModel::FeModel(RobotDescription robot) : robot_(std::move(robot)) {
   ValidateRobot(robot_);
+  // The point-mass model only; a version-2 robot is PlatformModel's (platform_model.h).
+  if (robot_.platform) {
+    throw InputError("robot.platform: rigid platforms are supported by modes only in this version");
+  }
   num_cables_ = robot_.num_cables();
   elements_per_cable_ = robot_.elements_per_cable;
   ee_dof_ = 3 * num_cables_ * (elements_per_cable_ - 1);

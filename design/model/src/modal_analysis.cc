@@ -41,6 +41,12 @@ Modes ComputeModes(const LinearModel& model) {
     modes.frequencies_hz[j] = lambda[j] < 0 ? -w : w;
     modes.ee_participation[j] = EeParticipation(model, modes.shapes.col(j));
   }
+  if (model.ee_num_dofs == 6) {
+    modes.ee_participation_rotational.resize(size);
+    for (int j = 0; j < size; ++j) {
+      modes.ee_participation_rotational[j] = EeRotationalParticipation(model, modes.shapes.col(j));
+    }
+  }
   return modes;
 }
 

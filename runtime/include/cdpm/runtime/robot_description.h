@@ -1,7 +1,10 @@
 #pragma once
-// The robot file (docs/robot-format.md): a point-mass CDPM with N >= 3 heavy cables.
-// The gain-schedule file embeds it, so the runtime owns its parsing and its fingerprint.
+// The robot file (docs/robot-format.md): a CDPM with N >= 3 heavy cables and a point-mass
+// end-effector (version 1), or N >= 6 cables and a rigid 6-DOF platform (version 2,
+// docs/model.md §9). The gain-schedule file embeds it, so the runtime owns its parsing and its
+// fingerprint.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,10 +17,19 @@ struct CableProperties {
   double mass_per_length = 0.0;  // rho [kg/m]
 };
 
+// The rigid platform of a version-2 robot (docs/model.md §9); its mass is RobotDescription::ee_mass.
+struct RigidPlatform {
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // I_G [kg m^2]: about the centre of mass G,
+                                                       // body frame, symmetric positive definite
+  std::vector<Eigen::Vector3d> attachments;  // b_i [m]: body frame, relative to G; N entries
+  Eigen::Vector3d orientation = Eigen::Vector3d::Zero();  // nominal R, rotation vector [rad]
+};
+
 struct RobotDescription {
   std::string name;                     // free text, not part of the fingerprint
   std::vector<Eigen::Vector3d> anchors;  // A_i [m], world frame, z up; N entries
-  double ee_mass = 0.0;                  // m [kg]
+  double ee_mass = 0.0;                  // m [kg]: the point mass, or the platform's mass
+  std::optional<RigidPlatform> platform;  // version 2; none: a point-mass EE (version 1)
   std::vector<CableProperties> cables;   // per cable, overrides already applied; N entries
   int elements_per_cable = 0;            // n >= 1
   MassModel mass_model = MassModel::kLumped;
@@ -48,6 +60,12 @@ struct RobotLimits {
   RobotLimit rayleigh_beta{0.0, 1.0, "s"};
   RobotLimit tension{0.0, 1e8, "N"};  // tension_limits.min and .max
   RobotLimit gravity{0.0, 100.0, "m/s^2"};
+  // Version 2 (platform): N >= 6 cables; every inertia entry and every eigenvalue of I_G; every
+  // attachment coordinate; the nominal orientation's angle |rotation vector|.
+  int min_platform_cables = 6;
+  RobotLimit inertia{-1e9, 1e9, "kg m^2"};
+  RobotLimit attachment_coordinate{-1e3, 1e3, "m"};
+  double max_orientation_angle = 3.141592653589793;  // [rad]
 };
 inline constexpr RobotLimits kRobotLimits{};
 
@@ -63,7 +81,21 @@ RobotDescription LoadRobotFile(const std::string& path);
 
 // Validates a description built in code (same limits; per-cable paths are "cables[i]", and
 // elements_per_cable may reach twice the file's limit, for the validation's refined variant).
+// For a platform: I_G symmetric (to 1e-12 relative), positive definite and a physical inertia
+// (each principal moment at most the sum of the two others), N attachments in range, the nominal
+// orientation's angle <= pi. These rules make the FE model well defined (a quadrifilar pendulum,
+// or every attachment at G, the point-mass limit, pass); a robot file must also pass
+// ValidatePlatformStructure.
 void ValidateRobot(const RobotDescription& robot, const std::string& where = "robot");
+// The rules of a version-2 robot file beyond ValidateRobot (no-op for a point mass): N >= 6, no
+// two attachments within 1e-6 m, and the structure matrix W (docs/model.md §9) of rank 6 at the nominal pose (NominalPlatformPosition,
+// the nominal orientation): attachment lines through one point or on one line are refused.
+void ValidatePlatformStructure(const RobotDescription& robot, const std::string& where = "robot");
+// The centre of mass of the nominal pose [m]: the anchors' centroid lowered by half the anchors'
+// mean horizontal distance from it (a generic point below the anchors, for the rank test only).
+Eigen::Vector3d NominalPlatformPosition(const RobotDescription& robot);
+// R = exp([v]x) of a rotation vector v [rad] (Rodrigues).
+Eigen::Matrix3d RotationFromVector(const Eigen::Vector3d& rotation_vector);
 
 // The canonical JSON of the physics (per-cable properties resolved, sorted keys, shortest
 // round-trip numbers; the name is left out). Two descriptions with equal physics give the same text.

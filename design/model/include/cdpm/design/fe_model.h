@@ -12,7 +12,8 @@ namespace cdpm {
 
 class FeModel final {
  public:
-  // Validates the robot (ValidateRobot); throws InputError naming the field.
+  // Validates the robot (ValidateRobot); throws InputError naming the field, and for a robot with
+  // a rigid platform (version 2: PlatformModel, platform_model.h, is its model).
   explicit FeModel(RobotDescription robot);
 
   const RobotDescription& robot() const { return robot_; }

@@ -12,6 +12,9 @@ struct Modes {
   Eigen::VectorXd frequencies_hz;
   Eigen::MatrixXd shapes;            // ndof × ndof, column j: mode j, mass-normalised (φᵀMφ = 1)
   Eigen::VectorXd ee_participation;  // π of every mode (ee_participation.h), in [0, 1]
+  // A rigid platform's rotational share of every mode (EeRotationalParticipation); empty for a
+  // point-mass EE.
+  Eigen::VectorXd ee_participation_rotational;
 };
 
 // A diagonal M uses M^{-1/2} K M^{-1/2} and a symmetric solver; otherwise the generalised one.
