@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "cdpm/design/fe_forces.h"
@@ -79,6 +80,8 @@ TEST(PlatformClosedForms, QuadrifilarTorsionBounceSwingAndRocking) {
   for (int j = 0; j < 6; ++j) {
     const double w2 = std::pow(2 * M_PI * modes.frequencies_hz[j], 2);
     EXPECT_NEAR(w2, expected[j], 1e-9 * expected[j]) << "mode " << j;
+    std::printf("quadrifilar mode %d: f = %.12g Hz, closed form %.12g Hz\n", j,
+                modes.frequencies_hz[j], std::sqrt(expected[j]) / (2 * M_PI));
     EXPECT_NEAR(modes.ee_participation[j], 1.0, 1e-12);  // massless cables: all platform
   }
   // The torsion mode is the one that turns about z: its rotational share is the whole energy.

@@ -208,7 +208,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "[-0.6, -0.1, 0.35], [-0.15, -0.5, 0.3], [0.4, -0.35, 0.15]]",
                  "[[0.6, 0, 0], [0.2, 0, 0], [-0.45, 0, 0], [-0.6, 0, 0], [-0.15, 0, 0], [0.4, 0, 0]]",
                  "robot.platform.attachments: the structure matrix W has rank 5 < 6 at the nominal pose "
-                 "(G at (0.8333333333333334, 0.08333333333333333, 3.110519660892728) m, orientation (0.05, -0.08, 0.3) rad): the cable "
+                 "(G at (0.19000000000000009, -0.20666666666666642, 5.336325988154397) m, orientation (0.05, -0.08, 0.3) rad): the cable "
                  "lines cannot balance every wrench (lines through one point or meeting one line, "
                  "docs/model.md §9)"},
         BadRobot{"one attachment missing", "[-0.15, -0.5, 0.3], [0.4, -0.35, 0.15]]", "[-0.15, -0.5, 0.3]]",
