@@ -75,7 +75,11 @@ TEST(ModesPlatform, OtherCommandsRefuseAPlatform) {
     const auto run = RunCdpmDesign(command + " --robot " + kPlatform);
     const std::string name = command.substr(0, command.find(' '));
     EXPECT_EQ(run.exit_code, 1) << command;
-    EXPECT_EQ(run.err, "cdpm-design " + name + ": error: " + expected) << command;
+    // The last line of stderr (synthesize announces its run first).
+    const std::string error = "cdpm-design " + name + ": error: " + expected;
+    ASSERT_GE(run.err.size(), error.size()) << command << ": " << run.err;
+    EXPECT_EQ(run.err.substr(run.err.size() - error.size()), error) << command;
+    EXPECT_EQ(run.err.find("error"), run.err.size() - error.size() + name.size() + 14) << run.err;
   }
 }
 
