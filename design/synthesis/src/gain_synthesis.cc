@@ -65,10 +65,18 @@ Gains ToPhysical(const Setup& setup, const Eigen::VectorXd& k) {
   return gains;
 }
 
+// min-vibration: the optimiser's tolerance on J/J(k₀) and on the gains (relative). J is used to
+// rank designs at 1e-2 (smoothing_max_loss) and its reduced-model value is itself 1e-3 off the
+// full model's, so iterating it to 1e-8 bought nothing but evaluations (docs/synthesis.md,
+// "Cost of the min-vibration goal").
+constexpr double kEnergyTolerance = 1e-6;
+
 NlpOutcome Solve(const Setup& setup, detail::Nlp& nlp, const Eigen::VectorXd& x0) {
   detail::NlpSettings settings;
   settings.max_iterations = setup.options.max_iterations;
-  settings.tolerance = setup.options.tolerance;
+  settings.tolerance = setup.options.goal == SynthesisGoal::kMinVibration
+                           ? std::max(setup.options.tolerance, kEnergyTolerance)
+                           : setup.options.tolerance;
   settings.cobyla_start = setup.options.nlopt_cobyla_start;
   return setup.options.solver == SolverBackend::kIpopt ? detail::SolveWithIpopt(nlp, x0, settings)
                                                        : detail::SolveWithNlopt(nlp, x0, settings);
@@ -106,9 +114,10 @@ GoalRun RunEpigraph(const Setup& setup, Spectrum* spectrum, const ProblemSpec& s
   return run;
 }
 
-// min-vibration: minimise J(k)/J(k0) from k0 (a strictly stable start).
+// min-vibration: minimise J(k)/J(k0) + μ ½‖k − k_w‖² / ‖k_w‖² from k0 (a strictly stable start),
+// with k_w the warm start (μ = 0 without one).
 GoalRun RunEnergy(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
-                  ProblemSpec spec, const Eigen::VectorXd& k0) {
+                  ProblemSpec spec, const Eigen::VectorXd& k0, const Eigen::VectorXd* anchor) {
   Eigen::MatrixXd K_T;
   Eigen::VectorXd K_L;
   setup.layout.Unpack(k0, &K_T, &K_L);
@@ -116,6 +125,10 @@ GoalRun RunEnergy(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energ
   spec.energy = energy;
   spec.energy_scale =
       energy->Evaluate(K_T, K_L, &j0, nullptr, nullptr) && j0 > 0.0 ? j0 : 1.0;
+  if (anchor != nullptr && setup.options.vibration_continuity > 0.0) {
+    spec.anchor = *anchor;
+    spec.anchor_weight = setup.options.vibration_continuity;
+  }
   SynthesisProblem problem(spectrum, setup.layout, spec);
   GoalRun run;
   run.outcome = Solve(setup, problem, k0);
@@ -162,16 +175,24 @@ bool MinimaAt(const Setup& setup, Spectrum* spectrum, const Eigen::VectorXd& k, 
 // force the (~20x more expensive) full-model continuation.
 struct FloorMargins {
   double damping = 0.0;
-  double decay = 0.0;  // [1/s]
+  double decay = 0.0;      // [1/s]
+  double stability = 0.0;  // added to stability_margin [1/s]
 };
 constexpr FloorMargins kReducedMargins{2e-3, 1e-2};
+// min-vibration: re-solves on the reduced model with margins corrected by the full model's
+// shortfall (SynthesizeGains), and the extra stability margin per round beyond the measured
+// full-model abscissa [1/s].
+constexpr int kMarginRounds = 3;
+constexpr double kStabilityMarginStep = 1e-3;
 
 GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
-                const Eigen::VectorXd& k0, FloorMargins margins) {
+                const Eigen::VectorXd& k0, FloorMargins margins,
+                const Eigen::VectorXd* anchor = nullptr) {
   SynthesisOptions o = setup.options;
   o.decay_min += margins.decay;
   o.damping_target += margins.damping;
   ProblemSpec spec = BaseSpec(setup);
+  spec.stability_margin += margins.stability;
   GoalRun run;
   switch (o.goal) {
     case SynthesisGoal::kMaxDamping: {
@@ -209,7 +230,7 @@ GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
       CDPM_DEMAND(energy != nullptr);
       spec.damping_floor = o.damping_target;
       spec.decay_floor = o.decay_min;
-      run = RunEnergy(setup, spectrum, energy, spec, k0);
+      run = RunEnergy(setup, spectrum, energy, spec, k0, anchor);
       break;
   }
   return run;
@@ -426,6 +447,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   const bool is_reduced = reduced.plant().num_states() < 2 * model.num_dofs();
 
   Eigen::VectorXd k0;
+  std::optional<Eigen::VectorXd> anchor;  // min-vibration's continuity term (RunEnergy)
   if (warm_start != nullptr) {
     warm_start->Validate(N, "warm_start");
     k0 = setup.layout.Pack(warm_start->K_T * setup.d_ref, warm_start->K_L);
@@ -442,23 +464,55 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     }());
     k0 = k0.cwiseMax(bounds.lower()).cwiseMin(bounds.upper());
   }
+  if (warm_start != nullptr) anchor = k0;
   // Reduced-model evaluations are cheap (0.06 ms vs 3.5 ms at the paper case): 3x the budget.
   Setup reduced_setup = setup;
   if (is_reduced) reduced_setup.options.max_iterations *= 3;
-  GoalRun run = RunGoal(reduced_setup, &reduced, reduced_j, k0,
-                        is_reduced ? kReducedMargins : FloorMargins{});
+  const Eigen::VectorXd* anchor_k = anchor ? &*anchor : nullptr;
+  FloorMargins margins = is_reduced ? kReducedMargins : FloorMargins{};
+  GoalRun run = RunGoal(reduced_setup, &reduced, reduced_j, k0, margins, anchor_k);
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
+  if (is_reduced && options.goal == SynthesisGoal::kMinVibration) {
+    // min-vibration drives the floors to be active at gains where the reduced model's ζ is up to
+    // 0.05 above the full model's (docs/synthesis.md, "Cost of the min-vibration goal"): add the
+    // full model's measured shortfall to the reduced margins and re-solve on the reduced model from
+    // there, before resorting to the (~100x dearer per evaluation) full-model continuation.
+    int iterations = run.iterations;
+    for (int round = 0; round < kMarginRounds; ++round) {
+      if (Violation(options, result.figures).empty() &&
+          result.status == SynthesisStatus::kConverged) {
+        break;
+      }
+      const ClosedLoopFigures& f = result.figures;
+      FloorMargins next = margins;
+      if (f.num_ee_modes > 0 && f.min_ee_damping < options.damping_target + kReducedMargins.damping) {
+        next.damping += options.damping_target + kReducedMargins.damping - f.min_ee_damping;
+      }
+      if (f.num_ee_modes > 0 && f.min_ee_decay < options.decay_min + kReducedMargins.decay) {
+        next.decay += options.decay_min + kReducedMargins.decay - f.min_ee_decay;
+      }
+      if (f.spectral_abscissa > -options.stability_margin) {
+        next.stability += f.spectral_abscissa + kStabilityMarginStep;
+      }
+      const bool tighter = next.damping > margins.damping || next.decay > margins.decay ||
+                           next.stability > margins.stability;
+      if (!tighter && result.status == SynthesisStatus::kConverged) break;
+      margins = next;
+      GoalRun again = RunGoal(reduced_setup, &reduced, reduced_j, run.k, margins, anchor_k);
+      iterations += again.iterations;
+      again.iterations = iterations;
+      run = again;
+      result = Finish(setup, run, reduced.decompositions(), "reduced model, corrected margins");
+    }
+  }
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
+    // min-vibration keeps the reduced model's J (within 1e-3 of the full model's, docs/synthesis.md)
+    // and takes only the constraints from the full model: the full 106-state Lyapunov solves
+    // were ~80 % of a continuation's cost ("Cost of the min-vibration goal").
     Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
-    std::optional<EnergyEvaluator> full_energy;
-    if (options.goal == SynthesisGoal::kMinVibration) {
-      full_energy.emplace(model, full.plant(), actuator, options.vibration,
-                          options.nominal_length_rate);
-    }
-    GoalRun polish = RunGoal(setup, &full, full_energy ? &*full_energy : nullptr, run.k,
-                             FloorMargins{});
+    GoalRun polish = RunGoal(setup, &full, reduced_j, run.k, FloorMargins{}, anchor_k);
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");

@@ -42,6 +42,8 @@ void SynthesisOptions::Validate() const {
                          "must be finite and >= leak_min");
   RequireSynthesisOption(finite(tie_tolerance) && tie_tolerance >= 0.0, "tie_tolerance",
                          tie_tolerance, "must be >= 0");
+  RequireSynthesisOption(finite(vibration_continuity) && vibration_continuity >= 0.0,
+                         "vibration_continuity", vibration_continuity, "must be >= 0");
   RequireSynthesisOption(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
   RequireSynthesisOption(finite(tolerance) && tolerance > 0.0 && tolerance < 1.0, "tolerance",
                          tolerance, "must be in (0, 1)");

@@ -216,6 +216,12 @@ bool SynthesisProblem::Evaluate(const Eigen::VectorXd& x, double* f, Eigen::Vect
     if (!spec_.energy->Evaluate(K_T_, K_L_, &j, &dK_T, &dK_L)) return false;
     *f = j / spec_.energy_scale;
     grad_f->head(n_k) = layout_.Pack(dK_T, dK_L) / spec_.energy_scale;
+    if (spec_.anchor_weight > 0.0 && spec_.anchor.size() == n_k) {
+      const double scale2 = std::max(spec_.anchor.squaredNorm(), 1.0);
+      const Eigen::VectorXd d = k - spec_.anchor;
+      *f += 0.5 * spec_.anchor_weight * d.squaredNorm() / scale2;
+      grad_f->head(n_k) += spec_.anchor_weight * d / scale2;
+    }
   } else if (spec_.minimise_norm) {
     const double scale2 = spec_.norm_scale * spec_.norm_scale;
     *f = 0.5 * k.squaredNorm() / scale2;

@@ -67,6 +67,10 @@ struct SynthesisOptions {
   // the sample's nominal length rates L̇_nom [m/s] (N; empty: no start direction), which the
   // schedule design sets per sample.
   VibrationWeights vibration;
+  // kMinVibration with a warm start k_w: μ of the continuity term μ ½‖k − k_w‖² / ‖k_w‖² added
+  // to J/J(k₀), which keeps neighbouring samples on one branch of the flat H2 optimum
+  // (docs/synthesis.md, "Gain continuity of the min-vibration goal"); 0: none.
+  double vibration_continuity = 0.1;
   Eigen::VectorXd nominal_length_rate;
 
   // Throws InputError "synthesis.<field> = <value>: <rule>" for the first broken rule.
