@@ -9,6 +9,8 @@
 
 #include "cdpm/design/vibration_energy.h"
 #include "first_order_plant.h"
+#include "spectrum.h"
+#include "synthesis_problem.h"
 #include "support/finite_difference.h"
 #include "support/matrix_compare.h"
 #include "synthesis/synthesis_test_models.h"
@@ -71,6 +73,60 @@ TEST_P(EnergyGradientTest, MatchesCentralDifferences) {
   analytic << Eigen::Map<const Eigen::VectorXd>(dK_T.data(), N * N), dK_L;
   if (!rate) analytic.tail(N).setZero();  // K_L does not enter the length loop
   EXPECT_TRUE(testing::MatricesNear(analytic.transpose(), fd, 1e-6));
+}
+
+// The min-vibration objective of the synthesis problem with the continuity term toward a warm
+// start, J/J_s + μ ½‖k − k_w‖² / ‖k_w‖² (synthesis_problem.h), against central differences.
+TEST(EnergyObjectiveTest, ContinuityTermGradientMatchesCentralDifferences) {
+  const LinearModel model = testing::PaperLinearModel({1.0, -0.6, 0.3}, 2, 1e-4);
+  const int N = model.num_cables();
+  const double d_ref = model.feedthrough.cwiseAbs().mean();
+  const ActuatorModel actuator{ActuatorKind::kRate, 0.0};
+  Spectrum spectrum(model, ModalPlant(model, {}, 1.0 / d_ref), actuator);
+  EnergyEvaluator evaluator(model, spectrum.plant(), actuator, VibrationWeights{},
+                            Eigen::Vector4d(0.1, -0.2, 0.05, 0.15));
+  GainLayout layout;
+  layout.num_cables = N;
+  layout.leak_free = true;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> noise(-1.0, 1.0);
+  Eigen::MatrixXd K_T = -20.0 * Eigen::MatrixXd::Identity(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) K_T(i, j) += 4.0 * noise(random);
+  const Eigen::VectorXd K_L = Eigen::VectorXd::Constant(N, 3.0);
+  const Eigen::VectorXd x = layout.Pack(K_T, K_L);
+  Eigen::VectorXd anchor = x;
+  for (int i = 0; i < anchor.size(); ++i) anchor(i) += 3.0 * noise(random);
+  ProblemSpec spec;
+  spec.damping_floor = 0.3;
+  spec.decay_floor = 0.5;
+  spec.participation_min = 0.05;
+  spec.energy = &evaluator;
+  spec.energy_scale = 1e-3;
+  spec.anchor = anchor;
+  spec.anchor_weight = 0.1;
+  SynthesisProblem problem(&spectrum, layout, spec);
+  double f = NAN;
+  Eigen::VectorXd grad, c;
+  Eigen::MatrixXd jac;
+  ASSERT_TRUE(problem.Evaluate(x, &f, &grad, &c, &jac));
+  // Without the term the objective is J/J_s alone: the term's value is what it says.
+  ProblemSpec plain = spec;
+  plain.anchor_weight = 0.0;
+  SynthesisProblem without(&spectrum, layout, plain);
+  double f0 = NAN;
+  Eigen::VectorXd grad0;
+  ASSERT_TRUE(without.Evaluate(x, &f0, &grad0, &c, &jac));
+  EXPECT_NEAR(f - f0, 0.05 * (x - anchor).squaredNorm() / anchor.squaredNorm(), 1e-12 * f);
+  auto cost = [&](const Eigen::VectorXd& y) {
+    double value = NAN;
+    Eigen::VectorXd g, cy;
+    Eigen::MatrixXd jy;
+    EXPECT_TRUE(problem.Evaluate(y, &value, &g, &cy, &jy));
+    return Eigen::VectorXd::Constant(1, value);
+  };
+  EXPECT_TRUE(testing::MatricesNear(grad.transpose(), testing::CentralDifferences(cost, x), 1e-6));
+  EXPECT_GT((grad - grad0).norm(), 1e-3 * grad.norm());  // the term is really in the gradient
 }
 
 INSTANTIATE_TEST_SUITE_P(

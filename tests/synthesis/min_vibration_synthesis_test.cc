@@ -2,6 +2,7 @@
 // the constraints met on the full model's independent figures, and a smaller vibration energy
 // than the max-damping design and the decentralised start.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,39 @@ TEST_P(MinVibrationTest, BeatsMaxDampingOnTheEnergyAndMeetsTheFloors) {
               scan.vibration_energy);
   EXPECT_LT(j, j_damping);
   EXPECT_LT(j, scan.vibration_energy);
+}
+
+// The continuity term (SynthesisOptions::vibration_continuity): warm-started at the next sample of
+// the circle (9° on) from the first sample's gains, the design with the term stays nearer the
+// warm start than the one without, meets the same floors, and gives up little energy.
+TEST(MinVibrationContinuityTest, KeepsTheWarmStartedSampleNearItsStart) {
+  const double a = 2.0 * M_PI / 40.0;
+  const LinearModel first = testing::PaperLinearModel({1.0, 0.0, 0.0}, 5, 1e-5);
+  const LinearModel next = testing::PaperLinearModel({std::cos(a), std::sin(a), 0.0}, 5, 1e-5);
+  SynthesisOptions options;
+  options.goal = SynthesisGoal::kMinVibration;
+  options.damping_target = kMinVibrationDampingFloor;
+  options.decay_min = kMinVibrationDecayFloor;
+  options.nominal_length_rate = Eigen::Vector4d(0.12, -0.3, 0.25, -0.05);
+  const SynthesisResult start = SynthesizeGains(first, ActuatorModel{}, options);
+  ASSERT_EQ(start.status, SynthesisStatus::kConverged) << start.message;
+  SynthesisOptions free = options;
+  free.vibration_continuity = 0.0;
+  const SynthesisResult with = SynthesizeGains(next, ActuatorModel{}, options, &start.gains);
+  const SynthesisResult without = SynthesizeGains(next, ActuatorModel{}, free, &start.gains);
+  ASSERT_EQ(with.status, SynthesisStatus::kConverged) << with.message;
+  ASSERT_EQ(without.status, SynthesisStatus::kConverged) << without.message;
+  auto distance = [&](const SynthesisResult& r) {
+    const double d = next.feedthrough.cwiseAbs().mean();
+    return std::hypot((r.gains.K_T - start.gains.K_T).norm() * d, (r.gains.K_L - start.gains.K_L).norm());
+  };
+  std::printf("continuity: distance to the warm start %.4g (mu = %.3g) vs %.4g (mu = 0); J %.5g vs %.5g\n",
+              distance(with), options.vibration_continuity, distance(without), with.vibration_energy,
+              without.vibration_energy);
+  EXPECT_LE(distance(with), distance(without));
+  EXPECT_GE(with.figures.min_ee_damping, options.damping_target * (1 - 1e-6));
+  EXPECT_GE(with.figures.min_ee_decay, options.decay_min * (1 - 1e-6));
+  EXPECT_LE(with.vibration_energy, 1.1 * without.vibration_energy);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, MinVibrationTest,

@@ -472,6 +472,11 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   FloorMargins margins = is_reduced ? kReducedMargins : FloorMargins{};
   GoalRun run = RunGoal(reduced_setup, &reduced, reduced_j, k0, margins, anchor_k);
   SynthesisResult result = Finish(setup, run, reduced.decompositions(), is_reduced ? "reduced model" : "full model");
+  // The full-model continuation cannot start where the full model is unstable (J undefined):
+  // min-vibration then starts it from the last reduced solution the full model found stable,
+  // else from k0.
+  Eigen::VectorXd continuation_start = k0;
+  if (result.figures.stable) continuation_start = run.k;
   if (is_reduced && options.goal == SynthesisGoal::kMinVibration) {
     // min-vibration drives the floors to be active at gains where the reduced model's ζ is up to
     // 0.05 above the full model's (docs/synthesis.md, "Cost of the min-vibration goal"): add the
@@ -503,16 +508,25 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
       again.iterations = iterations;
       run = again;
       result = Finish(setup, run, reduced.decompositions(), "reduced model, corrected margins");
+      if (result.figures.stable) continuation_start = run.k;
     }
   }
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
-    // min-vibration keeps the reduced model's J (within 1e-3 of the full model's, docs/synthesis.md)
-    // and takes only the constraints from the full model: the full 106-state Lyapunov solves
-    // were ~80 % of a continuation's cost ("Cost of the min-vibration goal").
+    // min-vibration's J on the full model too: the reduced model's J does not see the modes it
+    // lacks approach instability (measured: a continuation on it ended at abscissa −1e-6 1/s with
+    // the full model's J 70x the chain's, docs/synthesis.md "Cost of the min-vibration goal").
     Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
-    GoalRun polish = RunGoal(setup, &full, reduced_j, run.k, FloorMargins{}, anchor_k);
+    std::optional<EnergyEvaluator> full_energy;
+    if (options.goal == SynthesisGoal::kMinVibration) {
+      full_energy.emplace(model, full.plant(), actuator, options.vibration,
+                          options.nominal_length_rate);
+    }
+    const Eigen::VectorXd& from =
+        options.goal == SynthesisGoal::kMinVibration ? continuation_start : run.k;
+    GoalRun polish = RunGoal(setup, &full, full_energy ? &*full_energy : nullptr, from,
+                             FloorMargins{}, anchor_k);
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");

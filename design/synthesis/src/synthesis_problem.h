@@ -45,9 +45,8 @@ struct ProblemSpec {
   double stability_margin = 1e-6;        // max Re λ <= −margin, all modes [1/s]
   bool minimise_norm = false;            // objective ½‖k‖² / norm_scale² (else −t)
   double norm_scale = 1.0;
-  // Objective J(k) / energy_scale (min-vibration, energy_evaluator.h) when non-null; its plant
-  // must have the spectrum's gain units (the reduced plant's J with the full spectrum is the
-  // full-model continuation's). A point that is not strictly stable (on either) is not evaluable.
+  // Objective J(k) / energy_scale (min-vibration, energy_evaluator.h) when non-null; it must
+  // realise the same plant as the spectrum. A point that is not strictly stable is not evaluable.
   EnergyEvaluator* energy = nullptr;
   double energy_scale = 1.0;
   // With the energy objective: + anchor_weight · ½‖k − anchor‖² / max(‖anchor‖, 1)² (the
