@@ -49,6 +49,10 @@ struct ProblemSpec {
   // realise the same plant as the spectrum. A point that is not strictly stable is not evaluable.
   EnergyEvaluator* energy = nullptr;
   double energy_scale = 1.0;
+  // With the energy objective: + anchor_weight · ½‖k − anchor‖² / max(‖anchor‖, 1)² (the
+  // min-vibration continuity term toward the warm start; empty anchor or weight 0: none).
+  Eigen::VectorXd anchor;
+  double anchor_weight = 0.0;
   double participation_min = 0.2;
   double gain_bound = 100.0;             // |k_T,ij| <= bound
   double leak_min = 0.0, leak_max = 0.0; // bounds of free K_L entries
