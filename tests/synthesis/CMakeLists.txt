@@ -2,3 +2,4 @@ cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::synthesis)
 # The gradient test checks the private synthesis problem (design/synthesis/src) directly.
 target_include_directories(synthesis_problem_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(energy_evaluator_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
+target_include_directories(sensor_set_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)

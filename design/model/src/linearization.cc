@@ -3,6 +3,7 @@
 #include "cdpm/design/cable_element.h"
 #include "cdpm/design/fe_forces.h"
 #include "cdpm/design/nominal_point.h"
+#include "cdpm/design/sensor_outputs.h"
 #include "cdpm/runtime/demand.h"
 
 namespace cdpm {
@@ -50,6 +51,9 @@ LinearModel Linearize(const FeModel& model, const Equilibrium& equilibrium) {
     }
     column /= n;  // l_i = L_i/n
   }
+  const SensorOutputs anchor = ComputeSensorOutputs(model, equilibrium, SensorSet{false, true, false});
+  lm.anchor_output = anchor.position.topRows(N);
+  lm.anchor_feedthrough = anchor.length.topRows(N).diagonal();
   return lm;
 }
 

@@ -1,7 +1,10 @@
 #include "cdpm/design/sensor_outputs.h"
 
 #include "cdpm/design/cable_element.h"
+#include <algorithm>
+
 #include "cdpm/runtime/demand.h"
+#include "cdpm/runtime/input_error.h"
 
 namespace cdpm {
 namespace detail {
@@ -31,6 +34,45 @@ std::string SensorSet::Name() const {
   name += "winch";
   if (ee_velocity) name += "+ee-velocity";
   return name;
+}
+
+std::string SensorSet::ListName() const {
+  std::string name;
+  auto add = [&](bool on, const char* what) {
+    if (!on) return;
+    if (!name.empty()) name += ",";
+    name += what;
+  };
+  add(ee_tension, "ee-tension");
+  add(anchor_tension, "anchor-tension");
+  add(ee_velocity, "ee-velocity");
+  return name;
+}
+
+SensorSet SensorSetFromList(const std::string& list, const std::string& where) {
+  SensorSet set{false, false, false};
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    const std::string item = list.substr(begin, end - begin);
+    bool* flag = item == "ee-tension"       ? &set.ee_tension
+                 : item == "anchor-tension" ? &set.anchor_tension
+                 : item == "ee-velocity"    ? &set.ee_velocity
+                                            : nullptr;
+    if (flag == nullptr) {
+      throw InputError(where + " = \"" + list + "\": unknown sensor \"" + item +
+                       "\" (expected ee-tension, anchor-tension, ee-velocity, comma-separated)");
+    }
+    if (*flag) throw InputError(where + " = \"" + list + "\": \"" + item + "\" listed twice");
+    *flag = true;
+    if (end == list.size()) break;
+    begin = end + 1;
+  }
+  if (!set.ee_tension) {
+    throw InputError(where + " = \"" + list +
+                     "\": must include ee-tension (every sensor set measures the EE-end tensions)");
+  }
+  return set;
 }
 
 Eigen::MatrixXd SensorOutputs::RateStateMatrix() const {

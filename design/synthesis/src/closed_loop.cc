@@ -33,24 +33,69 @@ int ClosedLoopStateCount(int num_dofs, int num_cables, const ActuatorModel& actu
   return 2 * num_dofs + (actuator.winch_lag > 0.0 ? 2 : 1) * num_cables;
 }
 
+int NumMeasurements(const SensorSet& sensors, int num_cables) {
+  if (!sensors.ee_tension) {
+    throw InputError("sensors: " + sensors.Name() +
+                     " has no EE-end tensions; every sensor set measures them (ee-tension)");
+  }
+  return num_cables * (sensors.anchor_tension ? 2 : 1) + (sensors.ee_velocity ? 3 : 0);
+}
+
+Eigen::MatrixXd Gains::Stacked() const {
+  if (K_A.size() == 0 && K_V.size() == 0) return K_T;
+  const int N = num_cables();
+  Eigen::MatrixXd stacked(N, K_T.cols() + K_A.cols() + K_V.cols());
+  stacked.leftCols(K_T.cols()) = K_T;
+  if (K_A.size() > 0) stacked.middleCols(K_T.cols(), K_A.cols()) = K_A;
+  if (K_V.size() > 0) stacked.rightCols(K_V.cols()) = K_V;
+  return stacked;
+}
+
+void UnstackGains(const SensorSet& sensors, const Eigen::MatrixXd& stacked, Gains* gains) {
+  const int N = static_cast<int>(stacked.rows());
+  CDPM_DEMAND(stacked.cols() == NumMeasurements(sensors, N));
+  gains->K_T = stacked.leftCols(N);
+  gains->K_A.resize(0, 0);
+  gains->K_V.resize(0, 0);
+  if (sensors.anchor_tension) gains->K_A = stacked.middleCols(N, N);
+  if (sensors.ee_velocity) gains->K_V = stacked.rightCols(3);
+}
+
 void Gains::Validate(int N, const char* where) const {
   auto fail = [&](const std::string& what) {
     throw InputError(std::string(where) + "." + what);
   };
-  if (K_T.rows() != N || K_T.cols() != N) {
-    fail("K_T: expected " + std::to_string(N) + " × " + std::to_string(N) + ", got " +
-         std::to_string(K_T.rows()) + " × " + std::to_string(K_T.cols()));
-  }
+  auto require_finite = [&](const Eigen::MatrixXd& m, const char* name) {
+    for (int i = 0; i < m.rows(); ++i) {
+      for (int j = 0; j < m.cols(); ++j) {
+        if (!std::isfinite(m(i, j))) {
+          fail(std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(j) +
+               "]: not a finite number");
+        }
+      }
+    }
+  };
+  auto require_shape = [&](const Eigen::MatrixXd& m, const char* name, int cols) {
+    if (m.rows() != N || m.cols() != cols) {
+      fail(std::string(name) + ": expected " + std::to_string(N) + " × " + std::to_string(cols) +
+           ", got " + std::to_string(m.rows()) + " × " + std::to_string(m.cols()));
+    }
+  };
+  require_shape(K_T, "K_T", N);
   if (K_L.size() != N) {
     fail("K_L: expected " + std::to_string(N) + " entries, got " + std::to_string(K_L.size()));
   }
+  require_finite(K_T, "K_T");
   for (int i = 0; i < N; ++i) {
-    for (int j = 0; j < N; ++j) {
-      if (!std::isfinite(K_T(i, j))) {
-        fail("K_T[" + std::to_string(i) + "][" + std::to_string(j) + "]: not a finite number");
-      }
-    }
     if (!std::isfinite(K_L(i))) fail("K_L[" + std::to_string(i) + "]: not a finite number");
+  }
+  if (K_A.size() != 0 || K_A.rows() != 0) {
+    require_shape(K_A, "K_A", N);
+    require_finite(K_A, "K_A");
+  }
+  if (K_V.size() != 0 || K_V.rows() != 0) {
+    require_shape(K_V, "K_V", 3);
+    require_finite(K_V, "K_V");
   }
 }
 
@@ -59,8 +104,8 @@ Eigen::MatrixXd ClosedLoopMatrix(const LinearModel& model, const ActuatorModel& 
   actuator.Validate();
   gains.Validate(model.num_cables());
   Eigen::MatrixXd a_cl;
-  if (!detail::AssembleClosedLoop(detail::PhysicalPlant(model), actuator, gains.K_T, gains.K_L,
-                                  &a_cl)) {
+  if (!detail::AssembleClosedLoop(detail::PhysicalPlant(model, gains.sensors()), actuator,
+                                  gains.Stacked(), gains.K_L, &a_cl)) {
     throw InputError("gains.K_T: I + K_T D is singular (length actuator), no closed loop");
   }
   return a_cl;

@@ -63,7 +63,7 @@ EnergyEvaluator::EnergyEvaluator(const LinearModel& model, const FirstOrderPlant
   }
 
   if (actuator_.kind == ActuatorKind::kRate) {
-    tension_.setZero(N, num_states_);
+    tension_.setZero(plant_.C.rows(), num_states_);
     tension_.leftCols(np) = plant_.C;
     tension_.middleCols(rows_.length_state, N) = plant_.D;
   } else {
@@ -121,7 +121,8 @@ bool EnergyEvaluator::Evaluate(const Eigen::MatrixXd& K_T, const Eigen::VectorXd
   }
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
   const Eigen::PartialPivLU<Eigen::MatrixXd> i_gd(I + K_T * plant_.D);
-  const Eigen::PartialPivLU<Eigen::MatrixXd> i_dg(I + plant_.D * K_T);
+  const int m = static_cast<int>(plant_.D.rows());  // measurements
+  const Eigen::PartialPivLU<Eigen::MatrixXd> i_dg(Eigen::MatrixXd::Identity(m, m) + plant_.D * K_T);
   const Eigen::MatrixXd h = i_gd.solve(K_T);
   const double w = (weights_.rate * weights_.rate + weights_.offset * weights_.offset) * unit * unit;
   const Eigen::MatrixXd cs = plant_.C * s;  // N × n_p

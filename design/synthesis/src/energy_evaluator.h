@@ -32,7 +32,7 @@ class EnergyEvaluator final {
                   const ActuatorModel& actuator, const VibrationWeights& weights,
                   const Eigen::VectorXd& length_rate);
 
-  // J at K_T (N × N), K_L (N) in the plant's units; with dK_T, dK_L non-null also dJ/dK_T and
+  // J at K_T (N × m: the stacked gain on the plant's measurements), K_L (N) in the plant's units; with dK_T, dK_L non-null also dJ/dK_T and
   // dJ/dK_L. Returns false if A is not strictly stable or the Lyapunov equations are singular.
   bool Evaluate(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L, double* j,
                 Eigen::MatrixXd* dK_T, Eigen::VectorXd* dK_L);
@@ -49,7 +49,7 @@ class EnergyEvaluator final {
   int num_states_ = 0;
   Eigen::MatrixXd x0_;       // n_s × m
   Eigen::MatrixXd ee_;       // 3 × n_p: Δx_EE of the plant state
-  Eigen::MatrixXd tension_;  // N × n_s: ΔT = [C, D, 0] s (rate); N × n_p, C (length)
+  Eigen::MatrixXd tension_;  // m × n_s: y = [C, D, 0] s (rate); m × n_p, C (length)
   Eigen::MatrixXd a_cl_;
 };
 

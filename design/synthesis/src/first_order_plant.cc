@@ -10,12 +10,51 @@
 
 #include "cdpm/design/ee_participation.h"
 #include "cdpm/runtime/demand.h"
+#include "cdpm/runtime/input_error.h"
 
 namespace cdpm::detail {
 
-FirstOrderPlant PhysicalPlant(const LinearModel& model) {
+MeasuredRows MeasuredRowsOf(const LinearModel& model, const SensorSet& sensors) {
   const int n = model.num_dofs();
   const int N = model.num_cables();
+  const int m = NumMeasurements(sensors, N);
+  MeasuredRows rows;
+  if (!sensors.anchor_tension && !sensors.ee_velocity) {  // the paper's set: the model as it is
+    rows.position = model.output;
+    rows.velocity = Eigen::MatrixXd::Zero(N, n);
+    rows.length = model.feedthrough.asDiagonal();
+    return rows;
+  }
+  rows.position.setZero(m, n);
+  rows.velocity.setZero(m, n);
+  rows.length.setZero(m, N);
+  rows.position.topRows(N) = model.output;
+  rows.length.topRows(N).diagonal() = model.feedthrough;
+  int row = N;
+  if (sensors.anchor_tension) {
+    if (model.anchor_output.rows() != N || model.anchor_output.cols() != n ||
+        model.anchor_feedthrough.size() != N) {
+      throw InputError(
+          "sensors: anchor-tension needs the model's anchor-end tension rows (Linearize fills "
+          "them); this linear model has none");
+    }
+    rows.position.middleRows(row, N) = model.anchor_output;
+    rows.length.middleRows(row, N).diagonal() = model.anchor_feedthrough;
+    row += N;
+  }
+  if (sensors.ee_velocity) {
+    CDPM_DEMAND(model.ee_dof >= 0 && model.ee_dof + 3 <= n);
+    for (int a = 0; a < 3; ++a) rows.velocity(row + a, model.ee_dof + a) = 1.0;
+    row += 3;
+  }
+  CDPM_DEMAND(row == m);
+  return rows;
+}
+
+FirstOrderPlant PhysicalPlant(const LinearModel& model, const SensorSet& sensors) {
+  const int n = model.num_dofs();
+  const int N = model.num_cables();
+  const MeasuredRows measured = MeasuredRowsOf(model, sensors);
   const Eigen::LLT<Eigen::MatrixXd> mass(model.mass);
   CDPM_DEMAND(mass.info() == Eigen::Success);
   FirstOrderPlant plant;
@@ -25,18 +64,21 @@ FirstOrderPlant PhysicalPlant(const LinearModel& model) {
   plant.A.bottomRightCorner(n, n) = -mass.solve(model.damping);
   plant.B = Eigen::MatrixXd::Zero(2 * n, N);
   plant.B.bottomRows(n) = mass.solve(model.input);
-  plant.C = Eigen::MatrixXd::Zero(N, 2 * n);
-  plant.C.leftCols(n) = model.output;
-  plant.D = model.feedthrough.asDiagonal();
+  plant.C = Eigen::MatrixXd::Zero(measured.position.rows(), 2 * n);
+  plant.C.leftCols(n) = measured.position;
+  plant.C.rightCols(n) = measured.velocity;
+  plant.D = measured.length;
   plant.displacement = Eigen::MatrixXd::Zero(n, 2 * n);
   plant.displacement.leftCols(n).setIdentity();
   return plant;
 }
 
 FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selection,
-                           double length_unit) {
+                           double length_unit, const SensorSet& sensors) {
   const int n = model.num_dofs();
   const int N = model.num_cables();
+  const MeasuredRows measured = MeasuredRowsOf(model, sensors);
+  const Eigen::MatrixXd& output = measured.position;  // the tension rows (0 for velocity)
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(model.stiffness,
                                                                         model.mass);
   CDPM_DEMAND(modes.info() == Eigen::Success);
@@ -53,7 +95,7 @@ FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selec
       continue;
     }
     const double coupling =
-        (model.output * all.col(i)).norm() * (model.input.transpose() * all.col(i)).norm() /
+        (output * all.col(i)).norm() * (model.input.transpose() * all.col(i)).norm() /
         (omega2(i) * d_ref);
     if (coupling >= selection.coupling_min ||
         EeParticipation(model, all.col(i)) >= selection.participation_keep) {
@@ -78,11 +120,12 @@ FirstOrderPlant ModalPlant(const LinearModel& model, const ModalSelection& selec
   plant.A.bottomRightCorner(r, r) = -phi.transpose() * model.damping * phi;
   plant.B = Eigen::MatrixXd::Zero(2 * r, N);
   plant.B.bottomRows(r) = length_unit * (phi.transpose() * model.input);
-  plant.C = Eigen::MatrixXd::Zero(N, 2 * r);
-  plant.C.leftCols(r) = model.output * phi * omega.cwiseInverse().asDiagonal();
-  Eigen::MatrixXd d = model.feedthrough.asDiagonal();
+  plant.C = Eigen::MatrixXd::Zero(output.rows(), 2 * r);
+  plant.C.leftCols(r) = output * phi * omega.cwiseInverse().asDiagonal();
+  if (sensors.ee_velocity) plant.C.rightCols(r) = (measured.velocity * phi) / length_unit;
+  Eigen::MatrixXd d = measured.length;
   for (int i : quasi_static) {
-    d += (model.output * all.col(i)) * (all.col(i).transpose() * model.input) / omega2(i);
+    d += (output * all.col(i)) * (all.col(i).transpose() * model.input) / omega2(i);
   }
   plant.D = length_unit * d;
   plant.displacement = Eigen::MatrixXd::Zero(n, 2 * r);

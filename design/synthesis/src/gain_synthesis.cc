@@ -40,13 +40,16 @@ struct Setup {
   SynthesisOptions options;
   double d_ref = 1.0;
   GainLayout layout;
+  // Per column of the stacked gain: k̂ = K · column_scale (d_ref for the tension columns, 1 for
+  // the EE velocity's, whose plant rows are scaled instead; first_order_plant.h).
+  Eigen::VectorXd column_scale;
 };
 
 Setup MakeSetup(const LinearModel& model, const ActuatorModel& actuator,
                 const SynthesisOptions& options) {
   options.Validate();
   actuator.Validate();
-  Setup setup{model, actuator, options, 1.0, GainLayout{}};
+  Setup setup{model, actuator, options, 1.0, GainLayout{}, Eigen::VectorXd()};
   CDPM_DEMAND(model.num_cables() > 0 && model.feedthrough.size() == model.num_cables());
   setup.d_ref = model.feedthrough.cwiseAbs().mean();
   CDPM_DEMAND(setup.d_ref > 0.0);
@@ -55,14 +58,45 @@ Setup MakeSetup(const LinearModel& model, const ActuatorModel& actuator,
   setup.layout.structure = options.structure;
   setup.layout.leak_free = rate && options.leak_min < options.leak_max;
   setup.layout.leak_fixed = rate ? options.leak_min : 0.0;
+  setup.layout.anchor_tension = options.sensors.anchor_tension;
+  setup.layout.ee_velocity = options.sensors.ee_velocity;
+  setup.column_scale = Eigen::VectorXd::Constant(setup.layout.num_measurements(), setup.d_ref);
+  if (options.sensors.ee_velocity) setup.column_scale.tail(3).setOnes();
   return setup;
 }
 
 Gains ToPhysical(const Setup& setup, const Eigen::VectorXd& k) {
   Gains gains;
-  setup.layout.Unpack(k, &gains.K_T, &gains.K_L);
-  gains.K_T /= setup.d_ref;
+  Eigen::MatrixXd stacked;
+  setup.layout.Unpack(k, &stacked, &gains.K_L);
+  if (!setup.layout.anchor_tension && !setup.layout.ee_velocity) {
+    gains.K_T = stacked / setup.d_ref;  // the paper's set, as it always was
+    return gains;
+  }
+  stacked = stacked * setup.column_scale.cwiseInverse().asDiagonal();
+  UnstackGains(setup.options.sensors, stacked, &gains);
   return gains;
+}
+
+// The packed k of physical gains; blocks of the sensor set the gains lack start at 0.
+Eigen::VectorXd FromPhysical(const Setup& setup, const Gains& gains) {
+  const int N = setup.layout.num_cables;
+  if (!setup.layout.anchor_tension && !setup.layout.ee_velocity) {
+    return setup.layout.Pack(gains.K_T * setup.d_ref, gains.K_L);
+  }
+  Eigen::MatrixXd stacked = Eigen::MatrixXd::Zero(N, setup.layout.num_measurements());
+  stacked.leftCols(N) = gains.K_T;
+  if (setup.layout.anchor_tension && gains.K_A.size() > 0) stacked.middleCols(N, N) = gains.K_A;
+  if (setup.layout.ee_velocity && gains.K_V.size() > 0) stacked.rightCols(3) = gains.K_V;
+  return setup.layout.Pack(stacked * setup.column_scale.asDiagonal(), gains.K_L);
+}
+
+// The decentralised gain g·I on the EE-end tensions (plant units), nothing on the other sensors.
+Eigen::MatrixXd Decentralized(const GainLayout& layout, double g) {
+  const int N = layout.num_cables;
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(N, layout.num_measurements());
+  k.leftCols(N).diagonal().setConstant(g);
+  return k;
 }
 
 NlpOutcome Solve(const Setup& setup, detail::Nlp& nlp, const Eigen::VectorXd& x0) {
@@ -309,7 +343,7 @@ ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* en
   auto merit = [&](double g, bool* feasible) {
     ++evaluations;
     *feasible = false;
-    if (!spectrum->Decompose(g * Eigen::MatrixXd::Identity(N, N), K_L)) {
+    if (!spectrum->Decompose(Decentralized(setup.layout, g), K_L)) {
       return -std::numeric_limits<double>::infinity();
     }
     double damping = 1.0, decay = 1e4;
@@ -328,7 +362,7 @@ ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* en
     *feasible = violation == 0.0;
     double j = std::numeric_limits<double>::infinity();
     if (o.goal == SynthesisGoal::kMinVibration && *feasible &&
-        !energy->Evaluate(g * Eigen::MatrixXd::Identity(N, N), K_L, &j, nullptr, nullptr)) {
+        !energy->Evaluate(Decentralized(setup.layout, g), K_L, &j, nullptr, nullptr)) {
       j = std::numeric_limits<double>::infinity();
     }
     switch (o.goal) {
@@ -415,7 +449,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
                    detail::ModalPlant(model,
                                       {options.modal_cutoff_hz,
                                        options.modal_cutoff_hz > 0 ? options.modal_coupling_min : 0.0},
-                                      unit),
+                                      unit, options.sensors),
                    actuator);
   std::optional<EnergyEvaluator> reduced_energy;
   if (options.goal == SynthesisGoal::kMinVibration) {
@@ -428,11 +462,11 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   Eigen::VectorXd k0;
   if (warm_start != nullptr) {
     warm_start->Validate(N, "warm_start");
-    k0 = setup.layout.Pack(warm_start->K_T * setup.d_ref, warm_start->K_L);
+    k0 = FromPhysical(setup, *warm_start);
   } else {
     const double leak = std::clamp(2.0 * options.decay_min, options.leak_min, options.leak_max);
     const double g = ScanGain(setup, &reduced, reduced_j, leak).g;
-    k0 = setup.layout.Pack(g * Eigen::MatrixXd::Identity(N, N), Eigen::VectorXd::Constant(N, leak));
+    k0 = setup.layout.Pack(Decentralized(setup.layout, g), Eigen::VectorXd::Constant(N, leak));
   }
   {  // clamp into the bounds
     SynthesisProblem bounds(&reduced, setup.layout, [&] {
@@ -451,7 +485,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.
-    Spectrum full(model, detail::ModalPlant(model, {}, unit), actuator);
+    Spectrum full(model, detail::ModalPlant(model, {}, unit, options.sensors), actuator);
     std::optional<EnergyEvaluator> full_energy;
     if (options.goal == SynthesisGoal::kMinVibration) {
       full_energy.emplace(model, full.plant(), actuator, options.vibration,
@@ -473,6 +507,10 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
                                  "must be >= 0 [1/s]");
   setup.layout.structure = GainStructure::kDiagonal;
   setup.layout.leak_free = false;
+  // The baseline feeds back the EE-end tensions alone, whatever the options' sensor set.
+  setup.options.sensors = SensorSet{};
+  setup.layout.anchor_tension = setup.layout.ee_velocity = false;
+  setup.column_scale = Eigen::VectorXd::Constant(model.num_cables(), setup.d_ref);
   setup.layout.leak_fixed = actuator.kind == ActuatorKind::kRate ? leak : 0.0;
   Spectrum full(model, detail::ModalPlant(model, {}, 1.0 / setup.d_ref), actuator);
   std::optional<EnergyEvaluator> full_energy;

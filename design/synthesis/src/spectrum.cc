@@ -67,11 +67,11 @@ void Spectrum::Sensitivities(const std::vector<int>& which,
   for (size_t i = 0; i < which.size(); ++i) unit(modes_[which[i]].column, i) = 1.0;
   const Eigen::MatrixXcd left = lu.transpose().solve(unit);  // column i = u_kᵀ
 
-  Eigen::MatrixXcd i_gd, i_dg;  // (I + G D)⁻¹, (I + D G)⁻¹ (length; N × N)
+  Eigen::MatrixXcd i_gd, i_dg;  // (I + G D)⁻¹ (N × N), (I + D G)⁻¹ (m × m) (length)
   if (actuator_.kind == ActuatorKind::kLength) {
-    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
-    i_gd = (I + K_T_ * plant_.D).inverse().cast<std::complex<double>>();
-    i_dg = (I + plant_.D * K_T_).inverse().cast<std::complex<double>>();
+    const int m = static_cast<int>(plant_.D.rows());  // measurements (N for EE tensions alone)
+    i_gd = (Eigen::MatrixXd::Identity(N, N) + K_T_ * plant_.D).inverse().cast<std::complex<double>>();
+    i_dg = (Eigen::MatrixXd::Identity(m, m) + plant_.D * K_T_).inverse().cast<std::complex<double>>();
   }
   for (size_t i = 0; i < which.size(); ++i) {
     const Eigen::VectorXcd v = vectors_.col(modes_[which[i]].column);

@@ -24,7 +24,8 @@ struct SpectrumMode {
   int column = 0;                   // column of the eigenvector in the decomposition
 };
 
-// dλ/dK for one mode, in the plant's units: dK_T N × N, dK_L N (zero for length).
+// dλ/dK for one mode, in the plant's units: dK_T N × m (the stacked gain on the plant's m
+// measurements, first_order_plant.h), dK_L N (zero for length).
 struct EigenvalueSensitivity {
   Eigen::MatrixXcd dK_T;
   Eigen::VectorXcd dK_L;
@@ -42,7 +43,7 @@ class Spectrum final {
   // model: only its participation weights and ee_dof are read; it must outlive *this.
   Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator);
 
-  // Assembles and decomposes A_cl for K_T (N × N), K_L (N) in the plant's units.
+  // Assembles and decomposes A_cl for K_T (N × m, the stacked gain), K_L (N) in the plant's units.
   // Cost: one dense real eigen-decomposition with eigenvectors of the closed-loop size.
   // Returns false if the closed loop does not exist (length: I + K_T D singular) or the
   // decomposition failed.

@@ -49,6 +49,10 @@ void SynthesisOptions::Validate() const {
                          modal_cutoff_hz, "must be >= 0 [Hz] (0: full model)");
   RequireSynthesisOption(finite(modal_coupling_min) && modal_coupling_min >= 0.0,
                          "modal_coupling_min", modal_coupling_min, "must be >= 0");
+  if (!sensors.ee_tension) {
+    throw InputError("synthesis.sensors = " + sensors.ListName() +
+                     ": must include ee-tension (every sensor set measures the EE-end tensions)");
+  }
   vibration.Validate();
   if (!nominal_length_rate.allFinite()) {
     throw InputError("synthesis.nominal_length_rate: expected finite numbers [m/s]");

@@ -11,58 +11,69 @@ namespace cdpm::detail {
 
 int GainLayout::num_gains() const {
   const int N = num_cables;
-  return (structure == GainStructure::kFull ? N * N : N) + (leak_free ? N : 0);
+  const int tension_block = structure == GainStructure::kFull ? N * N : N;
+  return tension_block * (anchor_tension ? 2 : 1) + (ee_velocity ? 3 * N : 0) + (leak_free ? N : 0);
 }
+
+namespace {
+
+// Visits every free gain entry in the order of k (GainLayout): visit(row, column of K) for the
+// stacked gain, then visit(i, -1) for the leak entries.
+template <typename Visit>
+void ForEachGain(const GainLayout& layout, Visit&& visit) {
+  const int N = layout.num_cables;
+  const int tension_blocks = layout.anchor_tension ? 2 : 1;
+  for (int block = 0; block < tension_blocks; ++block) {
+    const int column0 = block * N;
+    for (int i = 0; i < N; ++i) {
+      if (layout.structure == GainStructure::kFull) {
+        for (int j = 0; j < N; ++j) visit(i, column0 + j);
+      } else {
+        visit(i, column0 + i);
+      }
+    }
+  }
+  if (layout.ee_velocity) {
+    const int column0 = tension_blocks * N;
+    for (int i = 0; i < N; ++i) {
+      for (int a = 0; a < 3; ++a) visit(i, column0 + a);
+    }
+  }
+  if (layout.leak_free) {
+    for (int i = 0; i < N; ++i) visit(i, -1);
+  }
+}
+
+}  // namespace
 
 void GainLayout::Unpack(const Eigen::VectorXd& k, Eigen::MatrixXd* K_T,
                         Eigen::VectorXd* K_L) const {
   const int N = num_cables;
-  K_T->setZero(N, N);
+  K_T->setZero(N, num_measurements());
+  if (!leak_free) K_L->setConstant(N, leak_fixed);
+  else K_L->resize(N);
   int p = 0;
-  for (int i = 0; i < N; ++i) {
-    if (structure == GainStructure::kFull) {
-      for (int j = 0; j < N; ++j) (*K_T)(i, j) = k(p++);
-    } else {
-      (*K_T)(i, i) = k(p++);
-    }
-  }
-  if (leak_free) {
-    *K_L = k.segment(p, N);
-  } else {
-    K_L->setConstant(N, leak_fixed);
-  }
+  ForEachGain(*this, [&](int i, int j) {
+    if (j >= 0) (*K_T)(i, j) = k(p++);
+    else (*K_L)(i) = k(p++);
+  });
 }
 
 Eigen::VectorXd GainLayout::Pack(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L) const {
-  const int N = num_cables;
+  CDPM_DEMAND(K_T.rows() == num_cables && K_T.cols() == num_measurements());
   Eigen::VectorXd k(num_gains());
   int p = 0;
-  for (int i = 0; i < N; ++i) {
-    if (structure == GainStructure::kFull) {
-      for (int j = 0; j < N; ++j) k(p++) = K_T(i, j);
-    } else {
-      k(p++) = K_T(i, i);
-    }
-  }
-  if (leak_free) k.segment(p, N) = K_L;
+  ForEachGain(*this, [&](int i, int j) { k(p++) = j >= 0 ? K_T(i, j) : K_L(i); });
   return k;
 }
 
 void GainLayout::Gradient(const EigenvalueSensitivity& s, std::complex<double> w,
                           double* out) const {
-  const int N = num_cables;
   auto project = [&](std::complex<double> d) { return (std::conj(w) * d).real(); };
   int p = 0;
-  for (int i = 0; i < N; ++i) {
-    if (structure == GainStructure::kFull) {
-      for (int j = 0; j < N; ++j) out[p++] = project(s.dK_T(i, j));
-    } else {
-      out[p++] = project(s.dK_T(i, i));
-    }
-  }
-  if (leak_free) {
-    for (int i = 0; i < N; ++i) out[p++] = project(s.dK_L(i));
-  }
+  ForEachGain(*this, [&](int i, int j) {
+    out[p++] = project(j >= 0 ? s.dK_T(i, j) : s.dK_L(i));
+  });
 }
 
 SynthesisProblem::SynthesisProblem(Spectrum* spectrum, GainLayout layout, ProblemSpec spec)

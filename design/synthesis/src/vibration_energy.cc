@@ -44,17 +44,18 @@ Eigen::MatrixXd DisturbanceDirections(const LinearModel& model, const ActuatorMo
 Eigen::MatrixXd PerformanceOutput(const LinearModel& model, const ActuatorModel& actuator,
                                   const Gains& gains, const VibrationWeights& weights) {
   gains.Validate(model.num_cables());
-  return detail::EnergyEvaluator(model, detail::PhysicalPlant(model), actuator, weights, {})
-      .PerformanceOutput(gains.K_T, gains.K_L);
+  return detail::EnergyEvaluator(model, detail::PhysicalPlant(model, gains.sensors()), actuator,
+                                 weights, {})
+      .PerformanceOutput(gains.Stacked(), gains.K_L);
 }
 
 double VibrationEnergy(const LinearModel& model, const ActuatorModel& actuator, const Gains& gains,
                        const VibrationWeights& weights, const Eigen::VectorXd& length_rate) {
   gains.Validate(model.num_cables());
-  detail::EnergyEvaluator evaluator(model, detail::PhysicalPlant(model), actuator, weights,
-                                    length_rate);
+  detail::EnergyEvaluator evaluator(model, detail::PhysicalPlant(model, gains.sensors()), actuator,
+                                    weights, length_rate);
   double j = 0.0;
-  if (!evaluator.Evaluate(gains.K_T, gains.K_L, &j, nullptr, nullptr)) {
+  if (!evaluator.Evaluate(gains.Stacked(), gains.K_L, &j, nullptr, nullptr)) {
     return std::numeric_limits<double>::infinity();
   }
   return j;

@@ -14,6 +14,11 @@ struct LinearModel {
   Eigen::MatrixXd input;        // B = ∂F/∂L: ndof × N [N/m] (one column per cable)
   Eigen::MatrixXd output;       // C = ∂T_ee/∂x: N × ndof [N/m], row i: last element of cable i
   Eigen::VectorXd feedthrough;  // diagonal of D = ∂T_ee/∂L: N [N/m], D_ii = −EA·Lc/(l_i²·n)
+  // The anchor-end tensions (a load cell at the winch; the first element of every cable), for the
+  // sensor sets that measure them (sensor_outputs.h): ∂T_anchor/∂x N × ndof [N/m] and the diagonal
+  // of ∂T_anchor/∂L, N [N/m]. Empty in a model built without them.
+  Eigen::MatrixXd anchor_output;
+  Eigen::VectorXd anchor_feedthrough;
   // Weight m_j of every coordinate in the EE participation (model.md §6): the lumped nodal mass
   // (for a consistent mass matrix, its row sums, which equal the lumped masses). ndof [kg].
   Eigen::VectorXd participation_weight;

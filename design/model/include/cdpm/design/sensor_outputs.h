@@ -21,7 +21,20 @@ struct SensorSet {
 
   // "ee-tension+winch", "ee-tension+anchor-tension+winch", ... (the blocks in output order).
   std::string Name() const;
+  // The measured blocks besides the winch offsets, comma-separated in output order: "ee-tension",
+  // "ee-tension,anchor-tension,ee-velocity" (the `--sensors` flag and the schedule's "sensors").
+  std::string ListName() const;
+  bool operator==(const SensorSet& o) const {
+    return ee_tension == o.ee_tension && anchor_tension == o.anchor_tension &&
+           ee_velocity == o.ee_velocity;
+  }
+  bool operator!=(const SensorSet& o) const { return !(*this == o); }
 };
+
+// The inverse of ListName: a comma-separated list of "ee-tension", "anchor-tension",
+// "ee-velocity" in any order, each at most once, ee-tension included (every set of the
+// synthesis measures the EE-end tensions). Throws InputError naming `where` and the entry.
+SensorSet SensorSetFromList(const std::string& list, const std::string& where = "sensors");
 
 // The output rows of a sensor set, blocks in this order: EE-end tensions (N rows, when measured),
 // anchor-end tensions (N), winch offsets (N, always), EE velocity (3).

@@ -13,11 +13,14 @@
 namespace cdpm {
 
 // The closed-loop state matrix A_cl (ṡ = A_cl s), in physical coordinates:
-//   length:        s = [Δx; Δẋ],           ΔL = −(I + K_T D)⁻¹ K_T C Δx;
-//   rate,   τ = 0: s = [Δx; Δẋ; ΔL],       ΔL̇ = −K_T ΔT − K_L ΔL;
-//   rate,   τ > 0: s = [Δx; Δẋ; ΔL; ν],    ΔL̇ = ν, τ ν̇ + ν = −K_T ΔT − K_L ΔL;
-// with M Δẍ + C_d Δẋ + K Δx = B ΔL and ΔT = C Δx + D ΔL. Size ClosedLoopStateCount(...).
-// Throws InputError if the gains' sizes do not match the model or, for length, I + K_T D is singular.
+//   length:        s = [Δx; Δẋ],           ΔL = −(I + K D)⁻¹ K C s;
+//   rate,   τ = 0: s = [Δx; Δẋ; ΔL],       ΔL̇ = −K y − K_L ΔL;
+//   rate,   τ > 0: s = [Δx; Δẋ; ΔL; ν],    ΔL̇ = ν, τ ν̇ + ν = −K y − K_L ΔL;
+// with M Δẍ + C_d Δẋ + K Δx = B ΔL and the measurements of the gains' sensor set (gains.h)
+// y = [ΔT; ΔT_a; Δv] = C s + D ΔL, K = gains.Stacked() (= K_T for the EE-end tensions alone:
+// ΔT = C Δx + D ΔL). Size ClosedLoopStateCount(...).
+// Throws InputError if the gains' sizes do not match the model, the model lacks the anchor rows
+// the gains need, or, for length, I + K D is singular.
 Eigen::MatrixXd ClosedLoopMatrix(const LinearModel& model, const ActuatorModel& actuator,
                                  const Gains& gains);
 

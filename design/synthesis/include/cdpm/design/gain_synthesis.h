@@ -36,12 +36,16 @@ constexpr double kMinVibrationDampingFloor = 0.3;  // ζ_min [-]
 constexpr double kMinVibrationDecayFloor = 0.5;    // σ_min [1/s]
 
 // Gains are optimised in normalised units: k̂_T = K_T · d_ref with d_ref = mean_i |D_ii| [N/m]
-// (so k̂_T is the loop rate [1/s] for rate, dimensionless for length) and K_L [1/s] as is.
+// (so k̂_T is the loop rate [1/s] for rate, dimensionless for length), k̂_A = K_A · d_ref, and
+// K_V [-] (rate; [s] for length) and K_L [1/s] as they are; gain_bound bounds all but K_L.
 // ‖K‖ in the goals is ‖[k̂_T, K_L]‖_F over the free entries.
 struct SynthesisOptions {
   SynthesisGoal goal = SynthesisGoal::kMaxDamping;
   GainStructure structure = GainStructure::kFull;  // of K_T; K_L is diagonal
   SolverBackend solver = SolverBackend::kNlopt;
+  // The measured outputs fed back (gains.h; docs/synthesis.md, "Sensor sets"); the default, the
+  // EE-end tensions (and the winch offsets), is the paper's. ee_tension must be set.
+  SensorSet sensors;
   double participation_min = 0.2;   // π_min: a mode with π >= π_min is an EE mode
   double decay_min = 0.5;           // σ_min [1/s] on EE modes (kMaxDamping, kMinVibration)
   double damping_target = 0.7;      // ζ_target on EE modes (kMaxDecay, kMinEffort, kMinVibration)
