@@ -95,6 +95,12 @@ int cdpm_schedule_actuator(const cdpm_schedule* s) {
   return s && s->schedule.actuator() == cdpm::ActuatorKind::kLength ? CDPM_ACTUATOR_LENGTH
                                                                      : CDPM_ACTUATOR_RATE;
 }
+int cdpm_schedule_sensors(const cdpm_schedule* s) {
+  if (s == nullptr) return 0;
+  const cdpm::ScheduleSensors& sensors = s->schedule.sensors();
+  return (sensors.anchor_tension ? CDPM_SENSOR_ANCHOR_TENSION : 0) |
+         (sensors.ee_velocity ? CDPM_SENSOR_EE_VELOCITY : 0);
+}
 int cdpm_schedule_periodic(const cdpm_schedule* s) { return s && s->schedule.periodic() ? 1 : 0; }
 double cdpm_schedule_s_min(const cdpm_schedule* s) { return s ? s->schedule.s_min() : 0.0; }
 double cdpm_schedule_s_max(const cdpm_schedule* s) { return s ? s->schedule.s_max() : 0.0; }
@@ -156,7 +162,29 @@ int cdpm_controller_step(cdpm_controller* c, double s, const double* measured_te
     status->inputs_finite = result.inputs_finite ? 1 : 0;
     status->num_saturated = result.num_saturated;
   }
-  return 0;
+  return result.measurements_missing ? -2 : 0;
+}
+
+int cdpm_controller_step_sensors(cdpm_controller* c, double s, const double* measured_tensions,
+                                 const double* anchor_tensions, const double* ee_velocity,
+                                 const double* length_offsets, double* command, cdpm_step_status* status) {
+  if (c == nullptr || measured_tensions == nullptr || command == nullptr) return -1;
+  const int n = c->controller.num_cables();
+  const bool rate = c->controller.schedule().actuator() == cdpm::ActuatorKind::kRate;
+  if (rate && length_offsets == nullptr) return -1;
+  const Eigen::Map<const Eigen::VectorXd> tensions(measured_tensions, n);
+  const Eigen::Map<const Eigen::VectorXd> anchor(anchor_tensions, anchor_tensions ? n : 0);
+  const Eigen::Map<const Eigen::VectorXd> velocity(ee_velocity, ee_velocity ? 3 : 0);
+  const Eigen::Map<const Eigen::VectorXd> offsets(length_offsets, length_offsets ? n : 0);
+  Eigen::Map<Eigen::VectorXd> out(command, n);
+  const cdpm::ControllerStatus result = c->controller.Step(s, tensions, anchor, velocity, offsets, out);
+  if (status != nullptr) {
+    status->range = static_cast<int>(result.range);
+    status->clamped = result.clamped ? 1 : 0;
+    status->inputs_finite = result.inputs_finite ? 1 : 0;
+    status->num_saturated = result.num_saturated;
+  }
+  return result.measurements_missing ? -2 : 0;
 }
 
 cdpm_workspace_schedule* cdpm_workspace_schedule_load(const char* path, char* error, size_t error_size) {

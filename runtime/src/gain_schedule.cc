@@ -37,6 +37,47 @@ void RequireVectorSize(const Eigen::VectorXd& v, int n, const std::string& path)
   }
 }
 
+void RequireMatrixSize(const Eigen::MatrixXd& m, int rows, int cols, const std::string& path) {
+  if (m.rows() != rows || m.cols() != cols) {
+    Fail(path, "expected " + std::to_string(rows) + " × " + std::to_string(cols) + ", got " +
+                   std::to_string(m.rows()) + " × " + std::to_string(m.cols()));
+  }
+}
+
+// The blocks of the extended sensor sets: present and valid exactly when the set has them.
+void ValidateSensorBlocks(const ScheduleSample& x, int n, const ScheduleSensors& sensors,
+                          const std::string& path) {
+  const auto any = [](double) { return true; };
+  const auto absent = [&](bool present, const char* key, const char* sensor) {
+    if (present) {
+      Fail(path + "." + key, std::string("present, but the schedule's sensors (") + sensors.ListName() +
+                                 ") do not include " + sensor);
+    }
+  };
+  if (sensors.anchor_tension) {
+    RequireMatrixSize(x.K_A, n, n, path + ".K_A");
+    RequireEntries(x.K_A, path + ".K_A", "a finite number", any);
+    RequireVectorSize(x.anchor_tensions_ref, n, path + ".anchor_tensions_ref");
+    RequireEntries(x.anchor_tensions_ref, path + ".anchor_tensions_ref", "a non-negative number",
+                   [](double v) { return v >= 0; });
+  } else {
+    absent(x.K_A.size() != 0, "K_A", "anchor-tension");
+    absent(x.anchor_tensions_ref.size() != 0, "anchor_tensions_ref", "anchor-tension");
+  }
+  if (sensors.ee_velocity) {
+    RequireMatrixSize(x.K_V, n, 3, path + ".K_V");
+    RequireEntries(x.K_V, path + ".K_V", "a finite number", any);
+    if (x.ee_velocity_ref.size() != 3) {
+      Fail(path + ".ee_velocity_ref",
+           "expected 3 entries (x y z), got " + std::to_string(x.ee_velocity_ref.size()));
+    }
+    RequireEntries(x.ee_velocity_ref, path + ".ee_velocity_ref", "a finite number", any);
+  } else {
+    absent(x.K_V.size() != 0, "K_V", "ee-velocity");
+    absent(x.ee_velocity_ref.size() != 0, "ee_velocity_ref", "ee-velocity");
+  }
+}
+
 void ValidateSample(const ScheduleSample& x, int n, ActuatorKind actuator, const std::string& path) {
   const auto any = [](double) { return true; };
   if (!std::isfinite(x.s)) Fail(path + ".s", "expected a finite number, got " + Num(x.s));
@@ -69,11 +110,23 @@ void ValidateSample(const ScheduleSample& x, int n, ActuatorKind actuator, const
 }
 
 bool SameValues(const ScheduleSample& a, const ScheduleSample& b) {
+  const auto same = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+    return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
+  };
   return a.ee_position == b.ee_position && a.lengths == b.lengths &&
-         a.tensions_ref == b.tensions_ref && a.K_T == b.K_T && a.K_L == b.K_L;
+         a.tensions_ref == b.tensions_ref && a.K_T == b.K_T && a.K_L == b.K_L && same(a.K_A, b.K_A) &&
+         same(a.anchor_tensions_ref, b.anchor_tensions_ref) && same(a.K_V, b.K_V) &&
+         same(a.ee_velocity_ref, b.ee_velocity_ref);
 }
 
 }  // namespace
+
+std::string ScheduleSensors::ListName() const {
+  std::string name = "ee-tension";
+  if (anchor_tension) name += ",anchor-tension";
+  if (ee_velocity) name += ",ee-velocity";
+  return name;
+}
 
 const char* ActuatorKindName(ActuatorKind kind) {
   return kind == ActuatorKind::kRate ? "rate" : "length";
@@ -158,6 +211,7 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
   }
   for (std::size_t k = 0; k < samples.size(); ++k) {
     ValidateSample(samples[k], n, data.actuator, SamplePath(k));
+    ValidateSensorBlocks(samples[k], n, data.sensors, SamplePath(k));
     if (samples[k].K_L.size() == 0) samples[k].K_L = Eigen::VectorXd::Zero(n);
     if (k > 0 && !(samples[k].s > samples[k - 1].s)) {
       Fail(SamplePath(k) + ".s", "expected s strictly increasing (greater than samples[" +
@@ -179,8 +233,9 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
                           " (periodic: period = s_max − s_min), got " + Num(samples.back().s));
   }
   if (data.periodic && samples.back().s == data.s_max && !SameValues(samples.back(), samples.front())) {
-    Fail(last, "a periodic schedule's sample at s = s_max repeats samples[0] and must equal it "
-               "(ee_position, lengths, tensions_ref, K_T, K_L)");
+    Fail(last, std::string("a periodic schedule's sample at s = s_max repeats samples[0] and must equal it "
+                           "(ee_position, lengths, tensions_ref, K_T, K_L") +
+                   (data.sensors.extended() ? " and the sensor blocks)" : ")"));
   }
 
   GainSchedule schedule;

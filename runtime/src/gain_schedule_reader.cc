@@ -64,19 +64,60 @@ Eigen::VectorXd VectorField(const JsonField& f, const char* key, int size) {
   return value && ReadFiniteNumbers(*value, size, v) ? v : f[key].Vector(static_cast<std::size_t>(size));
 }
 
-Eigen::MatrixXd MatrixField(const JsonField& f, const char* key, int n) {  // n rows of n
-  Eigen::MatrixXd m(n, n);
+Eigen::MatrixXd MatrixField(const JsonField& f, const char* key, int n, int cols) {  // n rows of cols
+  Eigen::MatrixXd m(n, cols);
   const nlohmann::json* value = Find(f, key);
   bool fast = value && value->is_array() && value->size() == static_cast<std::size_t>(n);
-  for (int i = 0; i < n && fast; ++i) fast = ReadFiniteNumbers((*value)[static_cast<std::size_t>(i)], n, m.row(i));
+  for (int i = 0; i < n && fast; ++i) fast = ReadFiniteNumbers((*value)[static_cast<std::size_t>(i)], cols, m.row(i));
   if (fast) return m;
   const JsonField rows = f[key];
   rows.RequireArraySize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) m.row(i) = rows[static_cast<std::size_t>(i)].Vector(n).transpose();
+  for (int i = 0; i < n; ++i) m.row(i) = rows[static_cast<std::size_t>(i)].Vector(cols).transpose();
   return m;
 }
 
-ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
+Eigen::MatrixXd MatrixField(const JsonField& f, const char* key, int n) { return MatrixField(f, key, n, n); }
+
+// The root's optional "sensors": an array naming each measured block once, "ee-tension" included.
+ScheduleSensors ParseSensors(const JsonField& f) {
+  const std::size_t count = f.ArraySize(1);
+  ScheduleSensors sensors;
+  bool ee_tension = false;
+  for (std::size_t i = 0; i < count; ++i) {
+    const JsonField item = f[i];
+    const std::string name = item.OneOf({"ee-tension", "anchor-tension", "ee-velocity"});
+    bool* flag = name == "ee-tension" ? &ee_tension
+                 : name == "anchor-tension" ? &sensors.anchor_tension
+                                            : &sensors.ee_velocity;
+    if (*flag) item.Fail("\"" + name + "\" listed twice");
+    *flag = true;
+  }
+  if (!ee_tension) {
+    f.Fail("expected \"ee-tension\" among the sensors (every schedule measures the EE-end tensions)");
+  }
+  return sensors;
+}
+
+// The blocks of the extended sensor sets: read when the set has them; present otherwise, they
+// are kept so that FromData names them (a block without its sensor is an error, not ignored).
+void ParseSensorBlocks(const JsonField& f, int n, const ScheduleSensors& sensors, ScheduleSample* x) {
+  if (sensors.anchor_tension) {
+    x->K_A = MatrixField(f, "K_A", n);
+    x->anchor_tensions_ref = VectorField(f, "anchor_tensions_ref", n);
+  } else {
+    if (f.Has("K_A")) x->K_A = Eigen::MatrixXd::Zero(n, n);
+    if (f.Has("anchor_tensions_ref")) x->anchor_tensions_ref = Eigen::VectorXd::Zero(n);
+  }
+  if (sensors.ee_velocity) {
+    x->K_V = MatrixField(f, "K_V", n, 3);
+    x->ee_velocity_ref = VectorField(f, "ee_velocity_ref", 3);
+  } else {
+    if (f.Has("K_V")) x->K_V = Eigen::MatrixXd::Zero(n, 3);
+    if (f.Has("ee_velocity_ref")) x->ee_velocity_ref = Eigen::VectorXd::Zero(3);
+  }
+}
+
+ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator, const ScheduleSensors& sensors) {
   f.RequireObject();
   ScheduleSample x;
   x.s = NumberField(f, "s");
@@ -89,6 +130,7 @@ ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator) {
   } else if (auto k_l = f.Optional("K_L")) {
     x.K_L = k_l->Vector(n);
   }
+  ParseSensorBlocks(f, n, sensors, &x);
   x.min_ee_damping = NumberField(f, "min_ee_damping");
   x.spectral_abscissa = NumberField(f, "spectral_abscissa");
   return x;
@@ -185,6 +227,7 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
   data.interpolation = ParseInterpolation(scheduling["interpolation"]);
   const auto nominal = scheduling.Optional("nominal_interpolation");
   data.nominal_interpolation = nominal ? ParseInterpolation(*nominal) : data.interpolation;
+  if (auto sensors = root.Optional("sensors")) data.sensors = ParseSensors(*sensors);
   data.provenance = ParseProvenance(root["provenance"]);
   if (auto design = root.Optional("design")) data.design = ParseDesignRecord(*design);
 
@@ -193,7 +236,7 @@ GainSchedule ParseGainSchedule(const std::string& json_text, const std::string& 
   if (count < 2) samples.FailExpected("an array of at least 2 samples");
   const int n = data.robot.num_cables();
   data.samples.reserve(count);
-  for (std::size_t k = 0; k < count; ++k) data.samples.push_back(ParseSample(samples[k], n, data.actuator));
+  for (std::size_t k = 0; k < count; ++k) data.samples.push_back(ParseSample(samples[k], n, data.actuator, data.sensors));
   try {
     return GainSchedule::FromData(std::move(data));
   } catch (const InputError& e) {

@@ -16,15 +16,28 @@ OrderedJson VectorJson(const Eigen::VectorXd& v) {
   return out;
 }
 
-OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator) {
-  OrderedJson k_t = OrderedJson::array();
-  for (Eigen::Index i = 0; i < x.K_T.rows(); ++i) k_t.push_back(VectorJson(x.K_T.row(i).transpose()));
+OrderedJson MatrixJson(const Eigen::MatrixXd& m) {  // row by row
+  OrderedJson out = OrderedJson::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) out.push_back(VectorJson(m.row(i).transpose()));
+  return out;
+}
+
+OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator, const ScheduleSensors& sensors) {
+  OrderedJson k_t = MatrixJson(x.K_T);
   OrderedJson out = {{"s", x.s},
                      {"ee_position", VectorJson(x.ee_position)},
                      {"lengths", VectorJson(x.lengths)},
                      {"tensions_ref", VectorJson(x.tensions_ref)},
                      {"K_T", k_t}};
   if (actuator == ActuatorKind::kRate) out["K_L"] = VectorJson(x.K_L);
+  if (sensors.anchor_tension) {
+    out["K_A"] = MatrixJson(x.K_A);
+    out["anchor_tensions_ref"] = VectorJson(x.anchor_tensions_ref);
+  }
+  if (sensors.ee_velocity) {
+    out["K_V"] = MatrixJson(x.K_V);
+    out["ee_velocity_ref"] = VectorJson(x.ee_velocity_ref);
+  }
   out["min_ee_damping"] = x.min_ee_damping;
   out["spectral_abscissa"] = x.spectral_abscissa;
   return out;
@@ -103,9 +116,15 @@ std::string GainScheduleToJson(const GainSchedule& schedule) {
         {"tool_version", p.tool_version},
         {"date", p.date},
         {"extras", extras}}}};
+  if (d.sensors.extended()) {  // absent: the EE-end tensions alone (files stay as they were)
+    OrderedJson sensors = OrderedJson::array({"ee-tension"});
+    if (d.sensors.anchor_tension) sensors.push_back("anchor-tension");
+    if (d.sensors.ee_velocity) sensors.push_back("ee-velocity");
+    document["sensors"] = sensors;
+  }
   if (d.design) document["design"] = DesignJson(*d.design);
   OrderedJson& samples = document["samples"] = OrderedJson::array();
-  for (const auto& x : d.samples) samples.push_back(SampleJson(x, d.actuator));
+  for (const auto& x : d.samples) samples.push_back(SampleJson(x, d.actuator, d.sensors));
   return PrettyJson(document, 0) + "\n";
 }
 

@@ -21,6 +21,15 @@ ScheduleEvaluation::ScheduleEvaluation(const GainSchedule& schedule) {
   K_L.resize(n);
   lengths.resize(n);
   tensions_ref.resize(n);
+  const ScheduleSensors& sensors = schedule.sensors();
+  if (sensors.anchor_tension) {
+    K_A.resize(n, n);
+    anchor_tensions_ref.resize(n);
+  }
+  if (sensors.ee_velocity) {
+    K_V.resize(n, 3);
+    ee_velocity_ref.resize(3);
+  }
 }
 
 const char* ScheduleRangeName(ScheduleRange range) {
@@ -165,6 +174,26 @@ void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspa
   }
   if (parts & kScheduleEePosition) {
     BlendRows(nominal, tables, k, t, h, at_end, nn + 3 * n, 3, out->ee_position.data());
+  }
+  const ScheduleSensors& sensors = schedule.sensors();
+  if (!sensors.extended()) return;
+  // The extended sensor set's rows after PackedSize(N): K_A, K_V, T_a,ref, v_ref.
+  CDPM_DEMAND(out->K_A.size() == (sensors.anchor_tension ? nn : 0) &&
+              out->K_V.size() == (sensors.ee_velocity ? 3 * n : 0) &&
+              out->anchor_tensions_ref.size() == (sensors.anchor_tension ? n : 0) &&
+              out->ee_velocity_ref.size() == (sensors.ee_velocity ? 3 : 0));
+  Eigen::Index at = PackedSize(n);
+  const Eigen::Index k_a = sensors.anchor_tension ? nn : 0, k_v = sensors.ee_velocity ? 3 * n : 0;
+  if (parts & kScheduleGains) {
+    if (k_a) BlendRows(gains, tables, k, t, h, at_end, at, k_a, out->K_A.data());
+    if (k_v) BlendRows(gains, tables, k, t, h, at_end, at + k_a, k_v, out->K_V.data());
+  }
+  at += k_a + k_v;
+  if (parts & kScheduleTensions) {
+    if (k_a) BlendRows(nominal, tables, k, t, h, at_end, at, n, out->anchor_tensions_ref.data());
+    if (k_v) {
+      BlendRows(nominal, tables, k, t, h, at_end, at + (k_a ? n : 0), 3, out->ee_velocity_ref.data());
+    }
   }
 }
 

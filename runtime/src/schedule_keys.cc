@@ -6,8 +6,8 @@ namespace cdpm::detail {
 
 const std::vector<std::string>& ScheduleRootKeys() {
   static const std::vector<std::string> keys = {"format",     "version",    "robot",  "robot_fingerprint",
-                                                "actuator",   "scheduling", "provenance", "design",
-                                                "samples"};
+                                                "actuator",   "scheduling", "sensors",    "provenance",
+                                                "design",     "samples"};
   return keys;
 }
 
@@ -49,7 +49,8 @@ const std::vector<std::string>& ScheduleVibrationKeys() {
 
 const std::vector<std::string>& ScheduleSampleKeys() {
   static const std::vector<std::string> keys = {"s",   "ee_position", "lengths",        "tensions_ref",
-                                                "K_T", "K_L",         "min_ee_damping", "spectral_abscissa"};
+                                                "K_T", "K_L",         "K_A",            "anchor_tensions_ref",
+                                                "K_V", "ee_velocity_ref", "min_ee_damping", "spectral_abscissa"};
   return keys;
 }
 

@@ -11,7 +11,8 @@
 namespace cdpm::detail {
 namespace {
 
-void Pack(const ScheduleSample& x, int n, Eigen::Ref<Eigen::VectorXd> column) {
+void Pack(const ScheduleSample& x, int n, const ScheduleSensors& sensors,
+          Eigen::Ref<Eigen::VectorXd> column) {
   int at = 0;
   column.segment(at, n * n) = Eigen::Map<const Eigen::VectorXd>(x.K_T.data(), n * n);
   at += n * n;
@@ -22,6 +23,21 @@ void Pack(const ScheduleSample& x, int n, Eigen::Ref<Eigen::VectorXd> column) {
   column.segment(at, n) = x.tensions_ref;
   at += n;
   column.segment(at, 3) = x.ee_position;
+  at += 3;
+  if (!sensors.extended()) return;
+  if (sensors.anchor_tension) {
+    column.segment(at, n * n) = Eigen::Map<const Eigen::VectorXd>(x.K_A.data(), n * n);
+    at += n * n;
+  }
+  if (sensors.ee_velocity) {
+    column.segment(at, 3 * n) = Eigen::Map<const Eigen::VectorXd>(x.K_V.data(), 3 * n);
+    at += 3 * n;
+  }
+  if (sensors.anchor_tension) {
+    column.segment(at, n) = x.anchor_tensions_ref;
+    at += n;
+  }
+  if (sensors.ee_velocity) column.segment(at, 3) = x.ee_velocity_ref;
 }
 
 bool SameSign(double a, double b) { return (a > 0 && b > 0) || (a < 0 && b < 0); }
@@ -136,9 +152,12 @@ ScheduleTables BuildScheduleTables(const ScheduleData& data) {
   tables.knots.reserve(count + 1);
   for (const auto& x : data.samples) tables.knots.push_back(x.s);
   if (extra_knot) tables.knots.push_back(data.s_max);
-  tables.values.resize(PackedSize(n), static_cast<Eigen::Index>(tables.knots.size()));
+  const int extra_gains = ExtraGainRows(n, data.sensors);
+  const int extra_nominal = ExtraNominalRows(n, data.sensors);
+  tables.values.resize(PackedSize(n) + extra_gains + extra_nominal,
+                       static_cast<Eigen::Index>(tables.knots.size()));
   for (std::size_t k = 0; k < count; ++k) {
-    Pack(data.samples[k], n, tables.values.col(static_cast<Eigen::Index>(k)));
+    Pack(data.samples[k], n, data.sensors, tables.values.col(static_cast<Eigen::Index>(k)));
   }
   if (extra_knot) tables.values.col(static_cast<Eigen::Index>(count)) = tables.values.col(0);
   if (data.interpolation != Interpolation::kLinear ||
@@ -146,8 +165,11 @@ ScheduleTables BuildScheduleTables(const ScheduleData& data) {
     const Eigen::Index gains = GainRows(n);
     tables.slopes.setZero(tables.values.rows(), tables.values.cols());
     FillSlopes(data.interpolation, tables, data.periodic, 0, gains, &tables.slopes);
-    FillSlopes(data.nominal_interpolation, tables, data.periodic, gains,
-               tables.values.rows() - gains, &tables.slopes);
+    FillSlopes(data.nominal_interpolation, tables, data.periodic, gains, PackedSize(n) - gains,
+               &tables.slopes);
+    FillSlopes(data.interpolation, tables, data.periodic, PackedSize(n), extra_gains, &tables.slopes);
+    FillSlopes(data.nominal_interpolation, tables, data.periodic, PackedSize(n) + extra_gains,
+               extra_nominal, &tables.slopes);
   }
   return tables;
 }

@@ -41,6 +41,52 @@ int ApplyLaw(const LawInputs& in, int n_runtime, double* delta, double* command)
   return saturated;
 }
 
+// The extended sensor sets' law (runtime N): u = −K_T ΔT − K_A ΔT_a − K_V Δv (− diag(K_L) ΔL),
+// saturated; anchor (K_A, T_a,ref, measured) and velocity (K_V, v_ref, measured) may be null.
+struct ExtraInputs {
+  const double* k_a;               // N × N, column-major, or nullptr
+  const double* anchor_reference;  // N
+  const double* anchor_measured;   // N
+  const double* k_v;               // N × 3, column-major, or nullptr
+  const double* velocity_reference;  // 3
+  const double* velocity_measured;   // 3
+};
+
+int ApplyExtendedLaw(const LawInputs& in, const ExtraInputs& extra, int n, double* delta,
+                     double* delta_anchor, double* command) {
+  for (int j = 0; j < n; ++j) delta[j] = in.measured[j] - in.reference[j];
+  if (extra.k_a) {
+    for (int j = 0; j < n; ++j) delta_anchor[j] = extra.anchor_measured[j] - extra.anchor_reference[j];
+  }
+  double delta_v[3] = {0.0, 0.0, 0.0};
+  if (extra.k_v) {
+    for (int a = 0; a < 3; ++a) delta_v[a] = extra.velocity_measured[a] - extra.velocity_reference[a];
+  }
+  int saturated = 0;
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += in.k_t[j * n + i] * delta[j];
+    if (extra.k_a) {
+      for (int j = 0; j < n; ++j) sum += extra.k_a[j * n + i] * delta_anchor[j];
+    }
+    if (extra.k_v) {
+      for (int a = 0; a < 3; ++a) sum += extra.k_v[a * n + i] * delta_v[a];
+    }
+    double u = -sum;
+    if (in.offsets) u -= in.k_l[i] * in.offsets[i];
+    const double limited = std::clamp(u, in.command_min, in.command_max);
+    saturated += limited != u;
+    command[i] = limited;
+  }
+  return saturated;
+}
+
+bool AllFinite(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  bool finite = true;
+  for (Eigen::Index i = 0; i < v.size(); ++i) finite &= std::isfinite(v[i]);
+  return finite;
+}
+
 }  // namespace
 
 void ControllerOptions::Validate() const {
@@ -60,7 +106,8 @@ VibrationController::VibrationController(GainSchedule schedule, ControllerOption
       options_(options),
       workspace_(schedule_),
       evaluation_(schedule_),
-      delta_tension_(schedule_.num_cables()) {
+      delta_tension_(schedule_.num_cables()),
+      delta_anchor_(schedule_.sensors().anchor_tension ? schedule_.num_cables() : 0) {
   options_.Validate();
 }
 
@@ -73,6 +120,12 @@ ControllerStatus VibrationController::Step(double s,
   CDPM_DEMAND(measured_tensions.size() == n && command.size() == n &&
               (length_offsets.size() == n || (!rate && length_offsets.size() == 0)));
   ControllerStatus status;
+  if (schedule_.sensors().extended()) {
+    // The law needs measurements this overload does not take: command nothing.
+    command.setZero();
+    status.measurements_missing = true;
+    return status;
+  }
   const double* measured = measured_tensions.data();
   const double* offsets = length_offsets.data();
   bool finite = std::isfinite(s);
@@ -103,6 +156,54 @@ ControllerStatus VibrationController::Step(double s,
     case 8: status.num_saturated = ApplyLaw<8>(law, 8, delta, out); break;
     default: status.num_saturated = ApplyLaw<0>(law, n, delta, out); break;
   }
+  return status;
+}
+
+ControllerStatus VibrationController::Step(double s,
+                                           const Eigen::Ref<const Eigen::VectorXd>& measured_tensions,
+                                           const Eigen::Ref<const Eigen::VectorXd>& anchor_tensions,
+                                           const Eigen::Ref<const Eigen::VectorXd>& ee_velocity,
+                                           const Eigen::Ref<const Eigen::VectorXd>& length_offsets,
+                                           Eigen::Ref<Eigen::VectorXd> command) noexcept {
+  const ScheduleSensors& sensors = schedule_.sensors();
+  if (!sensors.extended()) return Step(s, measured_tensions, length_offsets, command);
+  const int n = schedule_.num_cables();
+  const bool rate = schedule_.actuator() == ActuatorKind::kRate;
+  CDPM_DEMAND(measured_tensions.size() == n && command.size() == n &&
+              (length_offsets.size() == n || (!rate && length_offsets.size() == 0)) &&
+              (anchor_tensions.size() == n || anchor_tensions.size() == 0) &&
+              (ee_velocity.size() == 3 || ee_velocity.size() == 0));
+  ControllerStatus status;
+  if ((sensors.anchor_tension && anchor_tensions.size() == 0) ||
+      (sensors.ee_velocity && ee_velocity.size() == 0)) {
+    command.setZero();
+    status.measurements_missing = true;
+    return status;
+  }
+  bool finite = std::isfinite(s) && AllFinite(measured_tensions) && (!rate || AllFinite(length_offsets));
+  if (sensors.anchor_tension) finite &= AllFinite(anchor_tensions);
+  if (sensors.ee_velocity) finite &= AllFinite(ee_velocity);
+  status.inputs_finite = finite;
+  if (!finite) {
+    command.setZero();
+    status.range = std::isfinite(s) ? ScheduleRange::kInside : ScheduleRange::kNotFinite;
+    status.clamped = !std::isfinite(s);
+    return status;
+  }
+  Evaluate(schedule_, s, &workspace_, &evaluation_, kScheduleGains | kScheduleTensions);
+  last_s_ = s;
+  evaluation_complete_ = false;
+  status.range = evaluation_.range;
+  status.clamped = evaluation_.clamped;
+  const LawInputs law{evaluation_.K_T.data(), evaluation_.K_L.data(), evaluation_.tensions_ref.data(),
+                      measured_tensions.data(), rate ? length_offsets.data() : nullptr,
+                      options_.command_min, options_.command_max};
+  const ExtraInputs extra{sensors.anchor_tension ? evaluation_.K_A.data() : nullptr,
+                          evaluation_.anchor_tensions_ref.data(), anchor_tensions.data(),
+                          sensors.ee_velocity ? evaluation_.K_V.data() : nullptr,
+                          evaluation_.ee_velocity_ref.data(), ee_velocity.data()};
+  status.num_saturated = ApplyExtendedLaw(law, extra, n, delta_tension_.data(), delta_anchor_.data(),
+                                          command.data());
   return status;
 }
 

@@ -70,6 +70,44 @@ long SweepAllocations(const GainSchedule& schedule, double* sum) {
   return guard.count();
 }
 
+// The extended sensor sets' Step (anchor-end tensions and EE velocity) over the same sweep, and
+// the tension-only Step's refusal of such a schedule.
+long SweepSensorAllocations(const GainSchedule& schedule, double* sum) {
+  const int n = schedule.num_cables();
+  VibrationController controller(schedule);
+  Eigen::VectorXd tensions = schedule.data().samples[0].tensions_ref;
+  Eigen::VectorXd anchor = tensions + Eigen::VectorXd::Constant(n, 7.0);
+  const Eigen::Vector3d velocity(0.1, -0.2, 0.05);
+  const Eigen::VectorXd offsets = Eigen::VectorXd::LinSpaced(n, 0.01, -0.01);
+  Eigen::VectorXd command(n);
+  const Eigen::VectorXd none;
+  const double span = schedule.data().s_max - schedule.data().s_min;
+  AllocationGuard guard;
+  for (int i = -200; i < 1200; ++i) {
+    const double s = i < 1000 ? schedule.data().s_min + 1.17e-3 * span * i : 1e3 * (i - 1000);
+    controller.Step(s, tensions, anchor, velocity, offsets, command);
+    *sum += command[0];
+    controller.Step(s, tensions, none, none, offsets, command);  // measurements missing
+    controller.Step(s, tensions, offsets, command);
+    *sum += command[n - 1];
+  }
+  controller.Step(std::nan(""), tensions, anchor, velocity, offsets, command);
+  return guard.count();
+}
+
+TEST(Allocation, SensorStepAllocatesNothing) {
+  for (const Interpolation method : {Interpolation::kLinear, Interpolation::kPchip, Interpolation::kSpline}) {
+    for (const ActuatorKind actuator : {ActuatorKind::kRate, ActuatorKind::kLength}) {
+      ScheduleData data = testing::CircleExample(64, actuator, method);
+      testing::AddSensorBlocks(&data, true, true);
+      double sum = 0.0;
+      EXPECT_EQ(SweepSensorAllocations(GainSchedule::FromData(data), &sum), 0)
+          << InterpolationName(method) << " " << ActuatorKindName(actuator);
+      EXPECT_TRUE(std::isfinite(sum));
+    }
+  }
+}
+
 TEST(Allocation, EvaluateAndStepAllocateNothing) {
   for (const Interpolation method : {Interpolation::kLinear, Interpolation::kPchip, Interpolation::kSpline}) {
     for (const ActuatorKind actuator : {ActuatorKind::kRate, ActuatorKind::kLength}) {

@@ -1,6 +1,7 @@
 /* The C API used from C (compiled as C11): load, evaluate, step, errors, destroy.
  * Usage: c_api_test <examples/schedules/example-rate.json> <tests/runtime/data/kt-string.json>
- *                   <tests/runtime/workspace/example-workspace.json> */
+ *                   <tests/runtime/workspace/example-workspace.json>
+ *                   <tests/runtime/sensors/triangle-all-sensors.json> */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -92,10 +93,44 @@ static void check_workspace(const char* path) {
   cdpm_workspace_controller_destroy(NULL);
 }
 
+/* A schedule with every sensor (N = 3, rate; docs/schedule-format.md, "Sensors"): at s = 0
+ * K_T = [[1e-4, 2e-6, 0], [2e-6, 1e-4, 0], [0, 0, 1e-4]], K_L = 0.5, T_ref = (40, 41, 41),
+ * K_A = 1e-5·I, T_a,ref = (45, 46, 46), K_V rows (0.1, 0, 0), v_ref = (0, 0.25, 0). */
+static void check_sensors(const char* path) {
+  char error[512];
+  cdpm_schedule* schedule = cdpm_schedule_load(path, error, sizeof error);
+  if (schedule == NULL) {
+    fprintf(stderr, "sensors load failed: %s\n", error);
+    ++failures;
+    return;
+  }
+  CHECK(cdpm_schedule_sensors(schedule) == (CDPM_SENSOR_ANCHOR_TENSION | CDPM_SENSOR_EE_VELOCITY));
+  CHECK(cdpm_schedule_sensors(NULL) == 0);
+  cdpm_controller* controller = cdpm_controller_create(schedule, -INFINITY, INFINITY, error, sizeof error);
+  CHECK(controller != NULL);
+  cdpm_schedule_destroy(schedule);
+  const double tensions[3] = {40.0, 41.0, 41.0}, offsets[3] = {0, 0, 0};
+  const double anchor[3] = {45.0, 46.0 + 10.0, 46.0}; /* ΔT_a = 10 N on cable 1 */
+  const double velocity[3] = {0.5, 0.25, 0.0};        /* Δv = (0.5, 0, 0) m/s */
+  double command[3] = {1, 1, 1};
+  cdpm_step_status status;
+  /* The tension-only step cannot run this law: -2 and a zero command. */
+  CHECK(cdpm_controller_step(controller, 0.0, tensions, offsets, command, &status) == -2);
+  CHECK(command[0] == 0.0 && command[1] == 0.0 && command[2] == 0.0);
+  CHECK(cdpm_controller_step_sensors(controller, 0.0, tensions, NULL, velocity, offsets, command, NULL) == -2);
+  CHECK(cdpm_controller_step_sensors(controller, 0.0, tensions, anchor, NULL, offsets, command, NULL) == -2);
+  /* u = −K_A ΔT_a − K_V Δv: u_0 = −0.1·0.5, u_1 = −1e-5·10 − 0.1·0.5, u_2 = −0.1·0.5. */
+  CHECK(cdpm_controller_step_sensors(controller, 0.0, tensions, anchor, velocity, offsets, command, &status) == 0);
+  CHECK(status.inputs_finite == 1 && status.num_saturated == 0);
+  CHECK(fabs(command[0] + 0.05) < 1e-15 && fabs(command[1] + 0.0501) < 1e-15 && fabs(command[2] + 0.05) < 1e-15);
+  CHECK(cdpm_controller_step_sensors(controller, 0.0, tensions, anchor, velocity, NULL, command, NULL) == -1);
+  cdpm_controller_destroy(controller);
+}
+
 int main(int argc, char** argv) {
   char error[512];
-  if (argc != 4) {
-    fprintf(stderr, "usage: c_api_test EXAMPLE BAD WORKSPACE_EXAMPLE\n");
+  if (argc != 5) {
+    fprintf(stderr, "usage: c_api_test EXAMPLE BAD WORKSPACE_EXAMPLE SENSORS_EXAMPLE\n");
     return 2;
   }
   cdpm_schedule* schedule = cdpm_schedule_load(argv[1], error, sizeof error);
@@ -177,6 +212,7 @@ int main(int argc, char** argv) {
   cdpm_controller_destroy(NULL);
 
   check_workspace(argv[3]);
+  check_sensors(argv[4]);
 
   if (failures == 0) printf("c_api_test: all checks passed\n");
   return failures == 0 ? 0 : 1;

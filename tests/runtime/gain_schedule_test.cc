@@ -209,7 +209,8 @@ TEST(GainSchedule, UnknownKeysAreRejectedEverywhere) {
   };
   const std::vector<Case> cases = {
       {"/added_in_version_1_1", "schedule: unknown key \"added_in_version_1_1\" (known keys: format, version, "
-                                "robot, robot_fingerprint, actuator, scheduling, provenance, design, samples)"},
+                                "robot, robot_fingerprint, actuator, scheduling, sensors, provenance, design, "
+                                "samples)"},
       {"/robot/gravty", "schedule.robot: unknown key \"gravty\" (did you mean \"gravity\"?)"},
       {"/robot/cable/rh0", "schedule.robot.cable: unknown key \"rh0\" (did you mean \"rho\"?)"},
       {"/actuator/winch_lg", "schedule.actuator: unknown key \"winch_lg\" (did you mean \"winch_lag\"?)"},
@@ -223,7 +224,8 @@ TEST(GainSchedule, UnknownKeysAreRejectedEverywhere) {
       {"/samples/1/KT", "schedule.samples[1]: unknown key \"KT\" (did you mean \"K_T\"?)"},
       {"/samples/3/condition_number",
        "schedule.samples[3]: unknown key \"condition_number\" (known keys: s, ee_position, lengths, "
-       "tensions_ref, K_T, K_L, min_ee_damping, spectral_abscissa)"},
+       "tensions_ref, K_T, K_L, K_A, anchor_tensions_ref, K_V, ee_velocity_ref, min_ee_damping, "
+       "spectral_abscissa)"},
   };
   for (const Case& c : cases) {
     nlohmann::json document = base;

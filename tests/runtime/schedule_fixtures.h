@@ -122,4 +122,32 @@ inline ScheduleDesignRecord DesignRecordExample() {
   return r;
 }
 
+// Gives `data` the blocks of the extended sensor sets (docs/schedule-format.md, "Sensors"),
+// smooth in s: K_A = a(s)·(−I + coupling), T_a,ref = T_ref + 5 N, K_V with every entry set,
+// v_ref = a velocity of the order of the circle's. Illustrative values, not a design.
+inline void AddSensorBlocks(ScheduleData* data, bool anchor_tension, bool ee_velocity) {
+  data->sensors.anchor_tension = anchor_tension;
+  data->sensors.ee_velocity = ee_velocity;
+  const int n = data->robot.num_cables();
+  for (ScheduleSample& x : data->samples) {
+    const double a = 1.0 + 0.2 * std::sin(0.6 * x.s);
+    if (anchor_tension) {
+      x.K_A = -3e-5 * a * Eigen::MatrixXd::Identity(n, n);
+      x.K_A(0, n - 1) = 2e-6 * a;
+      x.anchor_tensions_ref = x.tensions_ref + Eigen::VectorXd::Constant(n, 5.0);
+    }
+    if (ee_velocity) {
+      x.K_V.resize(n, 3);
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) x.K_V(i, c) = 0.05 * a * ((i + 2 * c) % 3 - 1);
+      x.ee_velocity_ref = Eigen::Vector3d(-0.6 * std::sin(0.6 * x.s), 0.6 * std::cos(0.6 * x.s), 0.0);
+    }
+  }
+  if (data->periodic && data->samples.back().s == data->s_max) {  // the repeat equals samples[0]
+    const double s_max = data->samples.back().s;
+    data->samples.back() = data->samples.front();
+    data->samples.back().s = s_max;
+  }
+}
+
 }  // namespace cdpm::testing

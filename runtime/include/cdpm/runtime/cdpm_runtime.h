@@ -52,6 +52,11 @@ double cdpm_schedule_s_max(const cdpm_schedule* schedule);
 double cdpm_schedule_winch_lag(const cdpm_schedule* schedule); /* τ [s] */
 const char* cdpm_schedule_fingerprint(const cdpm_schedule* schedule); /* "fnv1a64:..." */
 
+/* The measurements a schedule's law needs besides the EE-end tensions and the winch offsets
+ * (docs/schedule-format.md, "Sensors"): bit flags; 0 for a tension-only schedule (or NULL). */
+enum cdpm_sensor_bit { CDPM_SENSOR_ANCHOR_TENSION = 1, CDPM_SENSOR_EE_VELOCITY = 2 };
+int cdpm_schedule_sensors(const cdpm_schedule* schedule);
+
 /* The schedule at s. Outputs (any may be NULL): K_T N × N row-major, K_L N [1/s], lengths N [m],
  * tensions_ref N [N]. Returns an enum cdpm_range, or -1 when schedule is NULL. */
 int cdpm_schedule_evaluate(cdpm_schedule* schedule, double s, double* K_T, double* K_L,
@@ -65,9 +70,19 @@ void cdpm_controller_destroy(cdpm_controller* controller); /* NULL: nothing */
 
 /* One step of the law (model.md §5): measured_tensions N EE-end tensions [N]; length_offsets N
  * winch offsets ΔL [m] (may be NULL for the length actuator); command N, written (ΔL̇ [m/s] for
- * rate, ΔL [m] for length). status may be NULL. Returns 0, or -1 when a required pointer is NULL. */
+ * rate, ΔL [m] for length). status may be NULL. Returns 0, -1 when a required pointer is NULL,
+ * or -2 (command set to 0) when the schedule needs more measurements (cdpm_schedule_sensors != 0):
+ * use cdpm_controller_step_sensors. */
 int cdpm_controller_step(cdpm_controller* controller, double s, const double* measured_tensions,
                          const double* length_offsets, double* command, cdpm_step_status* status);
+/* The same with the extra measurements: anchor_tensions N anchor-end tensions [N], ee_velocity 3
+ * EE velocity x y z [m/s]; each may be NULL when the schedule does not measure it (ignored when
+ * it does not). Returns 0, -1 when a required pointer is NULL, -2 (command 0) when a measurement
+ * the schedule needs is NULL. Allocation-free. */
+int cdpm_controller_step_sensors(cdpm_controller* controller, double s, const double* measured_tensions,
+                                 const double* anchor_tensions, const double* ee_velocity,
+                                 const double* length_offsets, double* command,
+                                 cdpm_step_status* status);
 
 /* ---- Workspace schedules (docs/model.md §10; docs/schedule-format.md, "Workspace schedules"):
  * scheduled by the commanded EE position p_cmd [m] and acceleration a_cmd [m/s²]. */

@@ -27,6 +27,24 @@ const char* InterpolationName(Interpolation interpolation);  // "linear" | "pchi
 bool ActuatorKindFromName(const std::string& name, ActuatorKind* out);
 bool InterpolationFromName(const std::string& name, Interpolation* out);
 
+// The measurements a schedule's law feeds back (docs/schedule-format.md, "Sensors"): always the N
+// EE-end tensions and the N winch offsets (the leak); optionally the N anchor-end tensions (a load
+// cell at the winch) and the EE velocity x y z. In a file, the optional root key "sensors" lists
+// them (["ee-tension", "anchor-tension", "ee-velocity"]); absent: the EE-end tensions alone.
+struct ScheduleSensors {
+  bool anchor_tension = false;  // per sample K_A (N × N) and anchor_tensions_ref (N)
+  bool ee_velocity = false;     // per sample K_V (N × 3) and ee_velocity_ref (3)
+
+  // More than the EE-end tensions: the controller needs the extended Step.
+  bool extended() const { return anchor_tension || ee_velocity; }
+  // "ee-tension", "ee-tension,anchor-tension", "ee-tension,anchor-tension,ee-velocity", ...
+  std::string ListName() const;
+  bool operator==(const ScheduleSensors& o) const {
+    return anchor_tension == o.anchor_tension && ee_velocity == o.ee_velocity;
+  }
+  bool operator!=(const ScheduleSensors& o) const { return !(*this == o); }
+};
+
 struct ScheduleSample {
   double s = 0.0;                  // the scheduling variable (time [s] for variable "time")
   Eigen::Vector3d ee_position = Eigen::Vector3d::Zero();  // nominal EE position [m], world frame
@@ -35,6 +53,16 @@ struct ScheduleSample {
   Eigen::MatrixXd K_T;             // N × N; row i: cable i's command per newton of ΔT_j
                                    // ([m/s]/N for rate, m/N for length)
   Eigen::VectorXd K_L;             // N, the diagonal leak [1/s], >= 0 (rate); zeros (or empty) for length
+  // Sensor set with anchor-tension (else empty): N × N, row i: cable i's command per newton of
+  // the anchor-end tension variation ΔT_a,j = T_a,j − T_a,ref,j (units as K_T).
+  Eigen::MatrixXd K_A;
+  Eigen::VectorXd anchor_tensions_ref;  // T_a,ref: N nominal anchor-end tensions [N], >= 0
+  // Sensor set with ee-velocity (else empty): N × 3, row i: cable i's command per m/s of the EE
+  // velocity variation Δv = v − v_ref ([m/s]/[m/s] for rate, s for length).
+  Eigen::MatrixXd K_V;
+  // v_ref: 3, the nominal EE velocity at s [m/s], world frame (the time derivative of the nominal
+  // EE position along the trajectory; 0 where the EE is held).
+  Eigen::VectorXd ee_velocity_ref;
   double min_ee_damping = 0.0;     // min ζ over the EE modes, recomputed independently [-]
   double spectral_abscissa = 0.0;  // max Re λ over all closed-loop eigenvalues [1/s]
 };
@@ -88,8 +116,10 @@ struct ScheduleData {
   double s_min = 0.0;      // range of s; non-periodic: s_min = samples.front().s, s_max = back().s
   double s_max = 0.0;      // periodic: period = s_max − s_min (see docs/schedule-format.md)
   bool periodic = false;
-  Interpolation interpolation = Interpolation::kPchip;  // of the gains K_T, K_L
-  // Of the nominal configuration (lengths, tensions_ref, ee_position). In a file, when absent,
+  Interpolation interpolation = Interpolation::kPchip;  // of the gains K_T, K_L (K_A, K_V)
+  ScheduleSensors sensors;  // what the law measures; default: the EE-end tensions (and offsets)
+  // Of the nominal configuration (lengths, tensions_ref, ee_position; anchor_tensions_ref and
+  // ee_velocity_ref). In a file, when absent,
   // the same as `interpolation` (files written before the field existed read unchanged).
   Interpolation nominal_interpolation = Interpolation::kPchip;
   ScheduleProvenance provenance;
@@ -99,7 +129,10 @@ struct ScheduleData {
 
 // The tables the interpolator reads, built once by GainSchedule::FromData.
 // One column per knot; a column packs, in this order: K_T (N × N, column-major), K_L (N),
-// lengths (N), tensions_ref (N), ee_position (3) — PackedSize(N) = N² + 3N + 3 rows.
+// lengths (N), tensions_ref (N), ee_position (3) — PackedSize(N) = N² + 3N + 3 rows — then,
+// for an extended sensor set, K_A (N², column-major, if anchor-tension), K_V (3N, column-major,
+// if ee-velocity), anchor_tensions_ref (N, if anchor-tension), ee_velocity_ref (3, if
+// ee-velocity): ExtraGainRows + ExtraNominalRows more rows.
 // Periodic schedules whose last sample is not a repeat of the first get one extra knot at s_max
 // carrying the first sample's values, so every schedule interpolates over [knots.front(), knots.back()].
 struct ScheduleTables {
@@ -111,6 +144,13 @@ struct ScheduleTables {
 inline int PackedSize(int num_cables) { return num_cables * num_cables + 3 * num_cables + 3; }
 // The leading rows of a packed column that hold the gains (K_T, K_L); the nominal rows follow.
 inline int GainRows(int num_cables) { return num_cables * num_cables + num_cables; }
+// The extra rows after PackedSize(N): the gains K_A, K_V, then the references T_a,ref, v_ref.
+inline int ExtraGainRows(int num_cables, const ScheduleSensors& sensors) {
+  return (sensors.anchor_tension ? num_cables * num_cables : 0) + (sensors.ee_velocity ? 3 * num_cables : 0);
+}
+inline int ExtraNominalRows(int num_cables, const ScheduleSensors& sensors) {
+  return (sensors.anchor_tension ? num_cables : 0) + (sensors.ee_velocity ? 3 : 0);
+}
 
 // An immutable, validated schedule.
 class GainSchedule final {
@@ -127,6 +167,7 @@ class GainSchedule final {
   int num_samples() const { return static_cast<int>(data_.samples.size()); }
   ActuatorKind actuator() const { return data_.actuator; }
   Interpolation interpolation() const { return data_.interpolation; }
+  const ScheduleSensors& sensors() const { return data_.sensors; }
   Interpolation nominal_interpolation() const { return data_.nominal_interpolation; }
   bool periodic() const { return data_.periodic; }
   double s_min() const { return data_.s_min; }

@@ -26,9 +26,9 @@ struct ScheduleWorkspace {
 
 // The parts of the schedule Evaluate writes (bit flags; the others keep their previous values).
 enum SchedulePart : unsigned {
-  kScheduleGains = 1u,        // K_T and K_L
+  kScheduleGains = 1u,        // K_T and K_L (and K_A, K_V of an extended sensor set)
   kScheduleLengths = 2u,      // lengths
-  kScheduleTensions = 4u,     // tensions_ref
+  kScheduleTensions = 4u,     // tensions_ref (and anchor_tensions_ref, ee_velocity_ref)
   kScheduleEePosition = 8u,   // ee_position
   kScheduleAll = 15u,
 };
@@ -50,6 +50,12 @@ struct ScheduleEvaluation {
   Eigen::VectorXd lengths;       // L(s): N [m]
   Eigen::VectorXd tensions_ref;  // T_ref(s): N [N]
   Eigen::Vector3d ee_position;   // nominal EE position [m]
+  // The sensor set's extra blocks (gain_schedule.h, ScheduleSensors); 0 × 0 / empty when the
+  // schedule does not measure them.
+  Eigen::MatrixXd K_A;                  // N × N (anchor-tension)
+  Eigen::VectorXd anchor_tensions_ref;  // T_a,ref(s): N [N] (anchor-tension)
+  Eigen::MatrixXd K_V;                  // N × 3 (ee-velocity)
+  Eigen::VectorXd ee_velocity_ref;      // v_ref(s): 3 [m/s] (ee-velocity)
   double s_used = 0.0;           // the s actually evaluated (wrapped or clamped into the range)
   ScheduleRange range = ScheduleRange::kInside;
   bool clamped = false;          // range != kInside: s was outside the range (never silent)

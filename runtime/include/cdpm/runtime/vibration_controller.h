@@ -3,6 +3,9 @@
 // With ΔT = T_measured − T_ref(s) (N EE-end tensions [N]) and the winch offsets ΔL = L − L(s) [m]:
 //   rate:   u = ΔL̇ = −K_T(s) ΔT − diag(K_L(s)) ΔL     [m/s]
 //   length: u = ΔL  = −K_T(s) ΔT                       [m]
+// and, for a schedule whose sensor set has them (ScheduleSensors), − K_A(s) ΔT_a − K_V(s) Δv on
+// both, with ΔT_a = T_a,measured − T_a,ref(s) (N anchor-end tensions [N]) and Δv = v − v_ref(s)
+// (the EE velocity [m/s]; docs/schedule-format.md, "Sensors").
 // For length, ΔT is the tension measured with the offset currently applied: the sampled loop
 // realises u = −G y of model.md §5 with y = C Δx + D u_previous (the algebraic loop that gives
 // −(I + G D)⁻¹ G C Δx in continuous time is closed through the plant, one sample late).
@@ -29,6 +32,9 @@ struct ControllerStatus {
   bool clamped = false;         // s outside the schedule's range (non-periodic) or not finite
   bool inputs_finite = true;    // false: s, a tension or an offset was NaN/inf; the command is 0
   int num_saturated = 0;        // entries of u cut to [command_min, command_max]
+  // The schedule's sensor set needs a measurement this Step was not given (the tension-only Step
+  // on a schedule with anchor-tension or ee-velocity, or an empty block): the command is 0.
+  bool measurements_missing = false;
 };
 
 class VibrationController final {
@@ -39,7 +45,20 @@ class VibrationController final {
   // measured_tensions: N EE-end tensions [N]; length_offsets: N winch offsets ΔL [m] (ignored,
   // and may be empty, for the length actuator); command: N, written (ΔL̇ [m/s] or ΔL [m]).
   // noexcept and allocation-free; wrong sizes are a broken invariant (CDPM_DEMAND).
+  // A schedule whose sensor set needs more (schedule().sensors().extended()) gets a zero command
+  // and status.measurements_missing: use the Step below.
   ControllerStatus Step(double s, const Eigen::Ref<const Eigen::VectorXd>& measured_tensions,
+                        const Eigen::Ref<const Eigen::VectorXd>& length_offsets,
+                        Eigen::Ref<Eigen::VectorXd> command) noexcept;
+
+  // The step with every measurement of the extended sensor sets: anchor_tensions N anchor-end
+  // tensions [N] and ee_velocity 3 (x y z, world frame [m/s]); either may be empty when the
+  // schedule does not measure it (and is ignored when given to a schedule that does not), an
+  // empty one the schedule needs is status.measurements_missing (command 0). Other sizes are a
+  // broken invariant (CDPM_DEMAND). noexcept and allocation-free.
+  ControllerStatus Step(double s, const Eigen::Ref<const Eigen::VectorXd>& measured_tensions,
+                        const Eigen::Ref<const Eigen::VectorXd>& anchor_tensions,
+                        const Eigen::Ref<const Eigen::VectorXd>& ee_velocity,
                         const Eigen::Ref<const Eigen::VectorXd>& length_offsets,
                         Eigen::Ref<Eigen::VectorXd> command) noexcept;
 
@@ -63,6 +82,7 @@ class VibrationController final {
   mutable bool evaluation_complete_ = true;
   double last_s_ = 0.0;  // the s of the last evaluation
   Eigen::VectorXd delta_tension_;  // N
+  Eigen::VectorXd delta_anchor_;   // N (anchor-tension), else empty
 };
 
 // The position-scheduled step (docs/model.md §10): the same law with the gains and the nominal
