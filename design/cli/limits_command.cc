@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "arg_parser.h"
+#include "cdpm/design/scheduled_gains.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/lqr_reference.h"
 #include "cdpm/design/mode_limits.h"
@@ -88,7 +89,7 @@ int RunLimits(const std::vector<std::string>& args) {
     const TrajectoryPoint tp = context.trajectory.Evaluate(evaluation.s_used);
     position = tp.position;
     acceleration = tp.acceleration;
-    gains = Gains{evaluation.K_T, evaluation.K_L};
+    gains = GainsOf(evaluation);
     char buffer[160];
     std::snprintf(buffer, sizeof(buffer), "schedule %s at s = %.6g s: EE at (%.4g, %.4g, %.4g) m", path.c_str(), s,
                   position.x(), position.y(), position.z());

@@ -160,6 +160,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    SynthesisGoalName(defaults.synthesis.goal));
   parser.AddOption("structure", "S", "structure of K_T: " + kStructureChoices.List(),
                    GainStructureName(defaults.synthesis.structure));
+  parser.AddOption("sensors", "LIST",
+                   "measured outputs fed back besides the winch offsets: ee-tension[,anchor-tension]"
+                   "[,ee-velocity] (docs/synthesis.md, \"Sensor sets\")",
+                   defaults.synthesis.sensors.ListName());
   parser.AddOption("beta", "B",
                    "Rayleigh beta [s] of the structural damping; default: the robot's, or 1e-5 "
                    "when the robot has none and the actuator is rate");
@@ -234,6 +238,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.goal = kGoalChoices.Parse(parser, "goal");
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
+  synthesis.sensors = SensorSetFromList(parser.String("sensors"), "synthesize: --sensors");
   const bool vibration = synthesis.goal == SynthesisGoal::kMinVibration;
   // Not given: derived from the robot by the design (design_targets.h), stated in its notes.
   options.derive_decay_min = !parser.Has("decay-min");
@@ -284,6 +289,15 @@ int RunSynthesize(const std::vector<std::string>& args) {
        {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
        {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"},
        {"synthesis.vibration.start", "start-weight"}});
+  const bool extended_sensors = synthesis.sensors != SensorSet{};
+  if (extended_sensors && options.baseline) {
+    throw InputError("synthesize: --sensors " + parser.String("sensors") +
+                     ": the baseline feeds back the EE-end tensions alone (use --sensors ee-tension)");
+  }
+  if (extended_sensors && parser.Has("region")) {
+    throw InputError("synthesize: --sensors " + parser.String("sensors") +
+                     ": workspace schedules (--region) measure the EE-end tensions alone for now");
+  }
   if (parser.Has("region")) return RunWorkspaceSynthesize(parser, robot, options, out_path, json);
   // Working memory: the linear models at the samples and between them (mass, stiffness,
   // damping and their products, dense ndof x ndof).
@@ -306,6 +320,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
                options.baseline ? "baseline" : SynthesisGoalName(synthesis.goal),
                GainStructureName(synthesis.structure),
                options.baseline ? "scan" : SolverBackendName(synthesis.solver), options.threads);
+  if (extended_sensors) {
+    std::fprintf(stderr, "synthesize: sensors %s (and the winch offsets)\n",
+                 synthesis.sensors.ListName().c_str());
+  }
   ProgressPrinter printer;
   const ScheduleDesign design =
       DesignSchedule(robot, trajectory, options, [&](const DesignProgress& p) { printer(p); });

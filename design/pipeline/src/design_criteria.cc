@@ -15,10 +15,15 @@ double ReferenceFeedthrough(const LinearModel& model) { return model.feedthrough
 
 Eigen::VectorXd NormalizedGains(const LinearModel& model, const Gains& gains) {
   const int n = gains.num_cables();
-  Eigen::VectorXd v(n * n + n);
+  const Eigen::Index extra = gains.K_A.size() + gains.K_V.size();  // the sensor set's blocks
+  Eigen::VectorXd v(n * n + n + extra);
   v.head(n * n) = Eigen::Map<const Eigen::VectorXd>(gains.K_T.data(), n * n) *
                   ReferenceFeedthrough(model);
-  v.tail(n) = gains.K_L.size() == n ? gains.K_L : Eigen::VectorXd::Zero(n);
+  v.segment(n * n, n) = gains.K_L.size() == n ? gains.K_L : Eigen::VectorXd::Zero(n);
+  // Normalised as the synthesis does (gain_synthesis.h): k̂_A = K_A · d_ref, K_V as it is.
+  v.segment(n * n + n, gains.K_A.size()) =
+      Eigen::Map<const Eigen::VectorXd>(gains.K_A.data(), gains.K_A.size()) * ReferenceFeedthrough(model);
+  v.tail(gains.K_V.size()) = Eigen::Map<const Eigen::VectorXd>(gains.K_V.data(), gains.K_V.size());
   return v;
 }
 

@@ -3,6 +3,7 @@
 #include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
+#include "cdpm/design/scheduled_gains.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "design_phases.h"
 
@@ -21,6 +22,7 @@ ScheduleData BuildScheduleData(const DesignState& state) {
   data.periodic = plan.periodic;
   data.interpolation = options.interpolation;
   data.nominal_interpolation = options.nominal_interpolation;
+  data.sensors = ScheduleSensorsOf(options.synthesis.sensors);
   data.samples.resize(plan.count);
   for (int k = 0; k < plan.count; ++k) {
     const Equilibrium& eq = state.nominal[k].equilibrium;
@@ -33,6 +35,15 @@ ScheduleData BuildScheduleData(const DesignState& state) {
     sample.K_L = options.actuator.kind == ActuatorKind::kLength
                      ? Eigen::VectorXd::Zero(state.model.num_cables())
                      : state.results[k].gains.K_L;
+    if (data.sensors.anchor_tension) {
+      sample.K_A = state.results[k].gains.K_A;
+      sample.anchor_tensions_ref = eq.tension_anchor_end;
+    }
+    if (data.sensors.ee_velocity) {
+      sample.K_V = state.results[k].gains.K_V;
+      // v_ref: the nominal EE velocity (the feedback acts on the deviation from the motion).
+      sample.ee_velocity_ref = state.trajectory.Evaluate(sample.s).velocity;
+    }
   }
   return data;
 }
@@ -52,7 +63,7 @@ void FillSchedule(DesignState* state) {
     out.ee_position = sample.ee_position;
     out.lengths = sample.lengths;
     out.tensions_ref = sample.tensions_ref;
-    out.gains = Gains{sample.K_T, sample.K_L};
+    out.gains = GainsOf(sample);
     out.gain_norm = NormalizedGainNorm(state->Linear(k), out.gains);
     out.status = result.status;
     out.message = result.message;
@@ -66,7 +77,7 @@ ClosedLoopFigures BetweenFigures(const DesignState& state, const GainSchedule& s
   ScheduleEvaluation evaluation(schedule);
   Evaluate(schedule, state.plan.between_times[i], &workspace, &evaluation);
   return AnalyzeClosedLoop(state.between_nominal[i].linear, state.options.actuator,
-                           Gains{evaluation.K_T, evaluation.K_L},
+                           GainsOf(evaluation),
                            state.options.synthesis.participation_min);
 }
 

@@ -16,10 +16,15 @@ bool SameGains(const Gains& a, const Gains& b) {
     return x.rows() == y.rows() && x.cols() == y.cols() &&
            std::memcmp(x.data(), y.data(), sizeof(double) * static_cast<std::size_t>(x.size())) == 0;
   };
-  return same(a.K_T, b.K_T) && same(a.K_L, b.K_L);
+  return same(a.K_T, b.K_T) && same(a.K_L, b.K_L) && same(a.K_A, b.K_A) && same(a.K_V, b.K_V);
 }
 
-Gains Mean(const Gains& a, const Gains& b) { return Gains{0.5 * (a.K_T + b.K_T), 0.5 * (a.K_L + b.K_L)}; }
+Gains Mean(const Gains& a, const Gains& b) {
+  Gains mean{0.5 * (a.K_T + b.K_T), 0.5 * (a.K_L + b.K_L)};
+  if (a.K_A.size() > 0) mean.K_A = 0.5 * (a.K_A + b.K_A);  // the sensor set's blocks (gains.h)
+  if (a.K_V.size() > 0) mean.K_V = 0.5 * (a.K_V + b.K_V);
+  return mean;
+}
 
 // Re-solves the samples of one colour that are rough (warm start: the neighbours' mean) or
 // whose neighbour reaches a better goal value (warm start: that neighbour's gains, so a better

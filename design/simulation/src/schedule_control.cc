@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/vibration_controller.h"
 #include "json/json_field.h"
@@ -13,9 +14,16 @@ namespace {
 class TimeScheduleControl final : public ScheduleControl {
  public:
   explicit TimeScheduleControl(const GainSchedule& schedule) : controller_(schedule) {}
-  void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& offsets,
+  void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& anchor_tensions,
+            const Eigen::VectorXd& ee_velocity, const Eigen::VectorXd& offsets,
             Eigen::VectorXd& command) override {
-    controller_.Step(t, tensions, offsets, command);
+    if (!controller_.schedule().sensors().extended()) {
+      controller_.Step(t, tensions, offsets, command);  // the paper's law, exactly as before
+      return;
+    }
+    const ControllerStatus status =
+        controller_.Step(t, tensions, anchor_tensions, ee_velocity, offsets, command);
+    CDPM_DEMAND(!status.measurements_missing);  // every measurement is given above
   }
 
  private:
@@ -26,7 +34,8 @@ class WorkspaceControl final : public ScheduleControl {
  public:
   WorkspaceControl(const WorkspaceSchedule& schedule, const Trajectory& trajectory)
       : controller_(schedule), trajectory_(trajectory) {}
-  void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& offsets,
+  void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& /*anchor_tensions*/,
+            const Eigen::VectorXd& /*ee_velocity*/, const Eigen::VectorXd& offsets,
             Eigen::VectorXd& command) override {
     const TrajectoryPoint point = trajectory_.Evaluate(t);
     controller_.Step(point.position, point.acceleration, tensions, offsets, command);

@@ -16,8 +16,11 @@ namespace cdpm::detail {
 class ScheduleControl {
  public:
   virtual ~ScheduleControl() = default;
-  // The command at time t from the measured EE-end tensions and the winch offsets ΔL (N each).
-  virtual void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& offsets,
+  // The command at time t from the measured EE-end tensions, anchor-end tensions and winch
+  // offsets ΔL (N each) and the EE velocity (3, world frame [m/s]); a schedule whose sensor set
+  // (ScheduleSensors) lacks the anchor tensions or the velocity does not read them.
+  virtual void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& anchor_tensions,
+                    const Eigen::VectorXd& ee_velocity, const Eigen::VectorXd& offsets,
                     Eigen::VectorXd& command) = 0;
 };
 

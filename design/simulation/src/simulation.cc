@@ -233,7 +233,7 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   // Scratch (the loop below does not allocate).
   Eigen::VectorXd tension_ee(num_cables), offset(num_cables), rate(num_cables),
       command = Eigen::VectorXd::Zero(num_cables), previous_offset(num_cables),
-      length_check(num_cables);
+      length_check(num_cables), tension_anchor(num_cables), ee_velocity(3);
   const detail::SimulationRecorder::Instant now{integrator->x(), integrator->v(), tension_ee,
                                                 dynamics.element_tensions(), offset, rate, command};
 
@@ -261,7 +261,11 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
     tension_ee = dynamics.element_tensions().col(n - 1);
     const bool jumps = controlled && winch.jumps();
     if (controlled) {
-      vibration_controller->Step(t, tension_ee, offset, command);
+      // The extra sensors of a schedule's set (ScheduleSensors): the anchor-end tension (each
+      // cable's first element) and the EE velocity of the FE state.
+      tension_anchor = dynamics.element_tensions().col(0);
+      ee_velocity = integrator->v().segment<3>(model.ee_dof());
+      vibration_controller->Step(t, tension_ee, tension_anchor, ee_velocity, offset, command);
       winch.Hold(t, command);
       if (!lengths_valid(t)) return;
       // The offsets step to the command now: the integrator's stored force must see them.

@@ -10,6 +10,7 @@
 #include "cdpm/design/nominal_point.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
+#include "cdpm/design/scheduled_gains.h"
 #include "cdpm/design/static_equilibrium.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "validation_check.h"
@@ -81,7 +82,7 @@ std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const Schedul
         previous = eq;
         have_previous = true;
         r.length_error = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
-        r.figures = AnalyzeClosedLoop(linear, variant.actuator, Gains{evaluation.K_T, evaluation.K_L},
+        r.figures = AnalyzeClosedLoop(linear, variant.actuator, GainsOf(evaluation),
                                       context.targets.participation_min);
         if (r.figures.num_ee_modes == 0) {  // ζ = 1, σ = inf would pass every target emptily
           r.error = "no EE mode: no closed-loop mode has an EE participation >= participation_min " +
