@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -93,6 +94,33 @@ TEST(SynthesizeCommand, BadInputIsOneLineNamingIt) {
   run = Synthesize("--out x.json --trajectory /nonexistent/t.json");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find("/nonexistent/t.json: cannot open"), std::string::npos) << run.err;
+}
+
+TEST(SynthesizeCommand, SensorSetsReachTheSchedule) {
+  // Every sensor: the schedule records the set and carries the blocks (docs/schedule-format.md,
+  // "Sensors"), stable at every sample; the tension-only default writes no "sensors" key.
+  const std::string out = kScratch + ".sensors.json";
+  const CommandRun run =
+      Synthesize("--out " + out + kQuick + " --sensors ee-tension,anchor-tension,ee-velocity --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const cdpm::GainSchedule schedule = cdpm::LoadGainSchedule(out);
+  EXPECT_TRUE(schedule.sensors().anchor_tension && schedule.sensors().ee_velocity);
+  for (const cdpm::ScheduleSample& x : schedule.data().samples) {
+    EXPECT_EQ(x.K_A.rows(), 4);
+    EXPECT_EQ(x.K_V.cols(), 3);
+    EXPECT_LT(x.spectral_abscissa, 0.0);
+    // v_ref is the circle's velocity (R ω = 2π/10 m/s) and T_a,ref differs from T_ref (the weight).
+    EXPECT_NEAR(x.ee_velocity_ref.norm(), 2.0 * M_PI / 10.0, 1e-6);
+    EXPECT_GT((x.anchor_tensions_ref - x.tensions_ref).cwiseAbs().minCoeff(), 0.1);
+  }
+  std::remove(out.c_str());
+  CommandRun bad = Synthesize("--out x.json --sensors ee-tension,imu");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("synthesize: --sensors = \"ee-tension,imu\": unknown sensor \"imu\""), std::string::npos)
+      << bad.err;
+  bad = Synthesize("--out x.json --baseline --sensors ee-tension,ee-velocity");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("the baseline feeds back the EE-end tensions alone"), std::string::npos) << bad.err;
 }
 
 }  // namespace

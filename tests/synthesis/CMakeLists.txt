@@ -3,3 +3,5 @@ cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::synthesis)
 target_include_directories(synthesis_problem_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(energy_evaluator_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(sensor_set_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
+# The sensor-recovery measurement takes the paper circle (design/trajectory).
+target_link_libraries(sensor_recovery_test PRIVATE cdpm::trajectory)
