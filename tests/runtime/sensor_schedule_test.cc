@@ -72,9 +72,10 @@ TEST(SensorSchedule, NewBlocksInterpolateLikeTheGains) {
   const ScheduleSample& a = data.samples[3];
   const ScheduleSample& b = data.samples[4];
   Evaluate(schedule, a.s, &workspace, &out);
-  EXPECT_TRUE(SameBits(out.K_A, a.K_A) && SameBits(out.K_V, a.K_V));
-  EXPECT_TRUE(SameBits(out.anchor_tensions_ref, a.anchor_tensions_ref));
-  EXPECT_TRUE(SameBits(out.ee_velocity_ref, a.ee_velocity_ref));
+  // The knot's values exactly (value equality: y0 + 0·(y1 − y0) turns a −0 entry into +0).
+  EXPECT_TRUE(out.K_A == a.K_A && out.K_V == a.K_V);
+  EXPECT_TRUE(out.anchor_tensions_ref == a.anchor_tensions_ref);
+  EXPECT_TRUE(out.ee_velocity_ref == a.ee_velocity_ref);
   Evaluate(schedule, 0.5 * (a.s + b.s), &workspace, &out);
   EXPECT_LT((out.K_A - 0.5 * (a.K_A + b.K_A)).cwiseAbs().maxCoeff(), 1e-18);
   EXPECT_LT((out.K_V - 0.5 * (a.K_V + b.K_V)).cwiseAbs().maxCoeff(), 1e-15);

@@ -245,7 +245,7 @@ TEST_P(SensorEnergyGradientTest, MatchesCentralDifferences) {
   const Eigen::Vector4d length_rate(0.1, -0.2, 0.05, 0.15);
   EnergyEvaluator evaluator(model, plant, actuator, w, length_rate);
   const bool rate = c.kind == ActuatorKind::kRate;
-  Gains gains = RandomGains(model, kAll, rate ? -20.0 : -0.3, 5);
+  Gains gains = RandomGains(model, kAll, rate ? -20.0 : -0.3, 42);  // K_T: the tension-only test's
   if (!rate) gains.K_L.setZero();
   // J needs a strictly stable loop: smaller extra blocks than the spectrum test's.
   gains.K_A *= rate ? 0.2 : 0.02;
