@@ -29,7 +29,7 @@ GainSchedule WithSensorBlocks(const GainSchedule& stored, double k_a, double k_v
   return GainSchedule::FromData(data);
 }
 
-SimulationResult Run(const GainSchedule& schedule) {
+SimulationResult RunCircle(const GainSchedule& schedule) {
   SimulationOptions options;
   options.duration = 0.4;
   return Simulate(FeModel(schedule.data().robot), PaperCircle(),
@@ -39,8 +39,8 @@ SimulationResult Run(const GainSchedule& schedule) {
 TEST(SensorFeedback, ZeroExtraBlocksRunExactlyAsTheTensionOnlySchedule) {
   const GainSchedule stored =
       LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
-  const SimulationResult tension_only = Run(stored);
-  const SimulationResult extended = Run(WithSensorBlocks(stored, 0.0, 0.0));
+  const SimulationResult tension_only = RunCircle(stored);
+  const SimulationResult extended = RunCircle(WithSensorBlocks(stored, 0.0, 0.0));
   ASSERT_EQ(tension_only.status, SimulationStatus::kCompleted) << tension_only.message;
   ASSERT_EQ(extended.status, SimulationStatus::kCompleted) << extended.message;
   // The extended law adds exact zeros: the same bits.
@@ -51,12 +51,12 @@ TEST(SensorFeedback, ZeroExtraBlocksRunExactlyAsTheTensionOnlySchedule) {
 TEST(SensorFeedback, TheExtraMeasurementsReachTheLaw) {
   const GainSchedule stored =
       LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
-  const SimulationResult base = Run(stored);
+  const SimulationResult base = RunCircle(stored);
   // The circle starts moving along y at rest in x: a small K_V on v_x, and separately a small
   // K_A, each change the commands (the anchor tensions differ from T_ref, and the EE velocity is
   // not zero) — but leave the run completed and close to the tension-only one.
   for (const auto& [k_a, k_v] : {std::pair<double, double>{1e-6, 0.0}, std::pair<double, double>{0.0, 0.05}}) {
-    const SimulationResult r = Run(WithSensorBlocks(stored, k_a, k_v));
+    const SimulationResult r = RunCircle(WithSensorBlocks(stored, k_a, k_v));
     ASSERT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
     const double change = (r.series.command - base.series.command).cwiseAbs().maxCoeff();
     EXPECT_GT(change, 0.0) << "k_a " << k_a << ", k_v " << k_v;
