@@ -82,6 +82,12 @@ int RunModes(const std::vector<std::string>& args) {
                  "bounds the EE-end tensions, docs/modes-command.md)\n",
                  i, eq.tension_anchor_end[i], robot.tension_min);
   }
+  if (!cert.taut_branch_infeasible.empty()) {
+    std::string below;
+    for (int i : cert.cables_below_ee_end) below += (below.empty() ? "" : ", ") + std::to_string(i);
+    std::fprintf(stderr, "warning: cables %s hang below their EE end: %s (docs/modes-command.md)\n",
+                 below.c_str(), cert.taut_branch_infeasible.c_str());
+  }
 
   if (parser.Flag("json")) {
     const nlohmann::json out = {
@@ -104,6 +110,8 @@ int RunModes(const std::vector<std::string>& args) {
           {"tension_slope_n_per_m", ToVector(cert.tension_slope)},
           {"hanging_cables", cert.hanging_cables},
           {"drop_below_ee_m", ToVector(cert.drop_below_ee_m)},
+          {"cables_below_ee_end", cert.cables_below_ee_end},
+          {"taut_branch_infeasible", cert.taut_branch_infeasible},
           {"anchor_end_min_n", cert.anchor_end_min_n},
           {"anchor_end_below_min", cert.anchor_end_below_min},
           {"lower_bounds", ToVector(cert.lower_bounds)},

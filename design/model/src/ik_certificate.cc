@@ -40,6 +40,7 @@ IkCertificate Certify(const FeModel& model, const Eigen::Vector3d& p, IkMethod m
     const bool ok = EvaluateCable(model.anchor(i), ee, eq.L[i], detail::CableSpecOf(model, i), nullptr, &state);
     cert.tension_slope[i] = ok ? state.slope : std::numeric_limits<double>::quiet_NaN();
     if (!(cert.tension_slope[i] < 0)) cert.hanging_cables.push_back(i);
+    if (ok && state.below_end) cert.cables_below_ee_end.push_back(i);
     double lowest = ee.z();
     for (int k = 1; k < n; ++k) lowest = std::min(lowest, model.NodePosition(eq.x, i, k).z());
     cert.drop_below_ee_m[i] = ee.z() - lowest;

@@ -30,6 +30,22 @@ using detail::SagByFixedPoint;
 using detail::SagKktSolver;
 using detail::Unreachable;
 
+namespace {
+
+// "; T_min raised for cable i to X N (...)" for the cables whose bound was raised, else "".
+std::string RaisedBoundsNote(const Eigen::VectorXd& bounds, const Eigen::VectorXd& tension_min) {
+  std::string note;
+  for (int i = 0; i < bounds.size(); ++i) {
+    if (!(bounds[i] > tension_min[i])) continue;
+    note += (note.empty() ? "" : ", ") + CableName(i) + " to " + FormatNumber(bounds[i]) + " N";
+  }
+  if (note.empty()) return note;
+  return "; T_min raised for " + note +
+         " (1.0001 × the least EE-end tension on the cable's taut branch at p: its own weight)";
+}
+
+}  // namespace
+
 const char* IkMethodName(IkMethod method) { return method == IkMethod::kMassless ? "massless" : "sag"; }
 
 bool IkMethodFromName(const std::string& name, IkMethod* out) {
@@ -90,75 +106,126 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
   }
 
   // 1. The frozen-direction fixed point (the first release's method), accepted only when its
-  //    result is certified: every cable on its taut branch, the criterion's KKT conditions for
-  //    the equilibrium's own directions, the EE at p.
-  //    A result that raised a lower bound is kept only as the last resort: raising a cable's
-  //    bound to its least tension is this method's trap (the cable may be a long loop below the
-  //    EE while a taut configuration with lower tensions exists), so the KKT Newton goes first.
+  //    result is certified on the taut branch: every cable before its fold and none with its
+  //    lowest point below its EE end, the criterion's KKT conditions for the equilibrium's own
+  //    directions, the EE at p, no bound raised. Raising a cable's bound to its least tension is
+  //    this method's trap (the cable may be a long loop below the EE while a taut configuration
+  //    with lower tensions exists), so the taut-branch Newton goes first.
   std::optional<IkResult> fixed_point;
   if (massless.status == TensionStatus::kOptimal) {
     fixed_point = SagByFixedPoint(model, p, load, lo, hi, T0, L0, warm_start, options);
-    if (fixed_point && fixed_point->certificate.raised_lower_bounds.empty()) return *fixed_point;
-  }
-  // 2. Otherwise the KKT Newton in the lengths (SagKktSolver).
-  SagKktSolver solver(model, p, load);
-  std::string failure;
-  bool solved = false;
-  int steps = 0;
-  // 1. From the warm start (a neighbouring configuration), at the full weight.
-  if (warm_start && warm_start->L.size() == N) {
-    std::vector<CableState> c;
-    if (solver.EvaluateAll(warm_start->L, 1.0, nullptr, &c)) {
-      Eigen::Matrix3Xd Wc(3, N);
-      for (int i = 0; i < N; ++i) Wc.col(i) = c[i].u;
-      const TensionDistribution d = DistributeTensions(Wc, solver.Load(warm_start->L, 1.0), lo, hi);
-      if (d.status == TensionStatus::kOptimal) {
-        solver.L_ = warm_start->L;
-        solver.lambda_ = d.multiplier;
-        solver.cables_ = c;
-        ++steps;
-        solved = solver.Newton(1.0, &failure);
-      }
+    if (fixed_point && fixed_point->certificate.raised_lower_bounds.empty() &&
+        fixed_point->certificate.cables_below_ee_end.empty()) {
+      return *fixed_point;
     }
   }
-  // 2. From the massless solution, at the full weight; 3. continuation in the weight.
-  auto reset = [&] {
-    solver.L_ = L0;
-    solver.lambda_ = lambda0;
-    solver.cables_.clear();
-  };
-  if (!solved && solver.infeasible_.empty()) {
-    reset();
-    ++steps;
-    solved = solver.Newton(1.0, &failure);
-  }
-  double s_done = 0.0;
-  if (!solved && solver.infeasible_.empty()) {
+
+  // The KKT Newton in the lengths (SagKktSolver): from the warm start, from the massless
+  // solution, then by continuation in the cable weight from it. Taut branch: the bounds fixed at
+  // every weight first and the active set carried from step to step; before the fold only: the
+  // first release's bound raising. True when solved at the full weight (*s_done = 1).
+  auto run = [&](SagKktSolver& solver, std::string* failure, double* s_done, int* steps) {
+    const bool taut = solver.taut_branch_;
+    if (warm_start && warm_start->L.size() == N) {
+      std::vector<CableState> c;
+      if (solver.EvaluateAll(warm_start->L, 1.0, nullptr, &c)) {
+        Eigen::Matrix3Xd Wc(3, N);
+        for (int i = 0; i < N; ++i) Wc.col(i) = c[i].u;
+        const TensionDistribution d =
+            DistributeTensions(Wc, solver.Load(warm_start->L, 1.0), taut ? solver.lo_ : lo, hi);
+        if (d.status == TensionStatus::kOptimal) {
+          solver.L_ = warm_start->L;
+          solver.lambda_ = d.multiplier;
+          solver.cables_ = c;
+          solver.active_.resize(0);
+          ++*steps;
+          if (solver.Newton(1.0, failure)) return *s_done = 1.0, true;
+        }
+      }
+    }
+    auto reset = [&] {
+      solver.L_ = L0;
+      solver.lambda_ = lambda0;
+      solver.cables_.clear();
+      solver.active_.resize(0);
+    };
+    if (solver.infeasible_.empty()) {
+      reset();
+      ++*steps;
+      if (solver.Newton(1.0, failure)) return *s_done = 1.0, true;
+    }
+    if (!solver.infeasible_.empty()) return false;
     reset();
     double ds = 0.25;
-    while (s_done < 1.0 && ds >= 1e-4 && solver.infeasible_.empty()) {
-      const double s_try = std::min(1.0, s_done + ds);
+    while (*s_done < 1.0 && ds >= 1e-4 && solver.infeasible_.empty()) {
+      const double s_try = std::min(1.0, *s_done + ds);
       const Eigen::VectorXd L_saved = solver.L_;
       const Eigen::Vector3d lambda_saved = solver.lambda_;
       const std::vector<CableState> cables_saved = solver.cables_;
-      ++steps;
-      if (solver.Newton(s_try, &failure)) {
-        s_done = s_try;
+      const Eigen::VectorXi active_saved = solver.active_;
+      ++*steps;
+      if ((!taut || solver.SetTautBranchBounds(s_try, solver.L_)) && solver.Newton(s_try, failure)) {
+        *s_done = s_try;
         ds = std::min(2 * ds, 0.5);
       } else {
         solver.L_ = L_saved;
         solver.lambda_ = lambda_saved;
         solver.cables_ = cables_saved;
+        solver.active_ = active_saved;
+        if (taut) solver.infeasible_.clear();
         ds *= 0.25;
       }
     }
-    solved = s_done == 1.0;
+    return *s_done == 1.0;
+  };
+  // The certified result of a solved Newton.
+  auto finish = [&](const SagKktSolver& solver, int steps) {
+    const Eigen::VectorXd& L = solver.L_;
+    std::vector<CableChain> chains;
+    for (const CableState& c : solver.cables_) chains.push_back(c.chain);
+    const Eigen::VectorXd x = detail::StateFromChains(model, chains);
+    IkResult result;
+    result.equilibrium = SolveEquilibrium(model, L, options, &x);
+    const Equilibrium& eq = result.equilibrium;
+    const int n = model.elements_per_cable();
+    Eigen::Matrix3Xd We(3, N);
+    for (int i = 0; i < N; ++i) We.col(i) = (model.NodePosition(eq.x, i, n - 1) - eq.ee_position()).normalized();
+    result.certificate = Certify(model, p, method, eq, We, solver.Load(L, 1.0), eq.tension_ee_end,
+                                 solver.lambda_, solver.lo_, hi);
+    result.certificate.method = "sag-kkt-newton";
+    for (int i = 0; i < N; ++i) {
+      if (solver.lo_[i] > lo[i]) result.certificate.raised_lower_bounds.push_back(i);
+    }
+    result.certificate.newton_iterations = solver.iterations_;
+    result.certificate.continuation_steps = steps;
+    return result;
+  };
+
+  // 2. The taut branch (docs/model.md §3), with the criterion's bounds T_min, raised for a cable
+  //    whose weight does not allow T_min on its taut branch at p. A cable that needs more than
+  //    T_max there makes p unreachable.
+  SagKktSolver solver(model, p, load);
+  if (!solver.SetTautBranchBounds(1.0, L0)) Unreachable(p, solver.infeasible_);
+  const Eigen::VectorXd lo_taut = solver.lo_;
+  std::string failure;
+  double s_done = 0.0;
+  int steps = 0;
+  if (run(solver, &failure, &s_done, &steps)) {
+    IkResult result = finish(solver, steps);
+    const IkCertificate& c = result.certificate;
+    if (c.hanging_cables.empty() && c.cables_below_ee_end.empty()) return result;
+    failure = "its result has " + CableName(c.hanging_cables.empty() ? c.cables_below_ee_end.front()
+                                                                       : c.hanging_cables.front()) +
+              " off its taut branch";
+    s_done = 0.0;
   }
-  const Eigen::Vector3d lambda_final = solver.lambda_;
-  const Eigen::VectorXd lo_final = solver.lo_;
-  if (!solved && fixed_point) return *fixed_point;
-  if (!solved) {
-    if (!solver.infeasible_.empty()) Unreachable(p, solver.infeasible_);
+
+  // 3. No taut-branch configuration found. Only with a proof that none exists is the first
+  //    release's branch (each cable before its fold, loops below the EE allowed) solved, and the
+  //    proof kept in the certificate.
+  solver.lo_ = lo_taut;  // the continuation left the bounds of its last weight
+  const std::string proof = solver.TautBranchInfeasibility();
+  if (proof.empty()) {
     // Why: the criterion for the directions where the continuation stopped.
     std::string why = massless.status != TensionStatus::kOptimal ? massless.message : "";
     if (s_done > 0 || why.empty()) {
@@ -167,40 +234,32 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
         Eigen::Matrix3Xd Wc(3, N);
         for (int i = 0; i < N; ++i) Wc.col(i) = c[i].u;
         const TensionDistribution d =
-            DistributeTensions(Wc, solver.Load(solver.L_, std::min(1.0, s_done + 1e-4)), solver.lo_, hi);
+            DistributeTensions(Wc, solver.Load(solver.L_, std::min(1.0, s_done + 1e-4)), lo_taut, hi);
         if (d.status != TensionStatus::kOptimal) why = d.message;
       }
     }
     if (why.empty()) why = "the sag-compensated KKT Newton failed (" + failure + ")";
-    Unreachable(p, why + " (continuation in the cable weight from the massless solution stopped at " +
+    Unreachable(p, "no taut-branch configuration found: " + why + RaisedBoundsNote(lo_taut, lo) +
+                       " (continuation in the cable weight from the massless solution stopped at " +
                        FormatNumber(100 * s_done) + " % of the weight)");
   }
-
-  const Eigen::VectorXd L = solver.L_;
-  std::vector<CableChain> chains;
-  for (const CableState& c : solver.cables_) chains.push_back(c.chain);
-  const Eigen::VectorXd x = detail::StateFromChains(model, chains);
-  IkResult result;
-  result.equilibrium = SolveEquilibrium(model, L, options, &x);
-  const Equilibrium& eq = result.equilibrium;
-  const int n = model.elements_per_cable();
-  Eigen::Matrix3Xd We(3, N);
-  for (int i = 0; i < N; ++i) We.col(i) = (model.NodePosition(eq.x, i, n - 1) - eq.ee_position()).normalized();
-  result.certificate = Certify(model, p, method, eq, We, solver.Load(L, 1.0), eq.tension_ee_end,
-                               lambda_final, lo_final, hi);
-  result.certificate.method = "sag-kkt-newton";
-  for (int i = 0; i < N; ++i) {
-    if (lo_final[i] > lo[i]) result.certificate.raised_lower_bounds.push_back(i);
+  auto fallback = [&](IkResult result) {
+    result.certificate.taut_branch_infeasible = proof;
+    return result;
+  };
+  if (fixed_point && fixed_point->certificate.raised_lower_bounds.empty()) return fallback(*fixed_point);
+  SagKktSolver before_fold(model, p, load);
+  before_fold.taut_branch_ = false;
+  std::string fold_failure;
+  double fold_s = 0.0;
+  int fold_steps = 0;
+  if (run(before_fold, &fold_failure, &fold_s, &fold_steps)) {
+    IkResult result = finish(before_fold, fold_steps);
+    if (result.certificate.hanging_cables.empty()) return fallback(result);
   }
-  if (!result.certificate.hanging_cables.empty()) {
-    const int i = result.certificate.hanging_cables.front();
-    Unreachable(p, "no taut-branch configuration found: the only one found has " + CableName(i) +
-                       " hanging below the EE (L = " + FormatNumber(result.certificate.length_to_chord[i]) +
-                       " × its chord, EE-end tension " + FormatNumber(eq.tension_ee_end[i]) + " N)");
-  }
-  result.certificate.newton_iterations = solver.iterations_;
-  result.certificate.continuation_steps = steps;
-  return result;
+  if (fixed_point) return fallback(*fixed_point);
+  Unreachable(p, proof + "; and no configuration with every cable before its fold was found (" +
+                     (before_fold.infeasible_.empty() ? fold_failure : before_fold.infeasible_) + ")");
 }
 
 }  // namespace cdpm

@@ -37,12 +37,14 @@ bool EvaluateCable(const Eigen::Vector3d& anchor, const Eigen::Vector3d& p, doub
   out->u = out->f / out->T;
   out->slope = out->u.dot(out->df);
   out->du = (out->df - out->u * out->slope) / out->T;
+  out->below_end = anchor.z() > p.z() && out->u.z() < 0;
   return true;
 }
 
 SagKktSolver::SagKktSolver(const FeModel& model, const Eigen::Vector3d& p, const Eigen::Vector3d& load)
     : model_(model), p_(p), load_(load), N_(model.num_cables()) {
-  lo_ = Eigen::VectorXd::Constant(N_, model.robot().tension_min);
+  tension_min_ = Eigen::VectorXd::Constant(N_, model.robot().tension_min);
+  lo_ = tension_min_;
   hi_ = Eigen::VectorXd::Constant(N_, model.robot().tension_max);
   raised_at_.assign(N_, -1.0);
 }
@@ -88,7 +90,7 @@ double SagKktSolver::LeastTension(int i, double s, double L_taut, double L_beyon
   CableState guess = at_taut, trial;
   for (int it = 0; it < 200 && std::abs(b - a) > 1e-13 * a; ++it) {
     const double mid = 0.5 * (a + b);
-    if (EvaluateCable(model_.anchor(i), p_, mid, Spec(i, s), &guess, &trial) && trial.slope < 0) {
+    if (EvaluateCable(model_.anchor(i), p_, mid, Spec(i, s), &guess, &trial) && OnBranch(trial)) {
       a = mid, least = trial.T, guess = trial;
     } else {
       b = mid;
@@ -112,6 +114,173 @@ bool SagKktSolver::FindFold(int i, double s, const CableState& c_i, double* leas
   return false;
 }
 
+bool SagKktSolver::LeastTautTension(int i, double s, double L_start, double* least) const {
+  const double limit = 10.0 * (model_.anchor(i) - p_).norm();
+  CableState a, trial;
+  // A taut start: L_start, else shorter lengths (a stretched cable's EE-end force turns toward
+  // its chord).
+  double L_a = L_start;
+  for (int k = 0;; ++k) {
+    if (EvaluateCable(model_.anchor(i), p_, L_a, Spec(i, s), nullptr, &a) && a.Taut()) break;
+    if (k == 12) return false;
+    L_a = (model_.anchor(i) - p_).norm() * (1.0 - 1e-4 * std::pow(2.0, k));
+  }
+  double dL = 1e-6 * L_a;
+  for (int it = 0; it < 80 && L_a + dL < limit; ++it, dL *= 2) {
+    if (!EvaluateCable(model_.anchor(i), p_, L_a + dL, Spec(i, s), &a, &trial) || !trial.Taut()) {
+      *least = LeastTension(i, s, L_a, L_a + dL, a);
+      return true;
+    }
+    L_a += dL;
+    a = trial;
+  }
+  return false;
+}
+
+bool SagKktSolver::SetTautBranchBounds(double s, const Eigen::VectorXd& L_start) {
+  lo_ = tension_min_;
+  for (int i = 0; i < N_; ++i) {
+    double least = 0.0;
+    if (!LeastTautTension(i, s, L_start[i], &least)) continue;
+    lo_[i] = std::max(lo_[i], (1.0 + kLeastTensionMargin) * least);
+    if (lo_[i] > hi_[i]) {
+      infeasible_ = CableName(i) + " needs an EE-end tension of at least " + FormatNumber(least) +
+                    " N there to stay on its taut branch (its own weight: " +
+                    (model_.anchor(i).z() > p_.z() ? "lowest point at its EE end" : "the fold") +
+                    "), above T_max = " + FormatNumber(hi_[i]) + " N";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool SagKktSolver::LengthAtTension(int i, double s, double tension, double* L) const {
+  const Eigen::Vector3d& anchor = model_.anchor(i);
+  const double chord = (anchor - p_).norm(), EA = model_.axial_stiffness(i);
+  CableState a, b;
+  // Bracket [L_a, L_b]: at L_a taut with a higher tension, at L_b off the branch or lower.
+  double L_a = chord / (1.0 + 2.0 * tension / EA);
+  for (int k = 0;; ++k) {
+    if (EvaluateCable(anchor, p_, L_a, Spec(i, s), nullptr, &a) && a.Taut() && a.T >= tension) break;
+    if (k == 20) return false;
+    L_a = chord / (1.0 + std::pow(2.0, k + 2) * tension / EA);
+  }
+  double L_b = L_a, dL = 1e-6 * L_a;
+  for (int it = 0;; ++it, dL *= 2) {
+    if (it == 80 || L_b > 10 * chord) return false;
+    const double trial = L_b + dL;
+    if (!EvaluateCable(anchor, p_, trial, Spec(i, s), &a, &b) || !b.Taut() || b.T < tension) {
+      L_b = trial;
+      break;
+    }
+    L_a = L_b = trial;
+    a = b;
+  }
+  for (int it = 0; it < 200 && L_b - L_a > 1e-14 * L_b; ++it) {
+    const double mid = 0.5 * (L_a + L_b);
+    if (EvaluateCable(anchor, p_, mid, Spec(i, s), &a, &b) && b.Taut() && b.T >= tension) {
+      L_a = mid;
+      a = b;
+    } else {
+      L_b = mid;
+    }
+  }
+  *L = L_a;
+  return true;
+}
+
+std::string SagKktSolver::TautBranchInfeasibility() const {
+  constexpr int kSamples = 400, kDirections = 2000;  // documented in sag_kkt_solver.h
+  const int n = model_.elements_per_cable();
+  // φ_i(L) = f_i(L) − c_i L e_z, c_i = ∂w/∂L_i (half the last element's weight), w(0) = load_.
+  std::vector<Eigen::Matrix3Xd> phi(N_);
+  std::vector<Eigen::VectorXd> lengths(N_);
+  auto Phi = [&](int i, double L, const CableState* guess, CableState* c) {
+    if (!EvaluateCable(model_.anchor(i), p_, L, Spec(i, 1.0), guess, c)) return false;
+    c->f.z() -= 0.5 * model_.mass_per_length(i) * model_.gravity() / n * L;
+    return true;
+  };
+  for (int i = 0; i < N_; ++i) {
+    double L_short = 0.0, L_long = 0.0;
+    if (!LengthAtTension(i, 1.0, hi_[i], &L_short) || !LengthAtTension(i, 1.0, lo_[i], &L_long)) return "";
+    phi[i].resize(3, kSamples + 1);
+    lengths[i].resize(kSamples + 1);
+    CableState c, previous;
+    for (int k = 0; k <= kSamples; ++k) {
+      lengths[i][k] = L_short + (L_long - L_short) * k / kSamples;
+      if (!Phi(i, lengths[i][k], k ? &previous : nullptr, &c)) return "";
+      phi[i].col(k) = c.f;
+      previous = c;
+    }
+  }
+  // The direction y with the largest sampled margin Σ_i min_k y·φ_i,k − y·w(0).
+  auto Margin = [&](const Eigen::Vector3d& y, std::vector<int>* argmin) {
+    double margin = -y.dot(load_);
+    for (int i = 0; i < N_; ++i) {
+      Eigen::Index k = 0;
+      margin += (y.transpose() * phi[i]).minCoeff(&k);
+      if (argmin) (*argmin)[i] = int(k);
+    }
+    return margin;
+  };
+  Eigen::Vector3d best_y = Eigen::Vector3d::UnitZ();
+  double best = Margin(best_y, nullptr);
+  const double golden_angle = M_PI * (3.0 - std::sqrt(5.0));
+  for (int d = 0; d < kDirections; ++d) {
+    const double z = 1.0 - 2.0 * (d + 0.5) / kDirections, r = std::sqrt(1.0 - z * z);
+    const Eigen::Vector3d y(r * std::cos(golden_angle * d), r * std::sin(golden_angle * d), z);
+    const double m = Margin(y, nullptr);
+    if (m > best) best = m, best_y = y;
+  }
+  // Pattern search on the sphere from there (the margin is concave in y, piecewise linear).
+  for (double delta = 0.05; delta > 1e-7;) {
+    bool improved = false;
+    for (int j = 0; j < 6; ++j) {
+      Eigen::Vector3d y = best_y;
+      y[j / 2] += j % 2 ? -delta : delta;
+      y.normalize();
+      const double m = Margin(y, nullptr);
+      if (m > best) best = m, best_y = y, improved = true;
+    }
+    if (!improved) delta *= 0.5;
+  }
+  double scale = std::max(load_.norm(), 1.0);
+  for (int i = 0; i < N_; ++i) scale = std::max(scale, lo_[i]);
+  if (!(best > 1e-6 * scale)) return "";
+  // Refine each cable's minimum between the samples next to its sampled minimum.
+  std::vector<int> argmin(N_);
+  Margin(best_y, &argmin);
+  double margin = -best_y.dot(load_);
+  for (int i = 0; i < N_; ++i) {
+    const int k = argmin[i];
+    double a = lengths[i][std::max(k - 1, 0)], b = lengths[i][std::min(k + 1, kSamples)];
+    double least = best_y.dot(phi[i].col(k));
+    CableState c;
+    auto value = [&](double L) {
+      return Phi(i, L, nullptr, &c) ? best_y.dot(c.f) : -std::numeric_limits<double>::infinity();
+    };
+    constexpr double kGolden = 0.6180339887498949;
+    double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a), f1 = value(x1), f2 = value(x2);
+    for (int it = 0; it < 60 && b - a > 1e-12 * b; ++it) {
+      if (f1 < f2) {
+        b = x2, x2 = x1, f2 = f1, x1 = b - kGolden * (b - a), f1 = value(x1);
+      } else {
+        a = x1, x1 = x2, f1 = f2, x2 = a + kGolden * (b - a), f2 = value(x2);
+      }
+    }
+    margin += std::min({least, f1, f2});
+  }
+  if (!(margin > 1e-6 * scale)) return "";
+  std::string bounds;
+  for (int i = 0; i < N_; ++i) bounds += (i ? ", " : "") + FormatNumber(lo_[i]);
+  return "no configuration keeps every cable on its taut branch (lowest point at or above its EE end, "
+         "docs/model.md §3) within the tension bounds: along y = " + FormatVector(best_y) +
+         " the cables' EE-end forces exceed the load by at least " + FormatNumber(margin) +
+         " N for every admissible length (EE-end tensions at least " + bounds +
+         " N: T_min, raised to 1.0001 × the least taut-branch tension where a cable's weight needs more" +
+         (best_y.z() > 0.9 ? "; they lift the EE by more than its weight" : "") + ")";
+}
+
 double SagKktSolver::RoundoffFloor() const {
   double scale = p_.cwiseAbs().maxCoeff(), stiffness = 0.0;
   for (int i = 0; i < N_; ++i) {
@@ -127,11 +296,14 @@ bool SagKktSolver::Newton(double s, std::string* failure) {
     *failure = "no taut chain at the start";
     return false;
   }
-  active_ = Eigen::VectorXi::Zero(N_);
-  for (int i = 0; i < N_; ++i) {
-    const double t = c[i].u.dot(lambda_);
-    active_[i] = t < lo_[i] ? -1 : (t > hi_[i] ? 1 : 0);
+  if (active_.size() != N_) {
+    active_ = Eigen::VectorXi::Zero(N_);
+    for (int i = 0; i < N_; ++i) {
+      const double t = c[i].u.dot(lambda_);
+      active_[i] = t < lo_[i] ? -1 : (t > hi_[i] ? 1 : 0);
+    }
   }
+  changed_.assign(N_, 0);
   for (int round = 0; round < 2 * N_ + 4; ++round) {
     if (!InnerNewton(s, failure)) return false;
     const Eigen::VectorXi previous = active_;
@@ -157,8 +329,8 @@ bool SagKktSolver::InnerNewton(double s, std::string* failure) {
     return false;
   }
   for (int i = 0; i < N_; ++i) {
-    if (!(c[i].slope < 0)) {
-      *failure = CableName(i) + " starts on its hanging branch";
+    if (!OnBranch(c[i])) {
+      *failure = CableName(i) + (taut_branch_ ? " starts off its taut branch" : " starts on its hanging branch");
       return false;
     }
   }
@@ -204,25 +376,28 @@ bool SagKktSolver::InnerNewton(double s, std::string* failure) {
     }
     double alpha = 1.0;
     bool accepted = false;
-    int fold_cable = -1;
+    int fold_cable = -1, first_crossed = -1;
     Eigen::VectorXd trial_L;
     Eigen::Vector3d trial_lambda;
     Eigen::VectorXd trial_r;
     for (int cut = 0; cut <= kMaxLineSearchCuts; ++cut, alpha *= 0.5) {
       trial_L = L_ + alpha * step.head(N_);
       trial_lambda = lambda_ + alpha * step.tail<3>();
-      // Cable by cable: a cable whose trial is not taut (past its fold, or no taut chain).
+      // Cable by cable: a trial that takes a cable off its branch (or leaves it no taut chain).
+      // On the taut branch (taut_branch_) the step is cut: the bounds of SetTautBranchBounds keep
+      // the solution inside it. Before the fold only, a cable the full step takes past its fold
+      // gets its bound raised there (below).
       trial_c.resize(N_);
       int crossed = -1;
       for (int i = 0; i < N_ && crossed < 0; ++i) {
         if (!EvaluateCable(model_.anchor(i), p_, trial_L[i], Spec(i, s), &c[i], &trial_c[i]) ||
-            !(trial_c[i].slope < 0)) {
+            !OnBranch(trial_c[i])) {
           crossed = i;
         }
       }
       if (crossed >= 0) {
-        if (step[crossed] <= 0) continue;
-        if (cut == 0 && raised_at_[crossed] != s) fold_cable = crossed;
+        if (!taut_branch_ && step[crossed] > 0 && cut == 0 && raised_at_[crossed] != s) fold_cable = crossed;
+        if (cut == 0) first_crossed = crossed;
         continue;
       }
       trial_r = Residual(trial_c, trial_L, trial_lambda, s);
@@ -235,11 +410,9 @@ bool SagKktSolver::InnerNewton(double s, std::string* failure) {
       // The full step takes this cable past its fold: its EE-end tension cannot be as low as
       // the criterion asks. Its bound becomes (1 + margin) × its least tension (exact fold).
       const int i = fold_cable;
-      const double L_beyond = L_[i] + step[i];
-      const double least = LeastTension(i, s, L_[i], L_beyond, c[i]);
+      const double least = LeastTension(i, s, L_[i], L_[i] + step[i], c[i]);
       raised_at_[i] = s;
-      const double bound = (1.0 + kLeastTensionMargin) * least;
-      if (bound > lo_[i]) lo_[i] = bound;
+      lo_[i] = std::max(lo_[i], (1.0 + kLeastTensionMargin) * least);
       if (lo_[i] > hi_[i]) {
         *failure = "";
         infeasible_ = CableName(i) + " needs an EE-end tension of at least " + FormatNumber(least) +
@@ -254,7 +427,36 @@ bool SagKktSolver::InnerNewton(double s, std::string* failure) {
       cables_ = std::move(c);  // at the round-off floor: no step can reduce the residual
       return true;
     }
-    if (!accepted) {
+    if (!accepted && taut_branch_) {
+      // Newton stalls where the system of the active set has its solution off the taut branch or
+      // none: one cable changes side, as the active-set loop (Newton) would at convergence. A
+      // free cable asked for less than its bound (or the one the full step takes off its branch)
+      // goes to its bound while the active set leaves the load's three equations solvable (at
+      // most N − 3 cables at bounds); else the active cable whose bound holds it back the most is
+      // released.
+      int active_count = 0, to_bound = -1, to_free = -1;
+      double worst = 0.0, most = 0.0;
+      for (int i = 0; i < N_; ++i) {
+        const double t = c[i].u.dot(lambda_), tol = TensionBoundTolerance(lo_[i], hi_[i]);
+        if (active_[i] != 0) {
+          ++active_count;
+          if (active_[i] < 0 && t - lo_[i] > std::max(most, tol)) most = t - lo_[i], to_free = i;
+          continue;
+        }
+        const double gap = (i == first_crossed && step[i] > 0) ? -std::numeric_limits<double>::infinity()
+                                                               : t - lo_[i];
+        if (gap < std::min(worst, -tol) || (gap <= tol && to_bound < 0)) worst = std::min(worst, gap), to_bound = i;
+      }
+      const int changed = to_bound >= 0 && active_count < N_ - 3 ? to_bound : to_free;
+      if (changed >= 0 && changed_[changed] < 2) {
+        ++changed_[changed];
+        active_[changed] = active_[changed] == 0 ? -1 : 0;
+        r = Residual(c, L_, lambda_, s);
+        previous = std::numeric_limits<double>::infinity();
+        continue;
+      }
+    }
+    if (!accepted && !taut_branch_) {
       // A cable asked for less EE-end tension than its weight allows sits at its fold, where
       // Newton stalls: find the fold and raise that cable's bound to it.
       bool raised = false;
@@ -279,6 +481,8 @@ bool SagKktSolver::InnerNewton(double s, std::string* failure) {
         previous = std::numeric_limits<double>::infinity();
         continue;
       }
+    }
+    if (!accepted) {
       *failure = "the line search failed (residual " + FormatNumber(rn) + " N)";
       return false;
     }

@@ -30,6 +30,13 @@ struct IkCertificate {
   // Cables on the hanging branch at the equilibrium: ∂T_ee/∂L >= 0 with the EE held (a longer
   // cable would pull harder: its loop hangs below the EE end). Empty for every sag result.
   std::vector<int> hanging_cables;
+  // Cables anchored above the EE whose lowest point is below their EE end (the EE-end force points
+  // down): off the taut branch (docs/model.md §3). Empty for a sag result unless
+  // taut_branch_infeasible says why no taut-branch configuration exists.
+  std::vector<int> cables_below_ee_end;
+  // Sag: empty when the result is on the taut branch; otherwise the proof that none exists there
+  // (and the result is the criterion's solution before each cable's fold, the first release's).
+  std::string taut_branch_infeasible;
   // N: EE height − the cable's lowest node height, >= 0 [m]. > 0 for a cable anchored above the
   // EE: its lowest point is below its EE end (a loop), even while ∂T_ee/∂L < 0 (docs/model.md §3).
   Eigen::VectorXd drop_below_ee_m;
@@ -40,7 +47,8 @@ struct IkCertificate {
   Eigen::VectorXd tension_slope;         // N: ∂T_ee,i/∂L_i with the EE held [N/m] (< 0: taut branch)
   Eigen::VectorXd lower_bounds;          // N: lower tension bounds the criterion used [N]
   // Cables whose weight does not allow T_min at p: their bound is (1 + 1e-4) × their least
-  // EE-end tension (docs/model.md §3); empty when the criterion ran with [T_min, T_max] as given.
+  // EE-end tension on their taut branch (before their fold when taut_branch_infeasible is set),
+  // docs/model.md §3; empty when the criterion ran with [T_min, T_max] as given.
   std::vector<int> raised_lower_bounds;
   Eigen::VectorXi active;                // N: −1 at its lower bound, +1 at T_max, 0 free
   int newton_iterations = 0;             // sag: KKT Newton iterations over all steps
