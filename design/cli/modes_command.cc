@@ -112,6 +112,8 @@ int RunModes(const std::vector<std::string>& args) {
           {"drop_below_ee_m", ToVector(cert.drop_below_ee_m)},
           {"cables_below_ee_end", cert.cables_below_ee_end},
           {"taut_branch_infeasible", cert.taut_branch_infeasible},
+          {"taut_separation_direction", ToVector(cert.taut_separation_direction)},
+          {"taut_separation_margin_n", cert.taut_separation_margin_n},
           {"anchor_end_min_n", cert.anchor_end_min_n},
           {"anchor_end_below_min", cert.anchor_end_below_min},
           {"lower_bounds", ToVector(cert.lower_bounds)},

@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "cdpm/design/cable_chain.h"
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/tension_distribution.h"
 #include "cdpm/runtime/input_error.h"
@@ -44,6 +46,48 @@ Eigen::VectorXd AdmmTensions(const Eigen::Matrix3Xd& W, const Eigen::Vector3d& w
   return z;
 }
 
+CableSpec SpecOf(const FeModel& model, int i) {
+  CableSpec spec;
+  spec.axial_stiffness = model.axial_stiffness(i);
+  spec.mass_per_length = model.mass_per_length(i);
+  spec.elements = model.elements_per_cable();
+  spec.gravity = model.gravity();
+  return spec;
+}
+
+// Cable i alone from its anchor to p with unstressed length L (cable_chain.h, solved cold): its
+// EE-end tension and whether it is on its taut branch (docs/model.md §3): its last node not below
+// the EE when anchored above it, and a longer cable pulls less (central difference).
+bool TautChain(const FeModel& model, int i, const Eigen::Vector3d& p, double L, double* T,
+               Eigen::Vector3d* force = nullptr) {
+  const CableSpec spec = SpecOf(model, i);
+  try {
+    const CableChain c = SolveCableChain(model.anchor(i), p, L, spec);
+    const CableChain longer = SolveCableChain(model.anchor(i), p, L * (1 + 1e-7), spec);
+    *T = c.tension_ee_end();
+    if (force) *force = c.force_on_end;
+    const bool rises = model.anchor(i).z() <= p.z() || c.nodes(2, spec.elements - 1) >= p.z();
+    return rises && longer.tension_ee_end() < *T;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+// Least EE-end tension of cable i at p on its taut branch, by bisection in L over chains solved
+// independently of the IK: the end of the branch (for a cable anchored above p, where its lowest
+// point reaches its EE end).
+double LeastTautTension(const FeModel& model, int i, const Eigen::Vector3d& p) {
+  const double chord = (model.anchor(i) - p).norm();
+  double a = 0.95 * chord, b = 1.1 * chord, T = 0.0, Ta = 0.0;
+  EXPECT_TRUE(TautChain(model, i, p, a, &Ta));
+  while (TautChain(model, i, p, b, &T)) b *= 1.1;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (a + b);
+    if (TautChain(model, i, p, mid, &T)) a = mid, Ta = T; else b = mid;
+  }
+  return Ta;
+}
+
 // Independent check of a sag IK result: cold FE statics with its lengths puts the EE at p, no
 // cable on the hanging branch, and the EE-end tensions are the criterion's solution (ADMM) for
 // the directions of that re-solved equilibrium.
@@ -73,6 +117,25 @@ void ExpectCertified(const FeModel& model, const Eigen::Vector3d& p, const IkRes
   const Eigen::VectorXd admm = AdmmTensions(W, load, lo, model.robot().tension_max);
   EXPECT_TRUE(MatricesNear(eq.tension_ee_end, admm, 1e-8)) << where;
   EXPECT_TRUE(ik.certificate.hanging_cables.empty()) << where;
+  // The taut branch, from the re-solved equilibrium's nodes: a cable anchored above the EE has no
+  // node below its EE end; and a raised bound is 1.0001 × the cable's least taut-branch tension.
+  // Only with a proof that no taut-branch configuration exists may a cable hang below its EE end.
+  if (ik.certificate.taut_branch_infeasible.empty()) {
+    EXPECT_TRUE(ik.certificate.cables_below_ee_end.empty()) << where;
+    for (int i = 0; i < N; ++i) {
+      if (!(model.anchor(i).z() > p.z())) continue;
+      for (int k = 1; k < n; ++k) {
+        EXPECT_GE(model.NodePosition(eq.x, i, k).z(), eq.ee_position().z() - 1e-9)
+            << where << ": cable " << i << " node " << k << " hangs below the EE end";
+      }
+    }
+    for (int i : ik.certificate.raised_lower_bounds) {
+      EXPECT_NEAR(ik.certificate.lower_bounds[i], 1.0001 * LeastTautTension(model, i, p),
+                  1e-7 * ik.certificate.lower_bounds[i]) << where << " cable " << i;
+    }
+  } else {
+    EXPECT_FALSE(ik.certificate.cables_below_ee_end.empty()) << where;
+  }
   EXPECT_LT(ik.certificate.kkt_residual_rel, 1e-9) << where;
   EXPECT_LT(ik.certificate.ee_error_m, 1e-9) << where;
   for (int i = 0; i < N; ++i) {
@@ -139,21 +202,103 @@ TEST(SagIkCertificate, ActiveLowerBoundsHoldWithinTheTolerance) {
   EXPECT_TRUE(TensionWithinLimits(49.9999999988, 50.0, 20000.0));
 }
 
+// The colleague's point: the previous IK put cable 0 at 1.27 × its chord, a loop below the EE
+// (its bound raised to its fold). On the taut branch its bound is its least tension with the
+// lowest point at its EE end, and every cable stays near its chord.
+TEST(SagIkCertificate, LongSpanReportedPointIsOnTheTautBranch) {
+  const FeModel model(Example("long-span"));
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-20, -15, 0), Eigen::Vector3d(-23.9, -17.9, 2.0)}) {
+    const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+    ExpectCertified(model, p, ik, "long-span reported point");
+    EXPECT_TRUE(ik.certificate.taut_branch_infeasible.empty());
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_LT(ik.certificate.length_to_chord[i], 1.05) << i;  // not 1.27
+      EXPECT_EQ(ik.certificate.drop_below_ee_m[i], 0.0) << i;
+    }
+    EXPECT_EQ(ik.certificate.active[0], -1);  // cable 0 at its raised bound
+    EXPECT_NEAR(ik.equilibrium.tension_ee_end[0], 1.0001 * LeastTautTension(model, 0, p), 1e-6 * 3500);
+  }
+}
+
+// Points of the 8-cable robot where the previous IK returned a cable looping below the EE at
+// T_min = 50 N: a taut-branch configuration exists and is found.
+TEST(SagIkCertificate, RedundantEightEdgePointsAreTaut) {
+  const FeModel model(Example("redundant-eight"));
+  for (double x : {-16.0, 16.0}) {
+    const Eigen::Vector3d p(x, -6, 6);
+    const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+    ExpectCertified(model, p, ik, "redundant-eight edge");
+    EXPECT_TRUE(ik.certificate.taut_branch_infeasible.empty());
+    EXPECT_TRUE(ik.certificate.cables_below_ee_end.empty());
+  }
+}
+
+// Where the IK says no taut-branch configuration exists, its separating direction is checked
+// independently: every cable's chains over its admissible lengths (dense samples, solved cold)
+// give y·(Σ f_i − w) > 0. Points: the paper robot 2 m from its anchors' side (its far cables at
+// their least taut tension pull the EE sideways so hard that the near cables lift it more than
+// its weight) and a long-span point.
+TEST(SagIkCertificate, NoTautBranchProofHoldsIndependently) {
+  struct Case {
+    const char* robot;
+    Eigen::Vector3d p;
+  };
+  for (const Case& c : {Case{"paper-case", {18, 0, 0}}, Case{"long-span", {50, 50, 50}}}) {
+    const FeModel model(Example(c.robot));
+    const IkResult ik = SolveInverseKinematicsCertified(model, c.p, Eigen::Vector3d::Zero(), IkMethod::kSag);
+    const IkCertificate& cert = ik.certificate;
+    ASSERT_FALSE(cert.taut_branch_infeasible.empty()) << c.robot;
+    ExpectCertified(model, c.p, ik, c.robot);
+    const Eigen::Vector3d y = cert.taut_separation_direction;
+    EXPECT_NEAR(y.norm(), 1.0, 1e-12);
+    EXPECT_GT(cert.taut_separation_margin_n, 0.0);
+    const int N = model.num_cables(), n = model.elements_per_cable();
+    double margin = -y.z() * model.robot().ee_mass * model.gravity();
+    for (int i = 0; i < N; ++i) {
+      // Admissible lengths: from T_max down to the bound (T_min or its least taut tension).
+      const double bound = std::max(model.robot().tension_min, 1.0001 * LeastTautTension(model, i, c.p));
+      const double chord = (model.anchor(i) - c.p).norm();
+      auto length_at = [&](double tension) {
+        double a = 0.9 * chord, b = 2 * chord, T = 0.0;
+        for (int it = 0; it < 100; ++it) {
+          const double mid = 0.5 * (a + b);
+          if (TautChain(model, i, c.p, mid, &T) && T >= tension) a = mid; else b = mid;
+        }
+        return a;
+      };
+      const double L_short = length_at(model.robot().tension_max), L_long = length_at(bound);
+      double least = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 3000; ++k) {
+        const double L = L_short + (L_long - L_short) * k / 3000;
+        double T = 0.0;
+        Eigen::Vector3d f;
+        ASSERT_TRUE(TautChain(model, i, c.p, L, &T, &f)) << c.robot << " cable " << i << " L " << L;
+        const double share = 0.5 * model.mass_per_length(i) * model.gravity() * L / n;
+        least = std::min(least, y.dot(f) - y.z() * share);
+      }
+      margin += least;
+    }
+    EXPECT_GT(margin, 0.5 * cert.taut_separation_margin_n) << c.robot;
+    EXPECT_LT(margin, 1.5 * cert.taut_separation_margin_n + 1e-6) << c.robot;
+  }
+}
+
 struct GridCase {
   const char* robot;
   Eigen::Vector3d lo, hi;
+  int solved, taut;  // grid points solved, and of those on the taut branch (measured)
 };
 
 // 5 × 5 × 3 grids over each example's workspace box: every point either passes the independent
 // check or is refused with a reason naming a cable and a bound.
 TEST(SagIkCertificate, WorkspaceGridsSucceedOrSayWhy) {
-  const GridCase cases[] = {{"paper-case", {-18, -13, -6}, {18, 13, 6}},
-                            {"three-cable", {-6, -6, -4}, {6, 6, 4}},
-                            {"redundant-eight", {-16, -12, -6}, {16, 12, 6}},
-                            {"long-span", {-100, -100, -20}, {100, 100, 50}}};
+  const GridCase cases[] = {{"paper-case", {-18, -13, -6}, {18, 13, 6}, 75, 45},
+                            {"three-cable", {-6, -6, -4}, {6, 6, 4}, 75, 74},
+                            {"redundant-eight", {-16, -12, -6}, {16, 12, 6}, 75, 75},
+                            {"long-span", {-100, -100, -20}, {100, 100, 50}, 59, 3}};
   for (const GridCase& c : cases) {
     const FeModel model(Example(c.robot));
-    int ok = 0, refused = 0;
+    int ok = 0, taut = 0, refused = 0;
     for (int a = 0; a < 5; ++a) {
       for (int b = 0; b < 5; ++b) {
         for (int k = 0; k < 3; ++k) {
@@ -164,6 +309,7 @@ TEST(SagIkCertificate, WorkspaceGridsSucceedOrSayWhy) {
             ExpectCertified(model, p, ik, std::string(c.robot) + " p " + std::to_string(p.x()) + "," +
                                               std::to_string(p.y()) + "," + std::to_string(p.z()));
             ++ok;
+            taut += ik.certificate.taut_branch_infeasible.empty();
           } catch (const InputError& e) {
             ++refused;
             const std::string m = e.what();
@@ -173,8 +319,11 @@ TEST(SagIkCertificate, WorkspaceGridsSucceedOrSayWhy) {
         }
       }
     }
-    std::printf("%s: %d of 75 grid points solved and certified, %d refused\n", c.robot, ok, refused);
-    EXPECT_GT(ok, 0) << c.robot;
+    std::printf("%s: %d of 75 grid points solved and certified (%d on the taut branch, %d with a proof "
+                "that none exists there), %d refused\n", c.robot, ok, taut, ok - taut, refused);
+    // Measured when the taut branch was introduced: no point that solved before is lost.
+    EXPECT_GE(ok, c.solved) << c.robot;
+    EXPECT_GE(taut, c.taut) << c.robot;
   }
 }
 

@@ -224,7 +224,9 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
   //    release's branch (each cable before its fold, loops below the EE allowed) solved, and the
   //    proof kept in the certificate.
   solver.lo_ = lo_taut;  // the continuation left the bounds of its last weight
-  const std::string proof = solver.TautBranchInfeasibility();
+  Eigen::Vector3d separation = Eigen::Vector3d::Zero();
+  double margin = 0.0;
+  const std::string proof = solver.TautBranchInfeasibility(&separation, &margin);
   if (proof.empty()) {
     // Why: the criterion for the directions where the continuation stopped.
     std::string why = massless.status != TensionStatus::kOptimal ? massless.message : "";
@@ -245,6 +247,8 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
   }
   auto fallback = [&](IkResult result) {
     result.certificate.taut_branch_infeasible = proof;
+    result.certificate.taut_separation_direction = separation;
+    result.certificate.taut_separation_margin_n = margin;
     return result;
   };
   if (fixed_point && fixed_point->certificate.raised_lower_bounds.empty()) return fallback(*fixed_point);

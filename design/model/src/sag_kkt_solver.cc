@@ -189,7 +189,7 @@ bool SagKktSolver::LengthAtTension(int i, double s, double tension, double* L) c
   return true;
 }
 
-std::string SagKktSolver::TautBranchInfeasibility() const {
+std::string SagKktSolver::TautBranchInfeasibility(Eigen::Vector3d* y_out, double* margin_out) const {
   constexpr int kSamples = 400, kDirections = 2000;  // documented in sag_kkt_solver.h
   const int n = model_.elements_per_cable();
   // φ_i(L) = f_i(L) − c_i L e_z, c_i = ∂w/∂L_i (half the last element's weight), w(0) = load_.
@@ -271,6 +271,8 @@ std::string SagKktSolver::TautBranchInfeasibility() const {
     margin += std::min({least, f1, f2});
   }
   if (!(margin > 1e-6 * scale)) return "";
+  *y_out = best_y;
+  *margin_out = margin;
   std::string bounds;
   for (int i = 0; i < N_; ++i) bounds += (i ? ", " : "") + FormatNumber(lo_[i]);
   return "no configuration keeps every cable on its taut branch (lowest point at or above its EE end, "

@@ -85,7 +85,8 @@ class SagKktSolver {
   // configuration: y searched over 2000 directions, each cable's minimum over 400 samples of its
   // admissible lengths refined by golden section. Returns the reason ("" when no such y is
   // found: the point may still have a taut-branch configuration).
-  std::string TautBranchInfeasibility() const;
+  // *y, *margin: the direction and its margin [N] when found.
+  std::string TautBranchInfeasibility(Eigen::Vector3d* y, double* margin) const;
 
   // The force residual that round-off alone leaves in the chains: positions carry eps·|x|
   // errors, multiplied by the largest element stiffness EA/l (as static_equilibrium.cc).

@@ -37,6 +37,11 @@ struct IkCertificate {
   // Sag: empty when the result is on the taut branch; otherwise the proof that none exists there
   // (and the result is the criterion's solution before each cable's fold, the first release's).
   std::string taut_branch_infeasible;
+  // With taut_branch_infeasible: the proof's direction y (unit) and margin [N]: y·(Σ f_i − w) >=
+  // margin > 0 for every length of every cable on its taut branch within its bounds (f_i: cable
+  // i's force on the EE, w: the load with the EE node's share of the cable weight).
+  Eigen::Vector3d taut_separation_direction = Eigen::Vector3d::Zero();
+  double taut_separation_margin_n = 0.0;
   // N: EE height − the cable's lowest node height, >= 0 [m]. > 0 for a cable anchored above the
   // EE: its lowest point is below its EE end (a loop), even while ∂T_ee/∂L < 0 (docs/model.md §3).
   Eigen::VectorXd drop_below_ee_m;
@@ -65,13 +70,15 @@ struct IkResult {
 // (tension_distribution.h) on W·T = w.
 // - Massless: W = straight-chord directions, w = m·(a − g⃗).
 // - Sag: W = the unit directions of the cables' last elements at the EE of the FE equilibrium
-//   itself, w = m·(a − g⃗) + the EE node's share of the cables' weight. Solved in three stages,
-//   each result certified (EE at p within 1e-9 m, relative KKT residual <= 1e-8, every cable on
-//   its taut branch): the frozen-direction fixed point, accepted when no bound had to be raised;
-//   else a semismooth Newton on the KKT conditions in the lengths (each cable an exact chain with
-//   the EE held at p, cable_chain.h) from the warm start or the massless solution, with
-//   continuation in the cable weight; else the fixed point's result with a lower bound raised to
-//   (1 + 1e-4) × a cable's least EE-end tension at p (certificate.raised_lower_bounds).
+//   itself, w = m·(a − g⃗) + the EE node's share of the cables' weight, every cable on its taut
+//   branch (docs/model.md §3: a longer cable pulls less, and none hangs below its EE end), each
+//   result certified (EE at p within 1e-9 m, relative KKT residual <= 1e-8): the frozen-direction
+//   fixed point, accepted when on the taut branch with no bound raised; else a semismooth Newton
+//   on the KKT conditions in the lengths (each cable an exact chain with the EE held at p,
+//   cable_chain.h), the bounds raised first where a cable's weight does not allow T_min on its
+//   taut branch, from the warm start or the massless solution, with continuation in the cable
+//   weight; else, only with a proof that no taut-branch configuration exists
+//   (certificate.taut_branch_infeasible), the first release's branch (each cable before its fold).
 //   docs/modes-command.md ("How it is computed") gives the details and why this order.
 // Returns the FE equilibrium under the lengths found, with ee_force = −m·a. Throws InputError
 // naming p, the cable, the bound and the needed tension for a point without admissible tensions.
