@@ -157,8 +157,9 @@ TEST(InverseKinematics, ActiveLowerBoundNearACorner) {
 }
 
 // With n = 50 the 40 m of cable 2 weigh so much that its EE-end tension at (15, 10, 0) cannot be
-// T_min = 10 N (the least is ≈ 11.3 N): its bound is raised to 1.0001 × the least, found by a
-// golden-section search over L, and the EE still sits at p.
+// T_min = 10 N on its taut branch (docs/model.md §3): its bound is raised to 1.0001 × its least
+// taut-branch tension, where its lowest point reaches its EE end (≈ 37.9 N; the first release
+// raised it to its fold, ≈ 11.3 N, a loop below the EE), and the EE still sits at p.
 TEST(InverseKinematics, LeastEeEndTensionOfAHangingCableBecomesItsBound) {
   RobotDescription robot = PaperRobot();
   robot.elements_per_cable = 50;
@@ -166,18 +167,23 @@ TEST(InverseKinematics, LeastEeEndTensionOfAHangingCableBecomesItsBound) {
   const Eigen::Vector3d p(15.0, 10.0, 0.0);
   const Equilibrium eq = SolveInverseKinematics(model, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
   EXPECT_LT((eq.ee_position() - p).norm(), 1e-9);
-  EXPECT_GT(eq.tension_ee_end[2], 11.0);
-  EXPECT_LT(eq.tension_ee_end[2], 11.6);
-  // Independent check of "least": no length gives cable 2 a smaller EE-end tension at p.
+  // Independent check of "least": bisection in L on chains solved cold, on whether the cable's
+  // last node is at or above the EE (the taut branch's end).
   const CableSpec spec{model.axial_stiffness(2), model.mass_per_length(2), 50, model.gravity()};
-  double least = std::numeric_limits<double>::infinity();
-  for (double L = eq.L[2] - 3.0; L < eq.L[2] + 20.0; L += 0.01) {
-    try {
-      least = std::min(least, SolveCableChain(model.anchor(2), p, L, spec).tension_ee_end());
-    } catch (const InputError&) {
+  double a = eq.L[2] - 3.0, b = eq.L[2] + 20.0, least = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (a + b);
+    const CableChain c = SolveCableChain(model.anchor(2), p, mid, spec);
+    if (c.nodes(2, 49) >= p.z()) {
+      a = mid, least = c.tension_ee_end();
+    } else {
+      b = mid;
     }
   }
-  EXPECT_NEAR(eq.tension_ee_end[2], 1.0001 * least, 1e-4 * least);
+  EXPECT_GT(least, 11.6);  // above the fold's 11.3 N
+  EXPECT_NEAR(eq.tension_ee_end[2], 1.0001 * least, 1e-6 * least);
+  // And the cable's last node is not below the EE.
+  EXPECT_GE(model.NodePosition(eq.x, 2, 49).z(), p.z() - 1e-9);
 }
 
 // Cables 12× heavier than the paper's (ρ = 0.5 kg/m, 13.5 kg each): the massless tensions are
@@ -221,7 +227,10 @@ TEST(InverseKinematics, UnreachablePointsNamePAndTheCable) {
   const FeModel model(PaperRobot());
   for (IkMethod method : {IkMethod::kMassless, IkMethod::kSag}) {
     ExpectUnreachable(model, {0, 0, 12}, method, "(0, 0, 12)", "cable");          // above the anchors
-    ExpectUnreachable(model, {30, 0, 0}, method, "(30, 0, 0)", "below its T_min");     // outside the span
+    // Outside the span: the massless distribution needs a cable below T_min; the sag IK proves that
+    // no configuration keeps every cable on its taut branch (and finds none before the folds).
+    ExpectUnreachable(model, {30, 0, 0}, method, "(30, 0, 0)",
+                      method == IkMethod::kMassless ? "below its T_min" : "on its taut branch");
     ExpectUnreachable(model, {20, 15, 10}, method, "(20, 15, 10)", "anchor of cable 0");
   }
   RobotDescription weak = PaperRobot();
