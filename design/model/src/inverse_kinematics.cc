@@ -227,7 +227,22 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
   Eigen::Vector3d separation = Eigen::Vector3d::Zero();
   double margin = 0.0;
   const std::string proof = solver.TautBranchInfeasibility(&separation, &margin);
+  SagKktSolver before_fold(model, p, load);
+  before_fold.taut_branch_ = false;
+  std::string fold_failure;
+  double fold_s = 0.0;
+  int fold_steps = 0;
+  std::optional<IkResult> fold_result;
+  if (run(before_fold, &fold_failure, &fold_s, &fold_steps)) {
+    fold_result = finish(before_fold, fold_steps);
+    if (!fold_result->certificate.hanging_cables.empty()) fold_result.reset();
+  }
   if (proof.empty()) {
+    // Without a proof, a result of the first release's stages is kept only when it is on the
+    // taut branch after all (the taut Newton stalled short of it).
+    for (const std::optional<IkResult>* r : {&fixed_point, &fold_result}) {
+      if (*r && (*r)->certificate.cables_below_ee_end.empty()) return **r;
+    }
     // Why: the criterion for the directions where the continuation stopped.
     std::string why = massless.status != TensionStatus::kOptimal ? massless.message : "";
     if (s_done > 0 || why.empty()) {
@@ -241,6 +256,14 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
       }
     }
     if (why.empty()) why = "the sag-compensated KKT Newton failed (" + failure + ")";
+    // Known gap (docs/modes-command.md): the taut Newton stalled and no proof was found; the first
+    // release's result is kept, marked as unproved, rather than losing a point it solved.
+    for (const std::optional<IkResult>* r : {&fold_result, &fixed_point}) {
+      if (!*r) continue;
+      IkResult result = **r;
+      result.certificate.taut_branch_infeasible = "NOT PROVED (known gap): no taut-branch configuration found: " + why;
+      return result;
+    }
     Unreachable(p, "no taut-branch configuration found: " + why + RaisedBoundsNote(lo_taut, lo) +
                        " (continuation in the cable weight from the massless solution stopped at " +
                        FormatNumber(100 * s_done) + " % of the weight)");
@@ -252,15 +275,7 @@ IkResult SolveInverseKinematicsCertified(const FeModel& model, const Eigen::Vect
     return result;
   };
   if (fixed_point && fixed_point->certificate.raised_lower_bounds.empty()) return fallback(*fixed_point);
-  SagKktSolver before_fold(model, p, load);
-  before_fold.taut_branch_ = false;
-  std::string fold_failure;
-  double fold_s = 0.0;
-  int fold_steps = 0;
-  if (run(before_fold, &fold_failure, &fold_s, &fold_steps)) {
-    IkResult result = finish(before_fold, fold_steps);
-    if (result.certificate.hanging_cables.empty()) return fallback(result);
-  }
+  if (fold_result) return fallback(*fold_result);
   if (fixed_point) return fallback(*fixed_point);
   Unreachable(p, proof + "; and no configuration with every cable before its fold was found (" +
                      (before_fold.infeasible_.empty() ? fold_failure : before_fold.infeasible_) + ")");
