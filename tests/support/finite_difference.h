@@ -13,11 +13,14 @@ inline double FdStep(double x) {
 }
 
 // Central differences of f: R^n -> R^m at x, m × n (NaN-filled first, so an unwritten column fails).
+// `scale` (optional, per entry): the magnitude below which an entry is not relatively stepped,
+// for variables whose natural size is far from 1 (default 1).
 template <typename F>
-Eigen::MatrixXd CentralDifferences(F&& f, const Eigen::VectorXd& x) {
+Eigen::MatrixXd CentralDifferences(F&& f, const Eigen::VectorXd& x, const Eigen::VectorXd& scale = {}) {
   Eigen::MatrixXd J;
   for (int j = 0; j < x.size(); ++j) {
-    const double h = FdStep(x[j]);
+    const double s = scale.size() > 0 ? scale[j] : 1.0;
+    const double h = s * FdStep(x[j] / s);
     Eigen::VectorXd xp = x, xm = x;
     xp[j] += h;
     xm[j] -= h;

@@ -268,7 +268,11 @@ TEST_P(SensorEnergyGradientTest, MatchesCentralDifferences) {
     EXPECT_TRUE(evaluator.Evaluate(k, y.tail(N), &value, nullptr, nullptr));
     return Eigen::VectorXd::Constant(1, value);
   };
-  const Eigen::MatrixXd fd = testing::CentralDifferences(cost, x);
+  // Steps on the scale of each block: the length actuator's K_V entries are ~1e-3 s, so the
+  // default step floor of cbrt(eps)·1 would be a 0.6 % change of them (truncation, not the gradient).
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(x.size());
+  if (!rate) scale.segment(N * (m - 3), N * 3).setConstant(1e-3);
+  const Eigen::MatrixXd fd = testing::CentralDifferences(cost, x, scale);
   Eigen::VectorXd analytic(N * m + N);
   analytic << Eigen::Map<const Eigen::VectorXd>(dK.data(), N * m), dK_L;
   if (!rate) analytic.tail(N).setZero();
