@@ -96,15 +96,17 @@ BENCHMARK(BM_Parse1000Samples)->Unit(benchmark::kMillisecond);
 // What bounds the load: nlohmann's DOM of the same text, with the reader's duplicate-key check
 // (detail::ParseJsonText) and without (nlohmann::json::parse); the rest of BM_Parse1000Samples is
 // the conversion to ScheduleData and GainSchedule::FromData.
-void BM_Parse1000SamplesJsonOnly(benchmark::State& state) {
-  const std::string text = Schedule1000Text();
+// The DOM of `text`: with the reader's duplicate-key check (range(0) = 1) or nlohmann's plain parse.
+void ParseDom(benchmark::State& state, const std::string& text) {
   const bool checked = state.range(0) != 0;
   for (auto _ : state) {
-    nlohmann::json document = checked ? detail::ParseJsonText(text, "schedule") : nlohmann::json::parse(text);
+    nlohmann::json document = checked ? detail::ParseJsonText(text, "bench") : nlohmann::json::parse(text);
     benchmark::DoNotOptimize(&document);
   }
   state.SetLabel(checked ? "detail::ParseJsonText (duplicate-key check)" : "nlohmann::json::parse");
 }
+
+void BM_Parse1000SamplesJsonOnly(benchmark::State& state) { ParseDom(state, Schedule1000Text()); }
 BENCHMARK(BM_Parse1000SamplesJsonOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // An array of 32 000 waypoint-like objects: nlohmann's parse with a callback rescans the array
@@ -114,12 +116,7 @@ void BM_ParseArrayOfObjects(benchmark::State& state) {
   std::string text = "[";
   for (int k = 0; k < 32000; ++k) text += (k > 0 ? ", {\"t\": " : "{\"t\": ") + std::to_string(k) + ", \"p\": [0.5, 0.25, -1]}";
   text += "]";
-  const bool checked = state.range(0) != 0;
-  for (auto _ : state) {
-    nlohmann::json document = checked ? detail::ParseJsonText(text, "array") : nlohmann::json::parse(text);
-    benchmark::DoNotOptimize(&document);
-  }
-  state.SetLabel(checked ? "detail::ParseJsonText (duplicate-key check)" : "nlohmann::json::parse");
+  ParseDom(state, text);
 }
 BENCHMARK(BM_ParseArrayOfObjects)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 

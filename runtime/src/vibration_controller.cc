@@ -12,6 +12,14 @@ namespace cdpm {
 
 namespace {
 
+// A broken sensor or clock: command nothing rather than something computed from NaN.
+ControllerStatus CommandNothing(double s, Eigen::Ref<Eigen::VectorXd> command, ControllerStatus status) noexcept {
+  command.setZero();
+  status.range = std::isfinite(s) ? ScheduleRange::kInside : ScheduleRange::kNotFinite;
+  status.clamped = !std::isfinite(s);
+  return status;
+}
+
 struct LawInputs {
   const double* k_t;        // N × N, column-major
   const double* k_l;        // N
@@ -131,18 +139,8 @@ ControllerStatus VibrationController::Step(double s,
   bool finite = std::isfinite(s);
   for (int i = 0; i < n; ++i) finite &= std::isfinite(measured[i]) & (!rate || std::isfinite(offsets[i]));
   status.inputs_finite = finite;
-  if (!status.inputs_finite) {
-    // A broken sensor or clock: command nothing rather than something computed from NaN.
-    command.setZero();
-    status.range = std::isfinite(s) ? ScheduleRange::kInside : ScheduleRange::kNotFinite;
-    status.clamped = !std::isfinite(s);
-    return status;
-  }
-  Evaluate(schedule_, s, &workspace_, &evaluation_, kScheduleGains | kScheduleTensions);
-  last_s_ = s;
-  evaluation_complete_ = false;
-  status.range = evaluation_.range;
-  status.clamped = evaluation_.clamped;
+  if (!finite) return CommandNothing(s, command, status);
+  EvaluateLaw(s, &status);
   const LawInputs law{evaluation_.K_T.data(), evaluation_.K_L.data(), evaluation_.tensions_ref.data(),
                       measured,         rate ? offsets : nullptr,  options_.command_min,
                       options_.command_max};
@@ -184,17 +182,8 @@ ControllerStatus VibrationController::Step(double s,
   if (sensors.anchor_tension) finite &= AllFinite(anchor_tensions);
   if (sensors.ee_velocity) finite &= AllFinite(ee_velocity);
   status.inputs_finite = finite;
-  if (!finite) {
-    command.setZero();
-    status.range = std::isfinite(s) ? ScheduleRange::kInside : ScheduleRange::kNotFinite;
-    status.clamped = !std::isfinite(s);
-    return status;
-  }
-  Evaluate(schedule_, s, &workspace_, &evaluation_, kScheduleGains | kScheduleTensions);
-  last_s_ = s;
-  evaluation_complete_ = false;
-  status.range = evaluation_.range;
-  status.clamped = evaluation_.clamped;
+  if (!finite) return CommandNothing(s, command, status);
+  EvaluateLaw(s, &status);
   const LawInputs law{evaluation_.K_T.data(), evaluation_.K_L.data(), evaluation_.tensions_ref.data(),
                       measured_tensions.data(), rate ? length_offsets.data() : nullptr,
                       options_.command_min, options_.command_max};
@@ -205,6 +194,14 @@ ControllerStatus VibrationController::Step(double s,
   status.num_saturated = ApplyExtendedLaw(law, extra, n, delta_tension_.data(), delta_anchor_.data(),
                                           command.data());
   return status;
+}
+
+void VibrationController::EvaluateLaw(double s, ControllerStatus* status) noexcept {
+  Evaluate(schedule_, s, &workspace_, &evaluation_, kScheduleGains | kScheduleTensions);
+  last_s_ = s;
+  evaluation_complete_ = false;
+  status->range = evaluation_.range;
+  status->clamped = evaluation_.clamped;
 }
 
 const ScheduleEvaluation& VibrationController::last_evaluation() const noexcept {

@@ -74,6 +74,9 @@ class VibrationController final {
   const ScheduleEvaluation& last_evaluation() const noexcept;
 
  private:
+  // Both Steps: the gains and T_ref at s, the status's range and clamp.
+  void EvaluateLaw(double s, ControllerStatus* status) noexcept;
+
   GainSchedule schedule_;
   ControllerOptions options_;
   // Mutable: last_evaluation() completes the parts Step left out.
