@@ -1,5 +1,7 @@
-// The gain synthesis driver: setup, the optimiser runs (reduced, then full model), the result and
-// the baseline's decentralised gain scan, which shares the setup and the result (one concept).
+// The gain synthesis driver: the optimiser runs (reduced, then full model), the result and the
+// baseline's decentralised gain scan, which shares the runs' spectrum and merit (one concept; the
+// setup, unit conversion and constraint check are synthesis_setup.h). ~500 lines: the scan is the
+// next seam if it grows.
 #include "cdpm/design/gain_synthesis.h"
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
-#include <sstream>
 
 #include "cdpm/runtime/demand.h"
 #include "energy_evaluator.h"
@@ -16,94 +17,28 @@
 #include "spectrum.h"
 #include "synthesis_option_check.h"
 #include "synthesis_problem.h"
+#include "synthesis_setup.h"
 
 namespace cdpm {
 namespace {
-
-// Independent-check tolerance on the floors (the optimiser meets them to 1e-8 on its model;
-// this absorbs the modal truncation's error before the full model is used).
-constexpr double kCheckTolerance = 1e-6;
 
 using detail::EnergyEvaluator;
 using detail::GainLayout;
 using detail::NlpCode;
 using detail::NlpOutcome;
 using detail::ProblemSpec;
+using detail::Setup;
+using detail::MakeSetup;
+using detail::Violation;
+using detail::FiguresText;
 using detail::Spectrum;
 using detail::SynthesisProblem;
-
-// Everything a run needs about the configuration, in the plant's normalised units
-// (k̂_T = K_T · d_ref, see gain_synthesis.h).
-struct Setup {
-  const LinearModel& model;
-  ActuatorModel actuator;
-  SynthesisOptions options;
-  double d_ref = 1.0;
-  GainLayout layout;
-  // Per column of the stacked gain: k̂ = K · column_scale (d_ref for the tension columns, 1 for
-  // the EE velocity's, whose plant rows are scaled instead; first_order_plant.h).
-  Eigen::VectorXd column_scale;
-};
-
-Setup MakeSetup(const LinearModel& model, const ActuatorModel& actuator,
-                const SynthesisOptions& options) {
-  options.Validate();
-  actuator.Validate();
-  Setup setup{model, actuator, options, 1.0, GainLayout{}, Eigen::VectorXd()};
-  CDPM_DEMAND(model.num_cables() > 0 && model.feedthrough.size() == model.num_cables());
-  setup.d_ref = model.feedthrough.cwiseAbs().mean();
-  CDPM_DEMAND(setup.d_ref > 0.0);
-  const bool rate = actuator.kind == ActuatorKind::kRate;
-  setup.layout.num_cables = model.num_cables();
-  setup.layout.structure = options.structure;
-  setup.layout.leak_free = rate && options.leak_min < options.leak_max;
-  setup.layout.leak_fixed = rate ? options.leak_min : 0.0;
-  setup.layout.anchor_tension = options.sensors.anchor_tension;
-  setup.layout.ee_velocity = options.sensors.ee_velocity;
-  setup.column_scale = Eigen::VectorXd::Constant(setup.layout.num_measurements(), setup.d_ref);
-  if (options.sensors.ee_velocity) setup.column_scale.tail(3).setOnes();
-  return setup;
-}
-
-Gains ToPhysical(const Setup& setup, const Eigen::VectorXd& k) {
-  Gains gains;
-  Eigen::MatrixXd stacked;
-  setup.layout.Unpack(k, &stacked, &gains.K_L);
-  if (!setup.layout.anchor_tension && !setup.layout.ee_velocity) {
-    gains.K_T = stacked / setup.d_ref;  // the paper's set, as it always was
-    return gains;
-  }
-  stacked = stacked * setup.column_scale.cwiseInverse().asDiagonal();
-  UnstackGains(setup.options.sensors, stacked, &gains);
-  return gains;
-}
 
 // min-vibration: the optimiser's tolerance on J/J(k₀) and on the gains (relative). J is used to
 // rank designs at 1e-2 (smoothing_max_loss) and its reduced-model value is itself 1e-3 off the
 // full model's, so iterating it to 1e-8 bought nothing but evaluations (docs/synthesis.md,
 // "Cost of the min-vibration goal").
 constexpr double kEnergyTolerance = 1e-6;
-
-// The packed k of physical gains; blocks of the sensor set the gains lack start at 0.
-Eigen::VectorXd FromPhysical(const Setup& setup, const Gains& gains) {
-  const int N = setup.layout.num_cables;
-  if (!setup.layout.anchor_tension && !setup.layout.ee_velocity) {
-    return setup.layout.Pack(gains.K_T * setup.d_ref, gains.K_L);
-  }
-  Eigen::MatrixXd stacked = Eigen::MatrixXd::Zero(N, setup.layout.num_measurements());
-  stacked.leftCols(N) = gains.K_T;
-  if (setup.layout.anchor_tension && gains.K_A.size() > 0) stacked.middleCols(N, N) = gains.K_A;
-  if (setup.layout.ee_velocity && gains.K_V.size() > 0) stacked.rightCols(3) = gains.K_V;
-  return setup.layout.Pack(stacked * setup.column_scale.asDiagonal(), gains.K_L);
-}
-
-// The decentralised gain g·I on the EE-end tensions (plant units), nothing on the other sensors.
-Eigen::MatrixXd Decentralized(const GainLayout& layout, double g) {
-  const int N = layout.num_cables;
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(N, layout.num_measurements());
-  k.leftCols(N).diagonal().setConstant(g);
-  return k;
-}
 
 NlpOutcome Solve(const Setup& setup, detail::Nlp& nlp, const Eigen::VectorXd& x0) {
   detail::NlpSettings settings;
@@ -270,39 +205,6 @@ GoalRun RunGoal(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
   return run;
 }
 
-// The constraints of the goal, checked on the independent full-model figures: every violated
-// one, "; "-separated; empty if all are met.
-std::string Violation(const SynthesisOptions& o, const ClosedLoopFigures& f) {
-  std::ostringstream out;
-  const char* separator = "";
-  if (!f.stable) {
-    out << "unstable: spectral abscissa " << f.spectral_abscissa << " 1/s >= 0";
-    separator = "; ";
-  }
-  const bool decay_floor =
-      o.goal == SynthesisGoal::kMaxDamping || o.goal == SynthesisGoal::kMinVibration;
-  if (decay_floor && f.num_ee_modes > 0 &&
-      f.min_ee_decay < o.decay_min - kCheckTolerance) {
-    out << separator << "min EE decay " << f.min_ee_decay << " 1/s < decay_min " << o.decay_min
-        << " 1/s";
-  }
-  if (o.goal != SynthesisGoal::kMaxDamping &&
-      f.min_ee_damping < o.damping_target - kCheckTolerance) {
-    out << separator << "min EE damping " << f.min_ee_damping << " < damping_target "
-        << o.damping_target;
-  }
-  return out.str();
-}
-
-std::string Figures(const ClosedLoopFigures& f) {
-  char text[200];
-  std::snprintf(text, sizeof(text),
-                "min EE damping %.6g, min EE decay %.6g 1/s, spectral abscissa %.6g 1/s, "
-                "%d EE modes",
-                f.min_ee_damping, f.min_ee_decay, f.spectral_abscissa, f.num_ee_modes);
-  return text;
-}
-
 SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
                        const char* what) {
   SynthesisResult result;
@@ -339,7 +241,7 @@ SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
     std::snprintf(text, sizeof(text), ", vibration energy J %.6g", result.vibration_energy);
     energy = text;
   }
-  result.message = head + Figures(result.figures) + energy + "; " + run.outcome.message;
+  result.message = head + FiguresText(result.figures) + energy + "; " + run.outcome.message;
   return result;
 }
 
