@@ -62,6 +62,24 @@ T* Create(Make make, char* error, std::size_t error_size) {
   return nullptr;
 }
 
+// A controller handle of type Handle over a schedule handle's schedule, with the command limits.
+template <typename Handle, typename Controller, typename ScheduleHandle>
+Handle* CreateController(const ScheduleHandle* schedule, const char* function, double command_min,
+                         double command_max, char* error, std::size_t error_size) {
+  if (schedule == nullptr) {
+    WriteError((std::string(function) + ": schedule is NULL").c_str(), error, error_size);
+    return nullptr;
+  }
+  return Create<Handle>(
+      [&] {
+        cdpm::ControllerOptions options;
+        options.command_min = command_min;
+        options.command_max = command_max;
+        return new Handle{Controller(schedule->schedule, options)};
+      },
+      error, error_size);
+}
+
 }  // namespace
 
 extern "C" {
@@ -130,18 +148,8 @@ int cdpm_schedule_evaluate(cdpm_schedule* s, double at, double* K_T, double* K_L
 
 cdpm_controller* cdpm_controller_create(const cdpm_schedule* schedule, double command_min,
                                         double command_max, char* error, size_t error_size) {
-  if (schedule == nullptr) {
-    WriteError("cdpm_controller_create: schedule is NULL", error, error_size);
-    return nullptr;
-  }
-  return Create<cdpm_controller>(
-      [&] {
-        cdpm::ControllerOptions options;
-        options.command_min = command_min;
-        options.command_max = command_max;
-        return new cdpm_controller{cdpm::VibrationController(schedule->schedule, options)};
-      },
-      error, error_size);
+  return CreateController<cdpm_controller, cdpm::VibrationController>(
+      schedule, "cdpm_controller_create", command_min, command_max, error, error_size);
 }
 
 void cdpm_controller_destroy(cdpm_controller* controller) { delete controller; }
@@ -253,18 +261,8 @@ int cdpm_workspace_schedule_evaluate(cdpm_workspace_schedule* s, const double* p
 cdpm_workspace_controller* cdpm_workspace_controller_create(const cdpm_workspace_schedule* schedule,
                                                             double command_min, double command_max,
                                                             char* error, size_t error_size) {
-  if (schedule == nullptr) {
-    WriteError("cdpm_workspace_controller_create: schedule is NULL", error, error_size);
-    return nullptr;
-  }
-  return Create<cdpm_workspace_controller>(
-      [&] {
-        cdpm::ControllerOptions options;
-        options.command_min = command_min;
-        options.command_max = command_max;
-        return new cdpm_workspace_controller{cdpm::WorkspaceVibrationController(schedule->schedule, options)};
-      },
-      error, error_size);
+  return CreateController<cdpm_workspace_controller, cdpm::WorkspaceVibrationController>(
+      schedule, "cdpm_workspace_controller_create", command_min, command_max, error, error_size);
 }
 
 void cdpm_workspace_controller_destroy(cdpm_workspace_controller* controller) { delete controller; }
