@@ -193,8 +193,24 @@ static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesi
                "synthesis %.3f s per node (one thread)\n",
                feasible, count, z_min, s_min, abscissa, design.max_neighbour_jump, design.mean_neighbour_jump,
                design.wall_time_s, design.threads, feasible > 0 ? node_time / feasible : 0.0);
+  const WorkspaceBetweenNodes& between = design.between_nodes;
+  std::fprintf(out,
+               "between the nodes: %d points, min EE damping %.4f at (%g, %g, %g) m, max spectral abscissa "
+               "%.3e 1/s; %d failing after the sweep, %d re-solved (%d kept), %d failing\n",
+               between.points, between.min_ee_damping, between.worst_at.x(), between.worst_at.y(),
+               between.worst_at.z(), between.spectral_abscissa, between.failing_before, between.resolves,
+               between.accepted, between.failing);
   if (json) {
+    const nlohmann::json between_json = {{"points", between.points},
+                                         {"min_ee_damping", between.min_ee_damping},
+                                         {"worst_at", {between.worst_at.x(), between.worst_at.y(), between.worst_at.z()}},
+                                         {"spectral_abscissa", between.spectral_abscissa},
+                                         {"failing_before", between.failing_before},
+                                         {"resolves", between.resolves},
+                                         {"accepted", between.accepted},
+                                         {"failing", between.failing}};
     const nlohmann::json summary = {{"nodes", count},
+                                    {"between_nodes", between_json},
                                     {"feasible", feasible},
                                     {"min_ee_damping", z_min},
                                     {"min_ee_decay", s_min},

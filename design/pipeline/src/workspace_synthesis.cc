@@ -21,6 +21,7 @@
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "design_criteria.h"
+#include "workspace_repair.h"
 
 namespace cdpm {
 namespace {
@@ -412,17 +413,21 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
     }
   }
 
-  // The nodes' gains and figures; failures; neighbour jumps.
+  // 4. Between the nodes: the interpolated gains checked, and nodes re-solved where they fail
+  // (workspace_repair.h); the nodes' gains and figures written into the schedule.
+  design.between_nodes = detail::RepairBetweenNodes(model, options, damping, nominal, distribution, &data, &results,
+                                                    &design.nodes);
+  if (design.between_nodes.failing > 0) {
+    design.notes.push_back("between the nodes: " + std::to_string(design.between_nodes.failing) + " of " +
+                           std::to_string(design.between_nodes.points) +
+                           " points miss the criteria after the pass, first " + design.between_nodes.first_failing);
+  }
+
+  // Failures; neighbour jumps.
   for (int index = 0; index < count; ++index) {
     if (!nominal[index]) continue;
-    WorkspaceNode& node = data.nodes[index];
+    const WorkspaceNode& node = data.nodes[index];
     const SynthesisResult& r = results[index];
-    node.K_T = r.gains.K_T;
-    node.K_L = r.gains.K_L;
-    if (anchor) node.K_A = r.gains.K_A;
-    node.min_ee_damping = r.figures.min_ee_damping;
-    node.min_ee_decay = std::isfinite(r.figures.min_ee_decay) ? r.figures.min_ee_decay : 0.0;
-    node.spectral_abscissa = r.figures.spectral_abscissa;
     const std::string violation =
         detail::Usable(r) ? detail::ConstraintViolation(design_options.synthesis, r.figures) : r.message;
     if (!violation.empty()) {

@@ -41,10 +41,9 @@ constexpr double kReproductionTolerance = 1e-4;
 // nominal grid's cells, an IK alone each, go 64 to a job.
 constexpr int kPointsPerJob = 4;
 constexpr int kNominalCellsPerJob = 64;
-// Between the nodes the EE damping may fall this much below the design's target (the targets of
-// docs/model.md §10 as the issue states them: ζ ≥ 0.7 at every node, ≥ 0.6 everywhere in the
-// region); at the nodes the target itself holds.
-constexpr double kBetweenNodesDampingMargin = 0.1;
+// Between the nodes the EE damping may fall kWorkspaceBetweenNodesDampingMargin below the
+// design's target (closed_loop_criteria.h); at the nodes the target itself holds.
+constexpr double kBetweenNodesDampingMargin = kWorkspaceBetweenNodesDampingMargin;
 
 enum class PointKind { kNode, kCellCentre, kFaceCentre, kRandom };
 const char* PointKindName(PointKind kind) {

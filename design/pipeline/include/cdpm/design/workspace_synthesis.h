@@ -65,6 +65,22 @@ struct WorkspaceNodeDesign {
   int process = 0;       // the process (MPI rank) that solved it
 };
 
+// The closed loop between the nodes, as the design's between-node pass checked it
+// (docs/synthesize-command.md, "Between the nodes"): at the edge midpoints, face centres and cell
+// centres of the gain grid, with the interpolated gains, against the validation's criteria.
+struct WorkspaceBetweenNodes {
+  int points = 0;          // checked (a point whose IK fails, or without a feasible corner, is not)
+  int failing_before = 0;  // points missing the criteria after the sweep
+  int failing = 0;         // after the pass
+  int resolves = 0;        // nodes re-solved
+  int accepted = 0;        // of those, kept
+  int rounds = 0;
+  double min_ee_damping = 1.0;  // the least EE ζ over the points, after the pass
+  Eigen::Vector3d worst_at = Eigen::Vector3d::Zero();  // [m] where
+  double spectral_abscissa = -1e300;  // the largest over the points [1/s]
+  std::string first_failing;  // after the pass: one line naming the point and why (empty: none)
+};
+
 struct WorkspaceDesign {
   WorkspaceScheduleData schedule;  // ready for WorkspaceSchedule::FromData
   std::vector<WorkspaceNodeDesign> nodes;
@@ -76,6 +92,7 @@ struct WorkspaceDesign {
   // ‖K̂_a − K̂_b‖ / max(‖K̂_a‖, ‖K̂_b‖), and the mean over all neighbour pairs.
   double max_neighbour_jump = 0.0;
   double mean_neighbour_jump = 0.0;
+  WorkspaceBetweenNodes between_nodes;
   double wall_time_s = 0.0;
   int threads = 1;
   int processes = 1;  // of the distribution

@@ -31,6 +31,11 @@ struct ClosedLoopTargets {
 // validation; docs/synthesis.md). Stability never has one.
 constexpr double kTargetRelativeTolerance = 1e-6;
 
+// Between the nodes of a workspace schedule the EE damping may fall this much below the design's
+// target (docs/model.md §10: ζ ≥ 0.7 at every node, ≥ 0.6 everywhere in the region); the design's
+// between-node pass and the validation use it alike.
+constexpr double kWorkspaceBetweenNodesDampingMargin = 0.1;
+
 // The three criteria, each on one figure (so a worst figure over many points passes exactly when
 // every point does).
 bool MeetsStability(double spectral_abscissa);  // Re λ < 0 for every eigenvalue
