@@ -45,6 +45,11 @@ constexpr int kNominalCellsPerJob = 64;
 // design's target (closed_loop_criteria.h); at the nodes the target itself holds.
 constexpr double kBetweenNodesDampingMargin = kWorkspaceBetweenNodesDampingMargin;
 
+// The commanded acceleration at which the anchor reference's interpolation (anchor_tensions_ref +
+// anchor_tensions_acc·a) is compared with the sag IK under that acceleration: 1 m/s² along
+// (1, 1, 1)/√3, 2.5× the paper circle's centripetal 0.39 m/s².
+const Eigen::Vector3d kAnchorProbeAcceleration = Eigen::Vector3d::Constant(1.0 / std::sqrt(3.0));
+
 enum class PointKind { kNode, kCellCentre, kFaceCentre, kRandom };
 const char* PointKindName(PointKind kind) {
   switch (kind) {
@@ -133,6 +138,10 @@ struct PointFigures {
   double length_error = 0.0;  // max |L_interp − L_IK| [m]
   double tension_error = 0.0;  // max |T_ref interpolated − T_IK| [N] (T₀'s own error, a = 0)
   double tension_scale = 0.0;  // max T_IK there [N]
+  // Anchor-tension schedules: the anchor reference's own error, |T_A,ref(p, a) − T_A fresh IK|, at
+  // a = 0 and at kAnchorProbeAcceleration (where anchor_tensions_acc·a enters) [N], and the largest
+  // anchor tension there [N].
+  double anchor_error = 0.0, anchor_scale = 0.0, anchor_acc_error = 0.0, anchor_acc_scale = 0.0;
   bool skipped = false;       // no feasible corner around it
   bool infeasible_cell = false;
   std::string error;          // the IK failed here
@@ -230,6 +239,16 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
       r.tension_error = (evaluation.tensions_ref - nominal.equilibrium.tension_ee_end).cwiseAbs().maxCoeff();
       r.tension_scale = nominal.equilibrium.tension_ee_end.cwiseAbs().maxCoeff();
       r.figures = AnalyzeClosedLoop(nominal.linear, actuator, GainsOf(evaluation), participation_min);
+      if (data.sensors.anchor_tension) {
+        const Eigen::VectorXd& fresh = nominal.equilibrium.tension_anchor_end;
+        r.anchor_error = (evaluation.anchor_tensions_ref - fresh).cwiseAbs().maxCoeff();
+        r.anchor_scale = fresh.cwiseAbs().maxCoeff();
+        EvaluateWorkspace(schedule, point.p, kAnchorProbeAcceleration, &evaluation, kWorkspaceTensions);
+        const Equilibrium accelerated =
+            SolveInverseKinematics(model, point.p, kAnchorProbeAcceleration, ik, &nominal.equilibrium);
+        r.anchor_acc_error = (evaluation.anchor_tensions_ref - accelerated.tension_anchor_end).cwiseAbs().maxCoeff();
+        r.anchor_acc_scale = accelerated.tension_anchor_end.cwiseAbs().maxCoeff();
+      }
     } catch (const std::exception& e) {
       r.error = rank + e.what();
     }
@@ -245,6 +264,7 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
         out->Put(r.length_error);
         out->Put(r.tension_error);
         out->Put(r.tension_scale);
+        for (double v : {r.anchor_error, r.anchor_scale, r.anchor_acc_error, r.anchor_acc_scale}) out->Put(v);
         PutClosedLoopFigures(r.figures, out);
       },
       [&](int index, ByteReader* in) {
@@ -255,12 +275,16 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
         r.length_error = in->Get<double>();
         r.tension_error = in->Get<double>();
         r.tension_scale = in->Get<double>();
+        for (double* v : {&r.anchor_error, &r.anchor_scale, &r.anchor_acc_error, &r.anchor_acc_scale}) {
+          *v = in->Get<double>();
+        }
         r.figures = GetClosedLoopFigures(in);
       });
 
   // The worst figures over the evaluated points.
   double abscissa = -kInf, zeta = kInf, sigma = kInf, length_error = 0.0, node_length_error = 0.0, tension_error = 0.0;
-  int i_tension = -1;
+  int i_tension = -1, i_anchor = -1, i_anchor_acc = -1;
+  double anchor_error = 0.0, anchor_acc_error = 0.0;
   double zeta_diff = 0.0, abscissa_diff = 0.0, zeta_nodes = kInf;
   int i_zeta_nodes = -1;
   int i_abscissa = -1, i_zeta = -1, i_sigma = -1, i_length = -1, i_node_length = -1, i_zeta_diff = -1, i_abs_diff = -1;
@@ -286,6 +310,8 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
     if (f.min_ee_decay < sigma) sigma = f.min_ee_decay, i_sigma = index;
     if (r.length_error > length_error) length_error = r.length_error, i_length = index;
     if (r.tension_error > tension_error) tension_error = r.tension_error, i_tension = index;
+    if (r.anchor_error > anchor_error) anchor_error = r.anchor_error, i_anchor = index;
+    if (r.anchor_acc_error > anchor_acc_error) anchor_acc_error = r.anchor_acc_error, i_anchor_acc = index;
     if (points[k].kind != PointKind::kNode) continue;
     if (f.min_ee_damping < zeta_nodes) zeta_nodes = f.min_ee_damping, i_zeta_nodes = index;
     const WorkspaceNode& node = data.nodes[points[k].node];
@@ -313,14 +339,24 @@ void CheckPoints(const WorkspaceSchedule& schedule, const WorkspaceValidationOpt
   if (infeasible_cells > 0) {
     report->notes.push_back(std::to_string(infeasible_cells) + " point(s) in cells that touch an infeasible node");
   }
+  // Reported, not checked (docs/validate-command.md): the runtime feeds T_ref back through K_T (and
+  // T_A,ref through K_A), so these errors move the winches quasi-statically; no target bounds them.
+  const auto error_note = [&](const std::string& what, double error, double scale, int index) {
+    return what + FormatSignificant(error, 3) + " N (" + FormatSignificant(100.0 * error / std::max(scale, 1e-300), 3) +
+           " % of the largest tension there), " + where(index);
+  };
   if (failures == 0 && i_tension >= 0) {
-    // Reported, not checked (docs/validate-command.md): the runtime feeds T_ref back through K_T, so
-    // this error moves the winches quasi-statically; no target bounds it.
-    const PointFigures& r = results[static_cast<std::size_t>(i_tension)];
-    report->notes.push_back("T0 interpolation error (a = 0): max |T_ref(p) - T fresh IK| " +
-                            FormatSignificant(tension_error, 3) + " N (" +
-                            FormatSignificant(100.0 * tension_error / std::max(r.tension_scale, 1e-300), 3) +
-                            " % of the largest tension there), " + where(i_tension));
+    report->notes.push_back(error_note("T0 interpolation error (a = 0): max |T_ref(p) - T fresh IK| ", tension_error,
+                                       results[static_cast<std::size_t>(i_tension)].tension_scale, i_tension));
+  }
+  if (failures == 0 && data.sensors.anchor_tension && i_anchor >= 0 && i_anchor_acc >= 0) {
+    report->notes.push_back(error_note("anchor reference interpolation error (a = 0): max |T_A,ref(p) - T_A fresh IK| ",
+                                       anchor_error, results[static_cast<std::size_t>(i_anchor)].anchor_scale,
+                                       i_anchor));
+    report->notes.push_back(error_note("anchor reference interpolation error (a = (1, 1, 1)/sqrt(3) m/s^2): max "
+                                       "|T_A,ref(p) + T_A,acc(p) a - T_A fresh IK at a| ",
+                                       anchor_acc_error, results[static_cast<std::size_t>(i_anchor_acc)].anchor_acc_scale,
+                                       i_anchor_acc));
   }
   std::string length_where = where(i_length);
   if (schedule.has_nominal_grid() && failures == 0) {
