@@ -150,8 +150,10 @@ namespace {
 // A workspace schedule for N cables on an 11 × 9 × 5 grid over [−5, 5] × [−4, 4] × [−3, 1] m
 // (1 m spacing), cubic L₀. Node values are smooth made-up numbers: the cost does not depend on
 // them. N = 8: the paper box with 4 more anchors at the middles of its long and short sides.
-WorkspaceSchedule BenchWorkspace(int n) {
+// anchor: with the anchor-tension sensor's blocks (K_A, anchor_tensions_ref, anchor_tensions_acc).
+WorkspaceSchedule BenchWorkspace(int n, bool anchor = false) {
   WorkspaceScheduleData data;
+  data.sensors.anchor_tension = anchor;
   data.robot = PaperRobot();
   if (n == 8) {
     for (const Eigen::Vector3d& a : {Eigen::Vector3d(0, 15, 10), Eigen::Vector3d(-20, 0, 10),
@@ -174,6 +176,11 @@ WorkspaceSchedule BenchWorkspace(int n) {
         node.tensions_acc = Eigen::MatrixXd::Constant(n, 3, 5.0 * w);
         node.K_T = -1e-4 * w * Eigen::MatrixXd::Identity(n, n) + Eigen::MatrixXd::Constant(n, n, 1e-6);
         node.K_L = Eigen::VectorXd::Constant(n, 0.5 * w);
+        if (anchor) {
+          node.K_A = -5e-5 * w * Eigen::MatrixXd::Identity(n, n) + Eigen::MatrixXd::Constant(n, n, 5e-7);
+          node.anchor_tensions_ref = Eigen::VectorXd::Constant(n, 62.0 * w);
+          node.anchor_tensions_acc = Eigen::MatrixXd::Constant(n, 3, 5.2 * w);
+        }
         data.nodes.push_back(node);
       }
     }
@@ -181,10 +188,10 @@ WorkspaceSchedule BenchWorkspace(int n) {
   return WorkspaceSchedule::FromData(data);
 }
 
-// One control period at 1 kHz along a circle of radius 1 m through the grid (p_cmd, a_cmd move).
-void BM_WorkspaceControllerStep(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  WorkspaceVibrationController controller(BenchWorkspace(n));
+// One control period at 1 kHz along a circle of radius 1 m through the grid (p_cmd, a_cmd move):
+// step(p, a, tensions, offsets, command) per iteration.
+template <typename StepFn>
+void StepAlongCircle(benchmark::State& state, int n, const StepFn& step) {
   const Eigen::VectorXd tensions = Eigen::VectorXd::LinSpaced(n, 55.0, 65.0);
   const Eigen::VectorXd offsets = Eigen::VectorXd::LinSpaced(n, -0.002, 0.002);
   Eigen::VectorXd command(n);
@@ -193,13 +200,35 @@ void BM_WorkspaceControllerStep(benchmark::State& state) {
   for (auto _ : state) {
     const Eigen::Vector3d p(0.3 + std::cos(omega * t), 0.2 + std::sin(omega * t), -0.4);
     const Eigen::Vector3d a = -omega * omega * Eigen::Vector3d(std::cos(omega * t), std::sin(omega * t), 0.0);
-    controller.Step(p, a, tensions, offsets, command);
+    step(p, a, tensions, offsets, command);
     benchmark::DoNotOptimize(command.data());
     t += 1e-3;
   }
+}
+
+void BM_WorkspaceControllerStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  WorkspaceVibrationController controller(BenchWorkspace(n));
+  StepAlongCircle(state, n, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::VectorXd& tensions,
+                                const Eigen::VectorXd& offsets, Eigen::VectorXd& command) {
+    controller.Step(p, a, tensions, offsets, command);
+  });
   state.SetLabel("N = " + std::to_string(n) + ", gains + T_ref (trilinear)");
 }
 BENCHMARK(BM_WorkspaceControllerStep)->Arg(4)->Arg(8);
+
+// The extended step of an anchor-tension schedule: K_A and T_A,ref = T_A0 + (∂T_A/∂a) a too.
+void BM_WorkspaceStepAnchorTension(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  WorkspaceVibrationController controller(BenchWorkspace(n, true));
+  const Eigen::VectorXd anchor_tensions = Eigen::VectorXd::LinSpaced(n, 57.0, 67.0);
+  StepAlongCircle(state, n, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::VectorXd& tensions,
+                                const Eigen::VectorXd& offsets, Eigen::VectorXd& command) {
+    controller.Step(p, a, tensions, anchor_tensions, offsets, command);
+  });
+  state.SetLabel("N = " + std::to_string(n) + ", + K_A, T_A,ref (anchor tension)");
+}
+BENCHMARK(BM_WorkspaceStepAnchorTension)->Arg(4)->Arg(8);
 
 // The step plus L_nom (cubic L₀): what a controller that also commands the winches needs.
 void BM_WorkspaceStepWithNominalLengths(benchmark::State& state) {
