@@ -1,5 +1,6 @@
-// Why the stored workspace schedule's paper-circle residual in z is above its zero-gain run's
-// (docs/validate-command.md, "The circle's z residual"): the residual over 5–10 s of the circle
+// Why validate's paper circle starts smoothly (docs/validate-command.md, "The circle's start"): on
+// the seed's circle, which starts from rest at 0.63 m/s, the stored workspace schedule's residual
+// in z is above its zero-gain run's. The residual over 5–10 s of the circle
 // started from rest is the cable swing excited by the velocity jump at t = 0, the same for any
 // gains, and without that jump the schedule beats the zero-gain run on every axis. Runs as
 // validate does (n = 5, the schedules' β, sag IK), prints the table the docs quote.
@@ -103,8 +104,8 @@ TEST(CircleStartTransient, SwingFromTheStartNotTheGains) {
   const Eigen::Vector3d time_schedule = run("P, from rest, 5-10 s", circle, Time(p), 0, 5);
   const Eigen::Vector3d p_gains = run("W's nominal, P's gains, from rest, 5-10 s", circle, Time(p_on_w), 0, 5);
   const Eigen::Vector3d half = run("P, gains halved, from rest, 5-10 s", circle, Time(p_half), 0, 5);
-  // The known failure, reproduced (when this fails, the excuse in stored_workspace_validation_test
-  // is no longer needed: remove both).
+  // The start from rest fails the comparison whatever the gains: why validate's circle starts
+  // smoothly (WorkspaceValidationOptions::circle_ramp_time, 2 s: the ramped run below).
   EXPECT_GT(with[2], without[2]);
   // The with-control z residual of that window hardly depends on the gains (within 5 %).
   for (const Eigen::Vector3d& other : {time_schedule, p_gains, half}) {

@@ -415,6 +415,9 @@ void WorkspaceValidationOptions::Validate() const {
     fail("residual_from_fraction", residual_from_fraction, "must be in [0, 1)");
   }
   if (threads < 0) fail("threads", threads, "must be >= 0");
+  if (!(circle_ramp_time >= 0 && circle_ramp_time <= 3600)) {
+    fail("circle_ramp_time", circle_ramp_time, "must be in [0, 3600] s");
+  }
 }
 
 bool WorkspaceValidationReport::passed() const {

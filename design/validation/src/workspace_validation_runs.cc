@@ -107,9 +107,13 @@ void CheckWorkspaceSimulations(const WorkspaceSchedule& schedule, const Workspac
                                JobDistribution* distribution, WorkspaceValidationReport* report) {
   const WorkspaceScheduleData& data = schedule.data();
   std::vector<WorkspaceSimulationRun>& runs = report->runs;
-  const Trajectory circle = PaperCircle();
+  const Trajectory circle = WorkspaceCircle(options.circle_ramp_time);
   if (InsideBox(schedule, circle)) {
     runs.push_back({"paper-circle", circle, {}, {}});
+    if (options.circle_ramp_time > 0) {
+      report->notes.push_back("simulation paper-circle: angular rate ramped up over " +
+                              FormatShortest(options.circle_ramp_time) + " s (C2 start from rest), then one period");
+    }
   } else {
     report->notes.push_back("simulation: the paper circle leaves the region; not simulated");
   }
@@ -182,6 +186,12 @@ void CheckWorkspaceSimulations(const WorkspaceSchedule& schedule, const Workspac
 }
 
 }  // namespace detail
+
+Trajectory WorkspaceCircle(double ramp_time) {
+  if (ramp_time <= 0) return PaperCircle();
+  const Trajectory seed = PaperCircle();
+  return Trajectory::RampedCircle(Eigen::Vector3d::Zero(), 1.0, seed.duration(), 0.0, ramp_time, "paper-circle");
+}
 
 Trajectory WorkspaceDiagonalLine(const WorkspaceSchedule& schedule, double speed) {
   const Eigen::Vector3d lo = schedule.box_min(), hi = schedule.box_max(), span = hi - lo;

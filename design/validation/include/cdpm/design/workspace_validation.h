@@ -10,7 +10,7 @@
 //      interpolated nominal lengths against the fresh IK (0.1 mm), and at the nodes the recorded
 //      lengths and figures reproduced;
 //  (c) nonlinear simulations of trajectories the design never saw — the paper circle (when it
-//      lies inside the region), a diagonal line across the region with the quintic time law, a
+//      lies inside the region; started smoothly, circle_ramp_time), a diagonal line across the region with the quintic time law, a
 //      random smooth waypoint spline through the region (fixed seed) — each with the schedule
 //      (evaluated at p(t), p̈(t)) against the same run without control — the same schedule
 //      with every gain zero, so that both share the nominal lengths and their interpolation
@@ -34,6 +34,12 @@ struct WorkspaceValidationOptions {
   bool simulate = true;             // run (c)
   int spline_waypoints = 6;         // >= 2 waypoints of the random spline
   double speed = 0.5;               // [m/s] mean speed of the line and of the spline (their durations)
+  // [s] the paper circle's smooth start (Trajectory::RampedCircle: the angular rate ramps C² from 0
+  // to ω over this time, then one revolution), as the line starts with its quintic law. 2 s: two
+  // periods of the 1.0–1.13 Hz cable swing that no tension feedback damps (closed-loop ζ ≤ 0.009),
+  // which the seed's start from rest at 0.63 m/s excites and which then fills the residual window
+  // whatever the gains (docs/validate-command.md, "The circle's start"). 0: the seed's circle.
+  double circle_ramp_time = 2.0;
   // Residual vibration: RMS of the EE error from this fraction of each run's duration on (as
   // ValidationOptions::residual_from_fraction).
   double residual_from_fraction = 0.5;
@@ -83,6 +89,9 @@ WorkspaceValidationReport ValidateWorkspaceSchedule(const WorkspaceSchedule& sch
                                                     const WorkspaceValidationOptions& options = {},
                                                     JobDistribution* distribution = nullptr);
 
+// The paper circle of (c): PaperCircle() when ramp_time is 0, else the same circle ramped up over
+// ramp_time [s] (Trajectory::RampedCircle), named "paper-circle" either way.
+Trajectory WorkspaceCircle(double ramp_time);
 // The diagonal line of (c): from 10 % inside the box's minimum corner to 10 % inside its
 // maximum corner, quintic time law, duration max(4 s, length / speed).
 Trajectory WorkspaceDiagonalLine(const WorkspaceSchedule& schedule, double speed);
