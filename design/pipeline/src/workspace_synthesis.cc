@@ -471,6 +471,13 @@ WorkspaceDesign DesignWorkspaceSchedule(const RobotDescription& robot, const Wor
   prov.structural_beta = damping.beta;
   prov.elements_per_cable = model.elements_per_cable();
   prov.extras["max_neighbour_gain_jump"] = FormatShortest(design.max_neighbour_jump);
+  // Recorded only when used, so that the files of designs without them stay as they were.
+  if (design.between_nodes.accepted > 0) {
+    prov.extras["between_nodes_resolved"] = std::to_string(design.between_nodes.accepted);
+  }
+  if (synthesis.goal == SynthesisGoal::kMinVibration) {
+    prov.extras["vibration_continuity"] = FormatShortest(synthesis.vibration_continuity);
+  }
   WorkspaceDesignRecord record;
   record.ik = IkMethodName(design_options.ik);
   record.goal = prov.goal;
