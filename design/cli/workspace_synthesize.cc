@@ -208,6 +208,7 @@ static int RunWorkspaceDesign(const RobotDescription& robot, const WorkspaceDesi
                                          {"failing_before", between.failing_before},
                                          {"resolves", between.resolves},
                                          {"accepted", between.accepted},
+                                         {"rounds", between.rounds},
                                          {"failing", between.failing}};
     const nlohmann::json summary = {{"nodes", count},
                                     {"between_nodes", between_json},
