@@ -93,6 +93,34 @@ TEST(WorkspaceSynthesis, IdenticalFilesForOneAndTwoThreads) {
   EXPECT_EQ(loaded.data().design->warm_start, "sweep");
 }
 
+// issue 11 §3: every goal; the min-vibration goal designs a region too. Its nodes sit on the goal's
+// ζ floor (0.3, the CLI's default for it) instead of the max-damping optimum, which shows the goal
+// was used, and the record says how the nodes were kept together (vibration_continuity).
+TEST(WorkspaceSynthesis, MinVibrationGoalDesignsARegion) {
+  WorkspaceDesignOptions options = TinyOptions(2);
+  SynthesisOptions& synthesis = options.design.synthesis;
+  synthesis.goal = SynthesisGoal::kMinVibration;
+  synthesis.damping_target = kMinVibrationDampingFloor;
+  synthesis.vibration_continuity = 100.0;  // the CLI's default for schedules
+  const WorkspaceDesign design = DesignWorkspaceSchedule(SmallRobot(), options);
+  ASSERT_TRUE(design.ok()) << design.failures.front();
+  EXPECT_EQ(design.between_nodes.failing, 0) << design.between_nodes.first_failing;
+  const WorkspaceDesign damping = DesignWorkspaceSchedule(SmallRobot(), TinyOptions(2));
+  for (std::size_t i = 0; i < design.schedule.nodes.size(); ++i) {
+    const WorkspaceNode& node = design.schedule.nodes[i];
+    ASSERT_TRUE(node.feasible) << i;
+    EXPECT_GE(node.min_ee_damping, kMinVibrationDampingFloor * (1 - 1e-6)) << i;
+    EXPECT_LT(node.min_ee_damping, damping.schedule.nodes[i].min_ee_damping - 0.1) << i;
+    EXPECT_GE(node.min_ee_decay, synthesis.decay_min) << i;
+    EXPECT_LT(node.spectral_abscissa, 0.0) << i;
+  }
+  const ScheduleProvenance& provenance = design.schedule.provenance;
+  EXPECT_EQ(provenance.goal, "min-vibration");
+  ASSERT_EQ(provenance.extras.count("vibration_continuity"), 1u);
+  EXPECT_EQ(provenance.extras.at("vibration_continuity"), "100");
+  EXPECT_EQ(damping.schedule.provenance.extras.count("vibration_continuity"), 0u);
+}
+
 TEST(WorkspaceSynthesis, UnreachableNodesAreRecordedWithTheReason) {
   WorkspaceDesignOptions options = TinyOptions(2);
   // z = 9.9 m is 0.1 m below the anchors' plane: the cables cannot hold the EE there.
