@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "cdpm/design/closed_loop_criteria.h"
@@ -175,6 +176,13 @@ std::pair<int, int> MostDifferentPair(const BetweenPoint& point, const std::vect
   return pair;
 }
 
+// "between-node re-solve of node 7 at (1, -2, -1) m: " (an exception's prefix).
+std::string ResolveLabel(const WorkspaceScheduleData& data, int node) {
+  const Eigen::Vector3d& p = data.nodes[static_cast<std::size_t>(node)].ee_position;
+  return "between-node re-solve of node " + std::to_string(node) + " at (" + FormatShortest(p.x()) + ", " +
+         FormatShortest(p.y()) + ", " + FormatShortest(p.z()) + ") m: ";
+}
+
 }  // namespace
 
 void SetWorkspaceNodeGains(const std::vector<SynthesisResult>& results, WorkspaceScheduleData* data) {
@@ -242,9 +250,15 @@ WorkspaceBetweenNodes RepairBetweenNodes(const FeModel& model, const WorkspaceDe
         [&](int t) {
           const auto [node, from] = tasks[static_cast<std::size_t>(t)];
           ByteWriter writer;
-          PutSynthesisResult(SynthesizeGains(nominal[node]->linear, options.design.actuator, synthesis,
-                                             &(*results)[from].gains),
-                             &writer);
+          try {
+            PutSynthesisResult(SynthesizeGains(nominal[node]->linear, options.design.actuator, synthesis,
+                                               &(*results)[from].gains),
+                               &writer);
+          } catch (const InputError& e) {
+            throw InputError(ResolveLabel(*data, node) + e.what());
+          } catch (const std::exception& e) {
+            throw std::runtime_error(ResolveLabel(*data, node) + e.what());
+          }
           return std::move(writer.buffer());
         },
         nullptr, &bytes);
