@@ -31,6 +31,12 @@ target_compile_definitions(cdpm_support PUBLIC CDPM_VERSION="${PROJECT_VERSION}"
 cdpm_add_layer(trajectory DEPS cdpm::runtime Eigen3::Eigen PRIVATE_DEPS cdpm::json_internal)
 cdpm_add_layer(model DEPS cdpm::runtime cdpm::support Eigen3::Eigen)
 cdpm_add_layer(synthesis DEPS cdpm::model PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Threads::Threads)
+# The synthesis layer is the design's hot loop (one dense eigen-decomposition per evaluation,
+# issue 13): -O3 there (0.94x its CPU). It changes no result: GCC keeps IEEE semantics at -O3
+# (no reassociation, no FMA on baseline x86-64); the stored schedules regenerate byte for byte.
+if(NOT CDPM_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(cdpm_synthesis PRIVATE -O3)
+endif()
 cdpm_add_layer(pipeline DEPS cdpm::synthesis cdpm::trajectory cdpm::support
                         PRIVATE_DEPS cdpm::json_internal)
 cdpm_add_layer(simulation DEPS cdpm::model cdpm::trajectory PRIVATE_DEPS cdpm::json_internal)

@@ -14,6 +14,9 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace cdpm::detail {
 namespace {
@@ -45,15 +48,39 @@ void ReflectRows2(Eigen::MatrixXd* m, Index r, Index c0, Index c1, double e0, do
     p[1] -= te0 * t;
   }
 }
+#if defined(__x86_64__) && defined(__GNUC__)
+// Four rows at a time where the CPU has AVX2 (chosen at run time: the build stays baseline
+// x86-64). No FMA is enabled here, so each lane does the same IEEE operations as the scalar loop.
+// Returns the first row left to do.
+__attribute__((target("avx2"))) Index ReflectColumns3Avx2(double* a, double* b, double* d, Index i,
+                                                          Index r1, double e0, double e1,
+                                                          double tau) {
+  const __m256d ve0 = _mm256_set1_pd(e0), ve1 = _mm256_set1_pd(e1), vtau = _mm256_set1_pd(tau);
+  for (; i + 3 < r1; i += 4) {
+    const __m256d va = _mm256_loadu_pd(a + i), vb = _mm256_loadu_pd(b + i), vd = _mm256_loadu_pd(d + i);
+    const __m256d tt = _mm256_mul_pd(
+        vtau, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vb, ve0), _mm256_mul_pd(vd, ve1)), va));
+    _mm256_storeu_pd(a + i, _mm256_sub_pd(va, tt));
+    _mm256_storeu_pd(b + i, _mm256_sub_pd(vb, _mm256_mul_pd(tt, ve0)));
+    _mm256_storeu_pd(d + i, _mm256_sub_pd(vd, _mm256_mul_pd(tt, ve1)));
+  }
+  return i;
+}
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
 // From the right to columns c..c+2 (c..c+1) of rows [r0, r1); per entry Eigen's
 // applyHouseholderOnTheRight: t = (x1 e0 + x2 e1) + x0, x0 −= τ t, xi −= (τ t) ei.
-// Two rows at a time with SSE2 where there is SSE2: the same IEEE operations in each lane.
+// Several rows at a time with AVX2 or SSE2 where there are: the same IEEE operations in each lane.
 void ReflectColumns3(Eigen::MatrixXd* m, Index r0, Index r1, Index c, double e0, double e1,
                      double tau) {
   double* a = m->data() + c * m->rows();
   double* b = a + m->rows();
   double* d = b + m->rows();
   Index i = r0;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (kHasAvx2) i = ReflectColumns3Avx2(a, b, d, i, r1, e0, e1, tau);
+#endif
 #ifdef __SSE2__
   const __m128d ve0 = _mm_set1_pd(e0), ve1 = _mm_set1_pd(e1), vtau = _mm_set1_pd(tau);
   for (; i + 1 < r1; i += 2) {
@@ -383,10 +410,10 @@ void RealEigenSolver::BackSubstitute() {
       n--;  // the pair is done
     }
   }
-  Eigen::VectorXd column(size);
+  work_.resize(size);  // one column of the product, kept between calls
   for (Index j = size - 1; j >= 0; j--) {  // back to the original basis
-    column.noalias() = u_.leftCols(j + 1) * t_.col(j).segment(0, j + 1);
-    u_.col(j) = column;
+    work_.noalias() = u_.leftCols(j + 1) * t_.col(j).segment(0, j + 1);
+    u_.col(j) = work_;
   }
 }
 
