@@ -35,7 +35,9 @@ TEST(ModesPlatform, JsonKeepsTheKeysAndAddsThePose) {
     EXPECT_LE(pi, 1.0);
     EXPECT_GE(rot, 0.0);
     EXPECT_LE(rot, pi + 1e-12) << "the rotation is part of the platform's energy";
-    if (k > 0) EXPECT_LE(j["frequencies_hz"][k - 1].get<double>(), j["frequencies_hz"][k].get<double>());
+    if (k > 0) {
+      EXPECT_LE(j["frequencies_hz"][k - 1].get<double>(), j["frequencies_hz"][k].get<double>());
+    }
   }
   EXPECT_LE(j["ik_certificate"]["kkt_residual_rel"].get<double>(), 1e-12);
   // The default orientation is the robot's nominal one.
