@@ -7,6 +7,7 @@
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/paper_controller.h"
+#include "cdpm/design/platform_model.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/design/schedule_validation.h"
@@ -35,6 +36,10 @@ void PrintSummary(const SimulationSummary& s, std::FILE* out) {
   row("EE error mean", s.ee_error_mean_mm, "mm");
   row("EE error RMS", s.ee_error_rms_mm, "mm");
   row("EE velocity error max", s.ee_velocity_error_max_mm_s, "mm/s");
+  if (s.platform) {
+    row("orientation error max", s.ee_orientation_error_max_mrad, "mrad");
+    row("orientation error RMS", s.ee_orientation_error_rms_mrad, "mrad");
+  }
   std::fprintf(out, "  %-26s %10s %10s %10s\n", "", "axial", "lateral", "normal");
   row("cable-1 midpoint max |.|", s.cable1_midpoint_max_mm, "mm");
   row("cable-1 midpoint range", s.cable1_midpoint_range_mm, "mm");
@@ -240,6 +245,14 @@ int RunSimulate(const std::vector<std::string>& given_args) {
     throw InputError("simulate: " + std::to_string(static_cast<long long>(duration / row_interval)) +
                      " time-series rows, more than the limit of 1000000; raise --output-interval");
   }
+  if (robot.platform && kind == "paper") {
+    throw InputError("simulate: --controller paper is for point-mass robots; " + robot.name +
+                     " has a rigid platform (use none, or schedule with a time schedule)");
+  }
+  if (robot.platform && workspace) {
+    throw InputError("simulate: a workspace schedule is for point-mass robots; " + robot.name +
+                     " has a rigid platform (use a time schedule)");
+  }
   if (kind == "paper" && !schedule) {
     const int samples = parser.Integer("paper-samples", 2, lim.max_samples);
     if (parser.Has("paper-gain")) {
@@ -281,14 +294,17 @@ int RunSimulate(const std::vector<std::string>& given_args) {
     }
   }
   options.disturbances = disturbances;
-  const FeModel model(robot);
   SimulationController controller;
   controller.kind = kind == "none" ? ControllerKind::kNone
                     : kind == "paper" ? ControllerKind::kPaper
                                       : ControllerKind::kSchedule;
   controller.schedule = schedule ? &*schedule : nullptr;
   if (kind == "schedule" && workspace) controller.workspace = &*workspace;
-  const SimulationResult result = Simulate(model, trajectory, controller, options);
+  // A rigid platform (robot file version 2): the Newton–Euler simulation (docs/simulate-command.md,
+  // "Rigid platforms"); otherwise the point mass's FE model.
+  const SimulationResult result = robot.platform
+                                      ? Simulate(PlatformModel(robot), trajectory, controller, options)
+                                      : Simulate(FeModel(robot), trajectory, controller, options);
 
   WriteSimulationFiles(result, out_dir);
   const std::string summary_json = SimulationSummaryToJson(result.summary);

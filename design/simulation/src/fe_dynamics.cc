@@ -11,14 +11,6 @@
 namespace cdpm::detail {
 namespace {
 
-// Position of entry (row, col) in the values of a compressed column-major matrix; −1 if absent.
-int ValueIndex(const Eigen::SparseMatrix<double>& m, int row, int col) {
-  for (int e = m.outerIndexPtr()[col]; e < m.outerIndexPtr()[col + 1]; ++e) {
-    if (m.innerIndexPtr()[e] == row) return e;
-  }
-  return -1;
-}
-
 // The values of a dense matrix at the pattern's positions; every nonzero must be in the pattern.
 Eigen::VectorXd ValuesOnPattern(const Eigen::MatrixXd& dense, const Eigen::SparseMatrix<double>& p) {
   Eigen::VectorXd values(p.nonZeros());
@@ -67,7 +59,7 @@ FeDynamics::FeDynamics(const FeModel& model, LengthProgram* lengths)
         for (int q = 0; q < 3; ++q) {
           for (int p = 0; p < 3; ++p) {
             const bool present = rows[blk] >= 0 && cols[blk] >= 0;
-            s[9 * blk + 3 * q + p] = present ? ValueIndex(pattern_, rows[blk] + p, cols[blk] + q) : -1;
+            s[9 * blk + 3 * q + p] = present ? PatternValueIndex(pattern_, rows[blk] + p, cols[blk] + q) : -1;
             CDPM_DEMAND(!present || s[9 * blk + 3 * q + p] >= 0);
           }
         }
@@ -270,7 +262,7 @@ void FeDynamics::SetDisturbance(const EeDisturbance* disturbance) {
   disturbance_ = disturbance;
   const int ee = model_.num_dofs() - 3;
   for (int axis = 0; axis < 3; ++axis) {
-    ee_mass_index_[axis] = ValueIndex(pattern_, ee + axis, ee + axis);
+    ee_mass_index_[axis] = PatternValueIndex(pattern_, ee + axis, ee + axis);
     CDPM_DEMAND(ee_mass_index_[axis] >= 0);
   }
 }

@@ -15,6 +15,7 @@
 
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/time_integration.h"
+#include "simulated_dynamics.h"
 
 namespace cdpm::detail {
 
@@ -27,7 +28,7 @@ class LengthProgram {
   virtual void Lengths(double t, Eigen::VectorXd* L) = 0;  // N [m]
 };
 
-class FeDynamics final : public SecondOrderSystem {
+class FeDynamics final : public SimulatedDynamics {
  public:
   // model and lengths: not owned, outlive this object.
   FeDynamics(const FeModel& model, LengthProgram* lengths);
@@ -51,12 +52,17 @@ class FeDynamics final : public SecondOrderSystem {
 
   // Tension of every element at the last Evaluate/Assemble: N × n [N], column k−1 = element k
   // (element n is attached to the EE); 0 = slack.
-  const Eigen::MatrixXd& element_tensions() const { return element_tension_; }
+  const Eigen::MatrixXd& element_tensions() const override { return element_tension_; }
   const Eigen::VectorXd& last_lengths() const { return L_; }
 
   // External EE force and EE mass change (docs/model.md §11), added by Evaluate and Mass (not by
   // Assemble/AssembleMass); nullptr: none. Not owned, outlives this object.
-  void SetDisturbance(const EeDisturbance* disturbance);
+  void SetDisturbance(const EeDisturbance* disturbance) override;
+
+  // The EE node: x.tail<3>(), v.tail<3>().
+  Eigen::Vector3d EePosition(const Eigen::VectorXd& x) const override { return x.tail<3>(); }
+  Eigen::Vector3d EeVelocity(const Eigen::VectorXd& v) const override { return v.tail<3>(); }
+  Eigen::Vector3d Cable1Midpoint(const Eigen::VectorXd& x) const override;
 
  private:
   const FeModel& model_;

@@ -55,25 +55,32 @@ std::unique_ptr<LengthProgram> MakeScheduleLengths(const GainSchedule& schedule)
   return std::make_unique<ScheduleLengths>(schedule);
 }
 
-std::unique_ptr<LengthProgram> MakeIkLengths(const FeModel& model, const Trajectory& trajectory,
-                                             IkMethod method, double duration, double interval) {
+std::unique_ptr<LengthProgram> MakeSampledLengths(int num_cables, double duration, double interval,
+                                                  const std::function<Eigen::VectorXd(double, bool)>& solve) {
   const int intervals = std::max(1, static_cast<int>(std::ceil(duration / interval - 1e-9)));
   const double step = duration / intervals;
-  Eigen::MatrixXd values(model.num_cables(), intervals + 3);
-  Equilibrium previous;
+  Eigen::MatrixXd values(num_cables, intervals + 3);
   for (int j = -1; j <= intervals + 1; ++j) {
     const double t = j * step;
-    const TrajectoryPoint point = trajectory.Evaluate(t);
     try {
-      previous = SolveInverseKinematics(model, point.position, point.acceleration, method,
-                                        j > -1 ? &previous : nullptr);
+      values.col(j + 1) = solve(t, j == -1);
     } catch (const InputError& e) {
       throw InputError("inverse kinematics along the trajectory at t = " + ShortestDouble(t) +
                        " s: " + e.what());
     }
-    values.col(j + 1) = previous.L;
   }
   return std::make_unique<IkLengths>(std::move(values), step, duration);
+}
+
+std::unique_ptr<LengthProgram> MakeIkLengths(const FeModel& model, const Trajectory& trajectory,
+                                             IkMethod method, double duration, double interval) {
+  Equilibrium previous;
+  return MakeSampledLengths(model.num_cables(), duration, interval, [&](double t, bool first) {
+    const TrajectoryPoint point = trajectory.Evaluate(t);
+    previous = SolveInverseKinematics(model, point.position, point.acceleration, method,
+                                      first ? nullptr : &previous);
+    return previous.L;
+  });
 }
 
 }  // namespace cdpm::detail

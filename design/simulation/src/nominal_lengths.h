@@ -1,6 +1,7 @@
 #pragma once
 // The nominal unstressed lengths L_nom(t) along a trajectory (simulation.h): from a gain
 // schedule (s = t), or from the inverse kinematics sampled along the trajectory.
+#include <functional>
 #include <memory>
 
 #include "cdpm/design/fe_model.h"
@@ -20,5 +21,9 @@ std::unique_ptr<LengthProgram> MakeScheduleLengths(const GainSchedule& schedule)
 // Throws InputError naming the time when the IK fails.
 std::unique_ptr<LengthProgram> MakeIkLengths(const FeModel& model, const Trajectory& trajectory,
                                              IkMethod method, double duration, double interval);
+// The same table from any IK: solve(t, first) returns the N lengths at t (first: the first sample,
+// no warm start from the previous one); its InputError is prefixed with the time.
+std::unique_ptr<LengthProgram> MakeSampledLengths(int num_cables, double duration, double interval,
+                                                  const std::function<Eigen::VectorXd(double, bool)>& solve);
 
 }  // namespace cdpm::detail

@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "cdpm/design/parallel_for.h"
-#include "cdpm/design/static_equilibrium.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/vibration_controller.h"
@@ -17,6 +16,7 @@
 #include "nominal_lengths.h"
 #include "schedule_control.h"
 #include "simulation_integrator.h"
+#include "simulated_dynamics.h"
 #include "simulation_recorder.h"
 #include "winch.h"
 
@@ -96,25 +96,6 @@ void SimulationOptions::Validate() const {
 
 namespace {
 
-// The initial state when none is given: quasi-static under L_nom(t) with the d'Alembert force
-// −m·p̈(t) on the EE (at rest: the static equilibrium, ẋ = 0).
-void QuasiStaticStart(const FeModel& model, const Trajectory& trajectory, detail::LengthProgram* nominal,
-                      StartState start, Eigen::VectorXd* x0, Eigen::VectorXd* v0) {
-  Eigen::VectorXd L(model.num_cables());
-  auto quasi_static = [&](double t, const Eigen::VectorXd* warm, bool moving) {
-    nominal->Lengths(t, &L);
-    EquilibriumOptions eq;
-    if (moving) eq.ee_force = -model.robot().ee_mass * trajectory.Evaluate(t).acceleration;
-    return SolveEquilibrium(model, L, eq, warm).x;
-  };
-  *x0 = quasi_static(0.0, nullptr, start == StartState::kMoving);
-  if (start == StartState::kMoving) {
-    const double dt = 1e-3;  // one-sided second-order difference: error O(dt²·x''')
-    const Eigen::VectorXd x1 = quasi_static(dt, x0, true), x2 = quasi_static(2 * dt, &x1, true);
-    *v0 = (-3.0 * *x0 + 4.0 * x1 - x2) / (2.0 * dt);
-  }
-}
-
 void CheckController(const SimulationController& controller, int num_cables) {
   if (controller.kind == ControllerKind::kNone) return;
   if (controller.workspace != nullptr) {
@@ -148,14 +129,19 @@ namespace {
 
 // One run with the disturbances of options (none for a twin). ee_track: nullptr, or the EE
 // position at every control instant into its columns (sized here before the loop).
-SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory,
+SimulationResult SimulateOnce(const detail::SimulatedPlant& plant, const Trajectory& trajectory,
                               const SimulationController& controller, const SimulationOptions& options,
                               const SimulationInitialState* initial_state, Eigen::Matrix3Xd* ee_track) {
   using Clock = std::chrono::steady_clock;
   const auto setup_start = Clock::now();
   options.Validate();
-  const int num_cables = model.num_cables(), ndof = model.num_dofs();
-  const int n = model.elements_per_cable();
+  const RobotDescription& robot = plant.robot();
+  const int num_cables = robot.num_cables(), ndof = plant.num_dofs();
+  const int n = robot.elements_per_cable;
+  if (plant.is_platform() && options.integrator != IntegratorKind::kGeneralizedAlpha) {
+    throw InputError(std::string("simulation.integrator = ") + IntegratorKindName(options.integrator) +
+                     ": a rigid platform is simulated by generalized-alpha only (its rotation update on SO(3))");
+  }
   CheckController(controller, num_cables);
   const GainSchedule* schedule = controller.schedule;
   const double duration = options.duration > 0 ? options.duration : trajectory.duration();
@@ -175,7 +161,7 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   } else if (controller.kind == ControllerKind::kSchedule) {
     nominal = detail::MakeScheduleLengths(*schedule);
   } else {
-    nominal = detail::MakeIkLengths(model, trajectory, options.ik, duration, options.ik_sample_interval);
+    nominal = plant.IkLengths(trajectory, options.ik, duration, options.ik_sample_interval);
   }
 
   const double control_period = 1.0 / options.control_rate;
@@ -184,9 +170,9 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   detail::Winch winch(actuator, lag, num_cables);
   const detail::Winch* machine_winch = controlled ? &winch : nullptr;
   detail::MachineLengths lengths(nominal.get(), machine_winch, num_cables);
-  detail::FeDynamics dynamics(model, &lengths);
-  const detail::EeDisturbance disturbance(options.disturbances, model.robot().ee_mass,
-                                          model.robot().gravity, duration);
+  const std::unique_ptr<detail::SimulatedDynamics> dynamics_owner = plant.MakeDynamics(&lengths);
+  detail::SimulatedDynamics& dynamics = *dynamics_owner;
+  const detail::EeDisturbance disturbance(options.disturbances, robot.ee_mass, robot.gravity, duration);
   if (!disturbance.empty()) dynamics.SetDisturbance(&disturbance);
 
   Eigen::VectorXd x0, v0 = Eigen::VectorXd::Zero(ndof);
@@ -200,8 +186,9 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
     CDPM_DEMAND(offset.size() == num_cables && rate.size() == num_cables);
     winch.SetInitial(offset, rate);
   } else {
-    QuasiStaticStart(model, trajectory, nominal.get(), options.start, &x0, &v0);
+    plant.QuasiStaticStart(trajectory, nominal.get(), options.start, &x0, &v0);
   }
+  dynamics.AdoptInitialState(&x0);
 
   // Controller (through the runtime's public API, as a machine runs it).
   std::unique_ptr<detail::ScheduleControl> vibration_controller;
@@ -228,7 +215,7 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   summary.duration_s = num_periods * control_period;
   summary.time_step_s = h;
   summary.winch_lag_s = lag;
-  detail::SimulationRecorder recorder(model, trajectory, nominal.get(), options, num_periods, &result);
+  detail::SimulationRecorder recorder(robot, dynamics, trajectory, nominal.get(), options, num_periods, &result);
 
   // Scratch (the loop below does not allocate).
   Eigen::VectorXd tension_ee(num_cables), offset(num_cables), rate(num_cables),
@@ -264,7 +251,7 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
       // The extra sensors of a schedule's set (ScheduleSensors): the anchor-end tension (each
       // cable's first element) and the EE velocity of the FE state.
       tension_anchor = dynamics.element_tensions().col(0);
-      ee_velocity = integrator->v().segment<3>(model.ee_dof());
+      ee_velocity = dynamics.EeVelocity(integrator->v());
       vibration_controller->Step(t, tension_ee, tension_anchor, ee_velocity, offset, command);
       winch.Hold(t, command);
       if (!lengths_valid(t)) return;
@@ -280,7 +267,7 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
   recorder.Record(0.0, now);
   if (ee_track) {
     ee_track->setConstant(3, num_periods + 1, NAN);
-    ee_track->col(0) = integrator->x().tail<3>();
+    ee_track->col(0) = dynamics.EePosition(integrator->x());
   }
   summary.setup_time_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
 
@@ -305,7 +292,7 @@ SimulationResult SimulateOnce(const FeModel& model, const Trajectory& trajectory
     result.time_reached = t1;
     control_instant(t1, true);
     recorder.Record(t1, now);
-    if (ee_track) ee_track->col(period + 1) = integrator->x().tail<3>();
+    if (ee_track) ee_track->col(period + 1) = dynamics.EePosition(integrator->x());
   }
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   recorder.Finish();
@@ -373,10 +360,12 @@ void SummarizeCausedVibration(const Eigen::Matrix3Xd& disturbed, const Eigen::Ma
 
 }  // namespace
 
-SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
-                          const SimulationController& controller, const SimulationOptions& options,
-                          const SimulationInitialState* initial_state) {
-  if (options.disturbances.empty()) return SimulateOnce(model, trajectory, controller, options, initial_state, nullptr);
+namespace {
+
+SimulationResult SimulatePlant(const detail::SimulatedPlant& plant, const Trajectory& trajectory,
+                               const SimulationController& controller, const SimulationOptions& options,
+                               const SimulationInitialState* initial_state) {
+  if (options.disturbances.empty()) return SimulateOnce(plant, trajectory, controller, options, initial_state, nullptr);
   options.Validate();
   // The disturbed run and its undisturbed twin, independent (each builds its own controller).
   SimulationOptions twin_options = options;
@@ -385,7 +374,7 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   SimulationResult results[2];
   Eigen::Matrix3Xd tracks[2];
   detail::ParallelFor(2, options.twin_threads, [&](int i) {
-    results[i] = SimulateOnce(model, trajectory, controller, i == 0 ? options : twin_options, initial_state,
+    results[i] = SimulateOnce(plant, trajectory, controller, i == 0 ? options : twin_options, initial_state,
                               &tracks[i]);
   });
   SimulationResult& result = results[0];
@@ -394,9 +383,23 @@ SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
   summary.twin_status = results[1].status;
   summary.twin_message = results[1].message;
   summary.twin_factorizations = results[1].summary.factorizations;
-  const detail::EeDisturbance disturbance(options.disturbances, model.robot().ee_mass, model.robot().gravity, 0.0);
+  const detail::EeDisturbance disturbance(options.disturbances, plant.robot().ee_mass, plant.robot().gravity, 0.0);
   SummarizeCausedVibration(tracks[0], tracks[1], disturbance.first_start(), options, &result);
   return std::move(result);
+}
+
+}  // namespace
+
+SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
+                          const SimulationController& controller, const SimulationOptions& options,
+                          const SimulationInitialState* initial_state) {
+  return SimulatePlant(*detail::MakePointMassPlant(model), trajectory, controller, options, initial_state);
+}
+
+SimulationResult Simulate(const PlatformModel& model, const Trajectory& trajectory,
+                          const SimulationController& controller, const SimulationOptions& options,
+                          const SimulationInitialState* initial_state) {
+  return SimulatePlant(*detail::MakePlatformPlant(model), trajectory, controller, options, initial_state);
 }
 
 }  // namespace cdpm

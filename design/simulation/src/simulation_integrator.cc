@@ -14,7 +14,7 @@ std::string Num(double x) { return ShortestDouble(x); }
 // Implicit steps; a step whose Newton fails is retried as two halves, recursively.
 class GeneralizedAlphaStepper final : public SimulationIntegrator {
  public:
-  GeneralizedAlphaStepper(const SimulationOptions& options, FeDynamics* dynamics,
+  GeneralizedAlphaStepper(const SimulationOptions& options, SimulatedDynamics* dynamics,
                           const Eigen::VectorXd& x0, const Eigen::VectorXd& v0)
       : integrator_(dynamics, options.rho_inf, options.newton_max_iterations, options.newton_tolerance),
         max_step_halvings_(options.max_step_halvings) {
@@ -56,7 +56,7 @@ class GeneralizedAlphaStepper final : public SimulationIntegrator {
 // Explicit steps below the stability limit of the highest frequency.
 class Rk4Stepper final : public SimulationIntegrator {
  public:
-  Rk4Stepper(const SimulationOptions& options, FeDynamics* dynamics, const Eigen::VectorXd& x0,
+  Rk4Stepper(const SimulationOptions& options, SimulatedDynamics* dynamics, const Eigen::VectorXd& x0,
              const Eigen::VectorXd& v0)
       : dynamics_(dynamics), integrator_(dynamics), force_(x0.size()) {
     integrator_.Initialize(0.0, x0, v0);
@@ -90,7 +90,7 @@ class Rk4Stepper final : public SimulationIntegrator {
     dynamics_->Evaluate(t, integrator_.x(), integrator_.v(), &force_, nullptr, nullptr);
   }
 
-  FeDynamics* dynamics_;
+  SimulatedDynamics* dynamics_;
   Rk4Integrator integrator_;
   Eigen::VectorXd force_;
   double stable_step_ = 0.0;
@@ -99,7 +99,7 @@ class Rk4Stepper final : public SimulationIntegrator {
 }  // namespace
 
 std::unique_ptr<SimulationIntegrator> MakeSimulationIntegrator(const SimulationOptions& options,
-                                                               FeDynamics* dynamics,
+                                                               SimulatedDynamics* dynamics,
                                                                const Eigen::VectorXd& x0,
                                                                const Eigen::VectorXd& v0) {
   if (options.integrator == IntegratorKind::kGeneralizedAlpha) {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "cdpm/design/simulation.h"
-#include "fe_dynamics.h"
+#include "simulated_dynamics.h"
 
 namespace cdpm::detail {
 
@@ -33,7 +33,7 @@ class SimulationIntegrator {
 // The integrator of options.integrator on `dynamics` (not owned, outlives it), initialised at
 // t = 0 with (x0, v0).
 std::unique_ptr<SimulationIntegrator> MakeSimulationIntegrator(const SimulationOptions& options,
-                                                               FeDynamics* dynamics,
+                                                               SimulatedDynamics* dynamics,
                                                                const Eigen::VectorXd& x0,
                                                                const Eigen::VectorXd& v0);
 

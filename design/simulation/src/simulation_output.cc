@@ -38,6 +38,11 @@ std::string SimulationSummaryToJson(const SimulationSummary& s) {
   j["ee_velocity_error_max_mm_s"] = vec3(s.ee_velocity_error_max_mm_s);
   j["ee_velocity_error_mean_mm_s"] = vec3(s.ee_velocity_error_mean_mm_s);
   j["ee_velocity_error_rms_mm_s"] = vec3(s.ee_velocity_error_rms_mm_s);
+  if (s.platform) {  // docs/simulate-command.md, "Rigid platforms"
+    j["ee_orientation_error_max_mrad"] = vec3(s.ee_orientation_error_max_mrad);
+    j["ee_orientation_error_mean_mrad"] = vec3(s.ee_orientation_error_mean_mrad);
+    j["ee_orientation_error_rms_mrad"] = vec3(s.ee_orientation_error_rms_mrad);
+  }
   j["cable1_midpoint_max_mm"] = vec3(s.cable1_midpoint_max_mm);
   j["cable1_midpoint_range_mm"] = vec3(s.cable1_midpoint_range_mm);
   j["min_tension_n"] = s.min_tension_n;
@@ -96,6 +101,12 @@ std::string SimulationSeriesToCsv(const SimulationSeries& s) {
                              "winch_rate_mm_s", "command"};
   for (const char* name : per_cable)
     for (int i = 0; i < num_cables; ++i) out << ',' << name << '_' << (i + 1);
+  const bool platform = s.ee_orientation_error.cols() > 0 &&
+                        static_cast<std::size_t>(s.ee_orientation_error.cols()) == s.time.size();
+  if (platform) {
+    out << ",ee_rotation_x_mrad,ee_rotation_y_mrad,ee_rotation_z_mrad,"
+           "ee_orientation_error_x_mrad,ee_orientation_error_y_mrad,ee_orientation_error_z_mrad";
+  }
   const bool caused = s.caused.cols() > 0 && static_cast<std::size_t>(s.caused.cols()) == s.time.size();
   if (caused) out << ",caused_x_mm,caused_y_mm,caused_z_mm";
   out << '\n';
@@ -113,6 +124,10 @@ std::string SimulationSeriesToCsv(const SimulationSeries& s) {
     for (int i = 0; i < num_cables; ++i) out << ',' << 1e3 * s.delta_length(i, k);
     for (int i = 0; i < num_cables; ++i) out << ',' << 1e3 * s.winch_rate(i, k);
     for (int i = 0; i < num_cables; ++i) out << ',' << s.command(i, k);
+    if (platform) {
+      for (const Eigen::Matrix3Xd* m : {&s.ee_rotation_vector, &s.ee_orientation_error})
+        out << ',' << 1e3 * (*m)(0, k) << ',' << 1e3 * (*m)(1, k) << ',' << 1e3 * (*m)(2, k);
+    }
     if (caused) out << ',' << 1e3 * s.caused(0, k) << ',' << 1e3 * s.caused(1, k) << ',' << 1e3 * s.caused(2, k);
     out << '\n';
   }

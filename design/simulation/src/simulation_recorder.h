@@ -4,10 +4,10 @@
 // events, winch effort). Preallocated at construction; Record and TrackTensions do not allocate.
 #include <Eigen/Core>
 
-#include "cdpm/design/fe_model.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
 #include "fe_dynamics.h"
+#include "simulated_dynamics.h"
 
 namespace cdpm::detail {
 
@@ -21,9 +21,6 @@ struct AxisStats {
   Eigen::Vector3d mean_abs() const;
   Eigen::Vector3d rms() const;
 };
-
-// Cable 1's midpoint minus its chord's midpoint, in (axial, lateral, normal) (simulation.h).
-Eigen::Vector3d Cable1Midpoint(const FeModel& model, const Eigen::VectorXd& x);
 
 class SimulationRecorder final {
  public:
@@ -39,8 +36,10 @@ class SimulationRecorder final {
   };
 
   // Fills result->summary's run sizes and sizes result->series for num_periods control periods.
-  // model, trajectory, nominal and result: not owned, outlive the recorder.
-  SimulationRecorder(const FeModel& model, const Trajectory& trajectory, LengthProgram* nominal,
+  // robot, dynamics (the EE read from a state), trajectory, nominal and result: not owned,
+  // outlive the recorder. A robot with a platform also records its orientation error.
+  SimulationRecorder(const RobotDescription& robot, const SimulatedDynamics& dynamics,
+                     const Trajectory& trajectory, LengthProgram* nominal,
                      const SimulationOptions& options, long num_periods, SimulationResult* result);
 
   // Element tensions (N × n) after a step: min/max per cable and taut → slack transitions (none
@@ -54,7 +53,9 @@ class SimulationRecorder final {
   double diverged_tension() const { return diverged_tension_; }  // [N]
 
  private:
-  const FeModel& model_;
+  const RobotDescription& robot_;
+  const SimulatedDynamics& dynamics_;
+  const bool platform_;
   const Trajectory& trajectory_;
   LengthProgram* nominal_;
   const SimulationOptions& options_;
@@ -64,7 +65,7 @@ class SimulationRecorder final {
   double diverged_tension_ = 0.0;
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> slack_;
   Eigen::VectorXd nominal_now_;
-  AxisStats ee_error_, ee_velocity_error_, midpoint_;
+  AxisStats ee_error_, ee_velocity_error_, midpoint_, orientation_error_;
 };
 
 }  // namespace cdpm::detail

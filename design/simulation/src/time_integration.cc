@@ -145,7 +145,7 @@ void GeneralizedAlphaIntegrator::Initialize(double t, const Eigen::VectorXd& x,
   v_ = v;
   factorized_ = false;
   system_->Evaluate(t_, x_, v_, &f_, nullptr, nullptr);
-  system_->Mass(t_, &mass_);
+  system_->MassAt(t_, x_, &mass_);
   RequireSamePattern(mass_, jacobian_);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> mass_solver(mass_);
   CDPM_DEMAND(mass_solver.info() == Eigen::Success);
@@ -169,7 +169,8 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   const double c_m = (1.0 - am) / (beta * h * h);
   const double c_c = (1.0 - af) * gamma / (beta * h);
   const double c_k = 1.0 - af;
-  system_->Mass(t1, &mass_);
+  const bool moving_mass = system_->mass_depends_on_state();
+  if (!moving_mass) system_->Mass(t1, &mass_);
   Predict(h);
   IntegratorStats stats;
   stats.converged = false;
@@ -182,6 +183,7 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   for (int it = 1; it <= max_iterations_; ++it) {
     // x̂ = x0 + h v0 + h² (1/2 − β) a0, v̂ = v0 + h (1 − γ) a0.
     NewmarkIterate(h);
+    if (moving_mass) system_->MassAt(t1, x1_, &mass_);
     const bool refresh = !factorized_;
     system_->Evaluate(t1, x1_, v1_, &f1_, refresh ? &stiffness_ : nullptr,
                       refresh && damped ? &damping_ : nullptr);
@@ -235,6 +237,7 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   t_ = t1;
   x_.swap(x1_);
   v_.swap(v1_);
+  system_->AcceptState(&x_);  // a rotation increment folded into the system's rotation
   // The accelerations of the last steps move back by one (a1_ becomes scratch).
   previous_a_[2].swap(previous_a_[1]);
   previous_a_[1].swap(previous_a_[0]);

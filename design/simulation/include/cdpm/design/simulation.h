@@ -29,6 +29,7 @@
 #include "cdpm/design/disturbance.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/inverse_kinematics.h"
+#include "cdpm/design/platform_model.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/workspace_schedule.h"
@@ -102,6 +103,10 @@ struct SimulationSeries {
   // Middle of cable 1 minus the middle of its chord (anchor → EE), in the cable's local frame:
   // (axial along the chord, lateral = horizontal ⟂ chord, normal = axial × lateral, upward).
   Eigen::Matrix3Xd cable1_midpoint;         // 3 × K [m]
+  // A rigid platform only (0 columns for a point mass): the rotation vector of R (body → world)
+  // and the orientation error, the rotation vector of R_desᵀ R (docs/model.md §9), 3 × K [rad].
+  Eigen::Matrix3Xd ee_rotation_vector;
+  Eigen::Matrix3Xd ee_orientation_error;
   Eigen::MatrixXd tension_ee_end;           // N × K [N], last element of each cable
   Eigen::MatrixXd tension_min;              // N × K [N], min over the cable's elements
   Eigen::MatrixXd length_nominal;           // N × K [m], L_nom(s(t))
@@ -134,6 +139,12 @@ struct SimulationSummary {
   Eigen::Vector3d ee_velocity_error_max_mm_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d ee_velocity_error_mean_mm_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d ee_velocity_error_rms_mm_s = Eigen::Vector3d::Zero();
+  // A rigid platform (platform = true): the orientation error, the rotation vector of R_desᵀ R
+  // per component x, y, z: max |·|, mean |·|, RMS [mrad] (zeros for a point mass).
+  bool platform = false;
+  Eigen::Vector3d ee_orientation_error_max_mrad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_orientation_error_mean_mrad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_orientation_error_rms_mrad = Eigen::Vector3d::Zero();
   // Cable-1 midpoint displacement (series.cable1_midpoint), per local axis: max |·| and the
   // peak-to-peak range (the static sag removed) [mm].
   Eigen::Vector3d cable1_midpoint_max_mm = Eigen::Vector3d::Zero();
@@ -196,6 +207,18 @@ struct SimulationResult {
 // schedule, a schedule whose robot or cable count does not match the model, an unreachable
 // start. A failure during integration is a status (with the series up to that time).
 SimulationResult Simulate(const FeModel& model, const Trajectory& trajectory,
+                          const SimulationController& controller,
+                          const SimulationOptions& options = {},
+                          const SimulationInitialState* initial_state = nullptr);
+
+// The same for a robot with a rigid platform (robot file version 2, docs/model.md §9): the
+// Newton–Euler dynamics of the platform on the FE cables (generalised-α only; its rotation update
+// stays on SO(3), time_integration.h), the nominal lengths of options.ik at the trajectory's poses
+// (position and orientation, with ω and α), the EE errors of G and the orientation error. State
+// convention of `initial_state`: x = [interior nodes; p (G) [m]; φ [rad], R = exp([φ]×)],
+// v = [node velocities; ṗ [m/s]; ω (world frame) [rad/s]]. Throws InputError also for the RK4
+// integrator and for the consistent mass model (not simulated for a platform).
+SimulationResult Simulate(const PlatformModel& model, const Trajectory& trajectory,
                           const SimulationController& controller,
                           const SimulationOptions& options = {},
                           const SimulationInitialState* initial_state = nullptr);

@@ -5,7 +5,12 @@
 //    structural dynamics with improved numerical dissipation: the generalized-α method",
 //    J. Appl. Mech. 60 (1993) 371–375. Parameters from the spectral radius at infinity ρ∞;
 //    modified Newton iterations on the sparse tangent (pattern analysed once, LevelOrderedLdlt),
-//    started from the acceleration extrapolated from the last steps.
+//    started from the acceleration extrapolated from the last steps. On a system with a rotation
+//    (SecondOrderSystem::AcceptState) the same scheme is the Lie-group one of the rotation
+//    increment: R1 = exp([Δθ]×) R0, Δθ = h ω0 + h² ((½ − β) α0 + β α1) with ω, α in the world
+//    frame (the spatial form of Simo & Vu-Quoc's Newmark update, Int. J. Numer. Meth. Eng. 26
+//    (1988) 2305; second order like the vector-space scheme: Ω(h) = hω + h²ω̇/2 + O(h³) by the
+//    Magnus expansion), R staying on SO(3) to round-off.
 //  - Rk4Integrator: explicit classical Runge–Kutta on (x, ẋ), for cross-checking.
 // Both step without heap allocation after construction (workspaces sized from the system),
 // except inside Eigen's sparse factorisation (one small index array per factorisation).
@@ -37,6 +42,19 @@ class SecondOrderSystem {
   virtual void Mass(double t, Eigen::SparseMatrix<double>* mass) = 0;
   virtual bool has_damping() const = 0;
   virtual bool mass_is_diagonal() const = 0;  // lets the explicit integrator skip a factorisation
+
+  // A configuration that is not a vector space (a rigid platform's rotation on SO(3)): the system
+  // keeps the rotation of the last accepted state itself, and x holds for it the increment since
+  // that state (zero at the start of a step), so the integrator's x1 − x0 is the increment
+  // exactly. AcceptState(x) folds the increment of an accepted x into the system's rotation and
+  // zeroes it in *x. The mass may then depend on the configuration: MassAt(t, x) is called at
+  // every Newton iterate. The defaults are a vector space (x is the configuration) whose mass
+  // depends on t only.
+  virtual bool mass_depends_on_state() const { return false; }
+  virtual void MassAt(double t, const Eigen::VectorXd& /*x*/, Eigen::SparseMatrix<double>* mass) {
+    Mass(t, mass);
+  }
+  virtual void AcceptState(Eigen::VectorXd* /*x*/) {}
 };
 
 // Chung–Hulbert parameters from ρ∞ ∈ [0, 1]:
