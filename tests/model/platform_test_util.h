@@ -103,4 +103,24 @@ inline void GenericPlatformConfiguration(const PlatformModel& model, const Eigen
   for (int j = 0; j < q->nodes.size(); ++j) q->nodes[j] += 0.02 * u(rng);
 }
 
+// Four vertical cables from anchors at (±a, ±b, H) to the attachments (±a, ±b, 0) in the plane of
+// G, ρ = 0, n = 1, EA = 1e9 N, m = 120 kg, I_G = diag(Ixx, Iyy, m k²).
+struct Quadrifilar {
+  double a = 0.8, b = 0.5, H = 6.0, m = 120.0, ea = 1e9, ixx = 9.0, iyy = 14.0, k = 0.4;
+  RobotDescription Robot() const {
+    RobotDescription r = PaperRobot();
+    r.anchors = {{a, b, H}, {-a, b, H}, {-a, -b, H}, {a, -b, H}};
+    r.cables.assign(4, CableProperties{ea, 0.0});
+    r.elements_per_cable = 1;
+    r.ee_mass = m;
+    r.tension_min = 1.0;
+    r.tension_max = 1e6;
+    RigidPlatform p;
+    p.attachments = {{a, b, 0}, {-a, b, 0}, {-a, -b, 0}, {a, -b, 0}};
+    p.inertia = Eigen::Vector3d(ixx, iyy, m * k * k).asDiagonal();
+    r.platform = p;
+    return r;
+  }
+};
+
 }  // namespace cdpm::testing

@@ -5,3 +5,5 @@ target_include_directories(fe_dynamics_test PRIVATE ${PROJECT_SOURCE_DIR}/design
 target_link_libraries(simulation_allocation_test PRIVATE cdpm_allocation_guard)
 # disturbance_test checks the private disturbance hook (design/simulation/src/ee_disturbance.h).
 target_include_directories(disturbance_test PRIVATE ${PROJECT_SOURCE_DIR}/design/simulation/src)
+# The platform's private Newton–Euler dynamics (design/simulation/src/platform_dynamics.h).
+target_include_directories(platform_dynamics_test PRIVATE ${PROJECT_SOURCE_DIR}/design/simulation/src)

@@ -16,18 +16,12 @@
 #include "cdpm/design/modal_analysis.h"
 #include "cdpm/design/static_equilibrium.h"
 #include "cdpm/design/time_integration.h"
+#include "fixed_lengths.h"
 
 namespace cdpm {
 namespace {
 
-class FixedLengths final : public detail::LengthProgram {
- public:
-  explicit FixedLengths(Eigen::VectorXd L) : L_(std::move(L)) {}
-  void Lengths(double, Eigen::VectorXd* L) override { *L = L_; }
-
- private:
-  Eigen::VectorXd L_;
-};
+using testing::FixedLengths;
 
 // Four cables from the vertices of a regular tetrahedron (circumradius 15 m) to an EE at the
 // centre, no gravity: equal tensions balance, the cables are straight at equilibrium.

@@ -118,6 +118,15 @@ void GeneralizedAlphaIntegrator::NewmarkIterate(double h) {
 
 void GeneralizedAlphaIntegrator::NegativeResidual() {
   const double am = p_.alpha_m, af = p_.alpha_f;
+  if (system_->mass_depends_on_state()) {
+    // M(x): the inertial forces averaged, M1 a1 at the iterate and M0 a0 kept from the last
+    // state (M1 (1−α_m) a1 + M1 α_m a0 would err by (M1 − M0) a0 = O(h) and make the scheme
+    // first order on a rotating body).
+    residual_ = (1.0 - af) * f1_ + af * f_ - am * inertial_force_;
+    inertia_ = (1.0 - am) * a1_;
+    residual_.noalias() -= mass_ * inertia_;
+    return;
+  }
   if (mass_diagonal_index_.empty()) {
     residual_ = (1.0 - af) * f1_ + af * f_;
     inertia_ = (1.0 - am) * a1_ + am * a_;
@@ -150,6 +159,7 @@ void GeneralizedAlphaIntegrator::Initialize(double t, const Eigen::VectorXd& x,
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> mass_solver(mass_);
   CDPM_DEMAND(mass_solver.info() == Eigen::Success);
   a_ = mass_solver.solve(f_);
+  if (system_->mass_depends_on_state()) inertial_force_ = mass_ * a_;
   history_ = 0;
 }
 
@@ -237,6 +247,10 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   t_ = t1;
   x_.swap(x1_);
   v_.swap(v1_);
+  if (moving_mass) {
+    system_->MassAt(t1, x_, &mass_);  // at the converged state (the last iterate moved by dx)
+    inertial_force_.noalias() = mass_ * a1_;  // a1_: the step's acceleration (swapped below)
+  }
   system_->AcceptState(&x_);  // a rotation increment folded into the system's rotation
   // The accelerations of the last steps move back by one (a1_ becomes scratch).
   previous_a_[2].swap(previous_a_[1]);

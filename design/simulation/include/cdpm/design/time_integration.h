@@ -116,6 +116,7 @@ class GeneralizedAlphaIntegrator final {
   int history_ = 0;
   double history_h_ = 0.0;
   Eigen::VectorXd x1_, v1_, a1_, f1_, residual_, dx_, inertia_;  // the step's iterate
+  Eigen::VectorXd inertial_force_;  // M(x_) a_ (SecondOrderSystem::mass_depends_on_state only)
   Eigen::SparseMatrix<double> mass_, stiffness_, damping_, jacobian_;
   LevelOrderedLdlt solver_;  // of the Jacobian (the pattern's natural order has no fill-in)
   bool factorized_ = false;      // solver_ holds a usable Jacobian
