@@ -7,7 +7,14 @@
 // The schedule: schedules/paper-circle.json (`make schedules`) when present; otherwise a
 // fixed-gain rate schedule along the circle with the decentralised-scan gains at its centre
 // (same cost structure: interpolation, controller, winch state), stated on stderr.
+//
+// BM_CogiroPlatformNoControl: the rigid-platform robot examples/robots/cogiro.json (8 cables,
+// n = 10, 222 dofs) along the first 10 s of examples/trajectories/cogiro-tour.json (position and
+// orientation), no control, from rest (issue 14: target >= 20x real time). cpu_rtf = 10 s / the
+// CPU time of the whole Simulate call (setup included: the sag IK table of 500 poses).
 #include <benchmark/benchmark.h>
+
+#include <time.h>
 
 #include <cstdio>
 #include <fstream>
@@ -18,6 +25,7 @@
 #include "cdpm/design/linearization.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/paper_controller.h"
+#include "cdpm/design/platform_model.h"
 #include "cdpm/design/simulation.h"
 
 namespace cdpm {
@@ -45,6 +53,35 @@ const GainSchedule& PaperSchedule() {
   return *schedule;
 }
 
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Runs `simulate` every iteration and sets the counters of the file comment.
+template <typename Simulation>
+void Measure(benchmark::State& state, int dofs, Simulation simulate) {
+  SimulationResult result;
+  double loop_s = 0.0, cpu_s = 0.0;
+  for (auto _ : state) {
+    const double cpu0 = ProcessCpuSeconds();
+    result = simulate();
+    cpu_s += ProcessCpuSeconds() - cpu0;
+    loop_s += result.summary.wall_time_s;
+    benchmark::DoNotOptimize(result.summary.ee_error_max_mm.data());
+  }
+  const SimulationSummary& s = result.summary;
+  state.counters["rtf"] = s.duration_s * state.iterations() / loop_s;
+  state.counters["cpu_rtf"] = s.duration_s * state.iterations() / cpu_s;
+  state.counters["loop_s"] = loop_s / state.iterations();
+  state.counters["setup_s"] = s.setup_time_s;
+  state.counters["newton"] = static_cast<double>(s.newton_iterations) / s.steps;
+  state.counters["factor"] = static_cast<double>(s.factorizations) / s.steps;
+  state.counters["dofs"] = dofs;
+  state.counters["ok"] = s.status == SimulationStatus::kCompleted;
+}
+
 void Run(benchmark::State& state, ControllerKind kind) {
   RobotDescription robot = kind == ControllerKind::kSchedule ? PaperSchedule().data().robot : PaperRobot();
   robot.elements_per_cable = static_cast<int>(state.range(0));
@@ -53,21 +90,18 @@ void Run(benchmark::State& state, ControllerKind kind) {
   controller.kind = kind;
   if (kind == ControllerKind::kSchedule) controller.schedule = &PaperSchedule();
   SimulationOptions options;  // 10 s, 1 kHz, generalised-α, from rest
-  SimulationResult result;
-  double loop_s = 0.0;
-  for (auto _ : state) {
-    result = Simulate(model, PaperCircle(), controller, options);
-    loop_s += result.summary.wall_time_s;
-    benchmark::DoNotOptimize(result.summary.ee_error_max_mm.data());
-  }
-  const SimulationSummary& s = result.summary;
-  state.counters["rtf"] = s.duration_s * state.iterations() / loop_s;
-  state.counters["loop_s"] = loop_s / state.iterations();
-  state.counters["setup_s"] = s.setup_time_s;
-  state.counters["newton"] = static_cast<double>(s.newton_iterations) / s.steps;
-  state.counters["factor"] = static_cast<double>(s.factorizations) / s.steps;
-  state.counters["dofs"] = model.num_dofs();
-  state.counters["ok"] = s.status == SimulationStatus::kCompleted;
+  Measure(state, model.num_dofs(), [&] { return Simulate(model, PaperCircle(), controller, options); });
+}
+
+void BM_CogiroPlatformNoControl(benchmark::State& state) {
+  RobotDescription robot = LoadRobotFile(std::string(CDPM_SOURCE_DIR) + "/examples/robots/cogiro.json");
+  robot.elements_per_cable = static_cast<int>(state.range(0));
+  const PlatformModel model(robot);
+  const Trajectory tour = LoadTrajectoryFile(std::string(CDPM_SOURCE_DIR) + "/examples/trajectories/cogiro-tour.json");
+  SimulationOptions options;
+  options.duration = 10.0;
+  options.record_series = false;
+  Measure(state, model.num_dofs(), [&] { return Simulate(model, tour, SimulationController{}, options); });
 }
 
 void BM_PaperCircleScheduled(benchmark::State& state) { Run(state, ControllerKind::kSchedule); }
@@ -75,6 +109,7 @@ void BM_PaperCircleNoControl(benchmark::State& state) { Run(state, ControllerKin
 
 BENCHMARK(BM_PaperCircleScheduled)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCircleNoControl)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CogiroPlatformNoControl)->Arg(10)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cdpm
