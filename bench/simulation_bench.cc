@@ -11,7 +11,8 @@
 // BM_CogiroPlatformNoControl: the rigid-platform robot examples/robots/cogiro.json (8 cables,
 // n = 10, 222 dofs) along the first 10 s of examples/trajectories/cogiro-tour.json (position and
 // orientation), no control, from rest (issue 14: target >= 20x real time). cpu_rtf = 10 s / the
-// CPU time of the whole Simulate call (setup included: the sag IK table of 500 poses).
+// CPU time of the whole Simulate call (setup included: the sag IK table of 500 poses),
+// loop_cpu_rtf = 10 s / the integration loop's CPU time.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -74,6 +75,7 @@ void Measure(benchmark::State& state, int dofs, Simulation simulate) {
   const SimulationSummary& s = result.summary;
   state.counters["rtf"] = s.duration_s * state.iterations() / loop_s;
   state.counters["cpu_rtf"] = s.duration_s * state.iterations() / cpu_s;
+  state.counters["loop_cpu_rtf"] = s.duration_s / s.loop_cpu_time_s;  // the last run's loop
   state.counters["loop_s"] = loop_s / state.iterations();
   state.counters["setup_s"] = s.setup_time_s;
   state.counters["newton"] = static_cast<double>(s.newton_iterations) / s.steps;

@@ -1,5 +1,7 @@
 #include "cdpm/design/simulation.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -65,6 +67,12 @@ SimulationStatus SimulationStatusFromName(const std::string& name) {
 namespace {
 
 std::string Num(double x) { return detail::ShortestDouble(x); }
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 void Require(bool ok, const std::string& field, double value, const std::string& rule) {
   if (!ok) throw InputError("simulation." + field + " = " + Num(value) + ": " + rule);
@@ -272,6 +280,7 @@ SimulationResult SimulateOnce(const detail::SimulatedPlant& plant, const Traject
   summary.setup_time_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
 
   const auto loop_start = Clock::now();
+  const double loop_cpu_start = ThreadCpuSeconds();
   for (long period = 0; period < num_periods && result.status == SimulationStatus::kCompleted; ++period) {
     const double t0 = period * control_period;
     for (int sub = 0; sub < substeps; ++sub) {
@@ -295,6 +304,7 @@ SimulationResult SimulateOnce(const detail::SimulatedPlant& plant, const Traject
     if (ee_track) ee_track->col(period + 1) = dynamics.EePosition(integrator->x());
   }
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
+  summary.loop_cpu_time_s = ThreadCpuSeconds() - loop_cpu_start;
   recorder.Finish();
   return result;
 }

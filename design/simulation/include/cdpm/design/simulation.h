@@ -176,6 +176,8 @@ struct SimulationSummary {
   double wall_time_s = 0.0;       // the integration loop (setup excluded; see setup_time_s)
   double setup_time_s = 0.0;      // IK table, initial equilibrium, factorisation analysis
   double real_time_factor = 0.0;  // duration_s / wall_time_s
+  double loop_cpu_time_s = 0.0;   // the integration loop's CPU time (this thread; benchmarks, not
+                                  // written to summary.json)
   // Disturbances (docs/model.md §11, docs/simulate-command.md "Disturbances"); empty: none, no
   // twin run, and none of the fields below is written. The vibration caused e_c(t) = x_EE(t) −
   // x_EE,twin(t) per axis over the window t ∈ [window_start, end] at the control instants:
