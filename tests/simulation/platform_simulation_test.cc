@@ -9,8 +9,11 @@
 #include <string>
 
 #include "cdpm/design/fe_model.h"
+#include "cdpm/design/disturbance.h"
 #include "cdpm/design/platform_model.h"
+#include "cdpm/design/platform_sag_ik.h"
 #include "cdpm/design/simulation.h"
+#include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/robot_description.h"
 
@@ -102,6 +105,65 @@ TEST(PlatformSimulation, OrientationErrorsAreTheSeriesRotationsAgainstTheTraject
   const std::string csv = SimulationSeriesToCsv(series);
   EXPECT_NE(csv.find("ee_orientation_error_z_mrad"), std::string::npos);
   EXPECT_NE(SimulationSummaryToJson(s).find("\"ee_orientation_error_rms_mrad\""), std::string::npos);
+}
+
+// A hand-built rate schedule for a held pose: integral force feedback K_T = −k I (the winch pays
+// out when its cable's tension rises) with a small leak, at the sag IK's configuration.
+GainSchedule HeldPoseSchedule(const PlatformModel& model, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                              double k, double duration) {
+  const PlatformIkResult ik = SolvePlatformSagIk(model, p, R);
+  ScheduleData data;
+  data.robot = model.robot();
+  data.actuator = ActuatorKind::kRate;
+  data.s_min = 0.0;
+  data.s_max = duration;
+  data.provenance.goal = "hand-built";
+  data.provenance.solver = "none";
+  data.provenance.elements_per_cable = model.elements_per_cable();
+  const int N = model.num_cables();
+  for (double s : {0.0, duration}) {
+    ScheduleSample sample;
+    sample.s = s;
+    sample.ee_position = p;
+    sample.lengths = ik.equilibrium.L;
+    sample.tensions_ref = ik.equilibrium.tension_ee_end;
+    sample.K_T = -k * Eigen::MatrixXd::Identity(N, N);
+    sample.K_L = Eigen::VectorXd::Constant(N, 0.5);
+    data.samples.push_back(sample);
+  }
+  return GainSchedule::FromData(std::move(data));
+}
+
+// The runtime's VibrationController needs only the EE-end tensions and the winch offsets, so a
+// time schedule drives a platform robot unchanged: with the right sign its integral force feedback
+// damps the vibration an impulse on the platform causes; with the wrong sign it does not.
+TEST(PlatformSimulation, ATimeScheduleDampsTheVibrationOfAnImpulseOnThePlatform) {
+  const PlatformModel model(Cogiro(4));
+  const Eigen::Vector3d p(1.0, -0.5, 2.0), tilt(0.05, -0.03, 0.1);
+  const Trajectory hold = Trajectory::Hold(p, 4.0).WithConstantOrientation(tilt);
+  SimulationOptions options;
+  options.disturbances = {ParseDisturbance("impulse:5,x,0.5")};
+  options.record_series = false;
+  const SimulationResult open = Simulate(model, hold, {}, options);
+  ASSERT_EQ(open.status, SimulationStatus::kCompleted) << open.message;
+  double caused[2] = {0.0, 0.0};
+  for (int sign : {1, -1}) {
+    const GainSchedule schedule = HeldPoseSchedule(model, p, RotationFromVector(tilt), sign * 3e-4, 4.0);
+    SimulationController controller;
+    controller.kind = ControllerKind::kSchedule;
+    controller.schedule = &schedule;
+    const SimulationResult closed = Simulate(model, hold, controller, options);
+    caused[sign > 0 ? 0 : 1] = closed.status == SimulationStatus::kCompleted ? closed.summary.caused_rms_mm[0] : INFINITY;
+    if (sign > 0) {
+      ASSERT_EQ(closed.status, SimulationStatus::kCompleted) << closed.message;
+      EXPECT_GT(closed.summary.winch_rate_peak_m_s, 0.0);
+    }
+  }
+  std::printf("impulse 5 N s along x on the held platform: caused x RMS %.4g mm without control, %.4g mm with "
+              "K_T = -3e-4 I, %.4g mm with the wrong sign\n",
+              open.summary.caused_rms_mm[0], caused[0], caused[1]);
+  EXPECT_LT(caused[0], 0.7 * open.summary.caused_rms_mm[0]);
+  EXPECT_GT(caused[1], open.summary.caused_rms_mm[0]);
 }
 
 TEST(PlatformSimulation, UnsupportedOptionsAreInputErrors) {
