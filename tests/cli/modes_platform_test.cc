@@ -93,8 +93,8 @@ TEST(ModesPlatform, BadFlagsAreOneLineErrors) {
 
 TEST(ModesPlatform, OtherCommandsRefuseAPlatform) {
   const std::string expected = "robot.platform: rigid platforms are supported by modes only in this version\n";
-  for (const std::string command : {"synthesize --out /tmp/cdpm-platform-refused.json", "simulate --out /tmp/cdpm-platform-refused",
-                                    "limits"}) {
+  // (simulate runs platforms: simulate_platform_test.cc.)
+  for (const std::string command : {"synthesize --out /tmp/cdpm-platform-refused.json", "limits"}) {
     const auto run = RunCdpmDesign(command + " --robot " + kPlatform);
     const std::string name = command.substr(0, command.find(' '));
     EXPECT_EQ(run.exit_code, 1) << command;
