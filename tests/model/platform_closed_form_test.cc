@@ -84,12 +84,7 @@ TEST(PlatformClosedForms, PointMassLimitReproducesTheVersionOneModel) {
   const Equilibrium eq1 = SolveEquilibrium(point, Eigen::VectorXd::Constant(4, 26.9));
   const Modes modes1 = ComputeModes(Linearize(point, eq1));
 
-  RobotDescription v2 = v1;
-  RigidPlatform p;
-  p.attachments.assign(4, Eigen::Vector3d::Zero());
-  p.inertia = 1e-6 * Eigen::Matrix3d::Identity();
-  v2.platform = p;
-  const PlatformModel model(v2);
+  const PlatformModel model(testing::PointMassLimit(v1));
   const int P = model.platform_dof();
   // The same forces, stiffness and mass at the version-1 equilibrium's coordinates, the moment
   // rows and columns exactly zero.

@@ -165,12 +165,7 @@ INSTANTIATE_TEST_SUITE_P(ThreeIrregularLayouts, PlatformSagIkOnLayout, ::testing
 TEST(PlatformSagIk, PointMassLimitReproducesTheVersionOneSagIk) {
   RobotDescription v1 = PaperRobot();
   const FeModel point(v1);
-  RobotDescription v2 = v1;
-  RigidPlatform platform;
-  platform.attachments.assign(4, Eigen::Vector3d::Zero());
-  platform.inertia = 1e-6 * Eigen::Matrix3d::Identity();
-  v2.platform = platform;
-  const PlatformModel model(v2);
+  const PlatformModel model(testing::PointMassLimit(v1));
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, -2, -1), Eigen::Vector3d(-8, 6, 2)}) {
     const IkResult one = SolveInverseKinematicsCertified(point, p, Eigen::Vector3d::Zero(), IkMethod::kSag);
     ASSERT_TRUE(one.certificate.taut_branch_infeasible.empty()) << p.transpose();

@@ -123,4 +123,14 @@ struct Quadrifilar {
   }
 };
 
+// The point-mass limit of a version-1 robot: the same robot with a platform whose every
+// attachment is at G and whose inertia is tiny (1e-6 kg m²), allowed in code, refused in files.
+inline RobotDescription PointMassLimit(RobotDescription robot) {
+  RigidPlatform p;
+  p.attachments.assign(robot.num_cables(), Eigen::Vector3d::Zero());
+  p.inertia = 1e-6 * Eigen::Matrix3d::Identity();
+  robot.platform = p;
+  return robot;
+}
+
 }  // namespace cdpm::testing

@@ -267,12 +267,7 @@ TEST(PlatformDynamics, PointMassLimitFollowsThePointMassDynamics) {
   v1.elements_per_cable = 3;
   const FeModel point(v1);
   const Equilibrium eq1 = SolveEquilibrium(point, Eigen::VectorXd::Constant(4, 26.9));
-  RobotDescription v2 = v1;
-  RigidPlatform p;
-  p.attachments.assign(4, Eigen::Vector3d::Zero());
-  p.inertia = 1e-6 * Eigen::Matrix3d::Identity();
-  v2.platform = p;
-  const PlatformModel model(v2);
+  const PlatformModel model(testing::PointMassLimit(v1));
   // A free vibration from the equilibrium with the EE pushed 3 mm aside and 2 mm up (a larger push
   // slackens elements, where round-off grows).
   Eigen::VectorXd x1 = eq1.x;

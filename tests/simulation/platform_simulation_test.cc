@@ -16,6 +16,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/robot_description.h"
+#include "model/platform_test_util.h"
 
 namespace cdpm {
 namespace {
@@ -51,11 +52,7 @@ TEST(PlatformSimulation, APoseTheSagIkHoldsStaysPut) {
 TEST(PlatformSimulation, PointMassLimitReproducesThePointMassRun) {
   RobotDescription v1 = PaperRobot();
   v1.elements_per_cable = 3;
-  RobotDescription v2 = v1;
-  RigidPlatform p;
-  p.attachments.assign(4, Eigen::Vector3d::Zero());
-  p.inertia = 1e-6 * Eigen::Matrix3d::Identity();
-  v2.platform = p;
+  const RobotDescription v2 = testing::PointMassLimit(v1);
   const Trajectory circle = Trajectory::Circle(Eigen::Vector3d::Zero(), 1.0, 10.0);
   // Started moving (no velocity jump, so no slack element, where round-off differences grow).
   SimulationOptions options;

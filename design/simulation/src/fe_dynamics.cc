@@ -232,19 +232,7 @@ void FeDynamics::Evaluate(double t, const Eigen::VectorXd& x, const Eigen::Vecto
     return;
   }
   UpdateLengthTerms(L_);
-  // f −= α M ẋ.
-  if (alpha_ > 0) {
-    product_.noalias() = mass_ * v;
-    *f -= alpha_ * product_;
-  }
-  if (damping) {
-    Eigen::Map<Eigen::VectorXd> c(damping->valuePtr(), damping->nonZeros());
-    c = alpha_ * Eigen::Map<const Eigen::VectorXd>(mass_.valuePtr(), mass_.nonZeros());
-    if (beta_ > 0) {
-      CDPM_DEMAND(stiffness != nullptr);  // C = α M + β K needs the tangent
-      c += beta_ * Eigen::Map<const Eigen::VectorXd>(stiffness->valuePtr(), stiffness->nonZeros());
-    }
-  }
+  AddRayleighDamping(alpha_, beta_, mass_, v, f, stiffness, damping, &product_);
 }
 
 void FeDynamics::Mass(double t, Eigen::SparseMatrix<double>* mass) {

@@ -260,18 +260,7 @@ void PlatformDynamics::Evaluate(double t, const Eigen::VectorXd& x, const Eigen:
     return;
   }
   AssembleMass(t, R, L_, &mass_scratch_);
-  if (f && alpha_ > 0) {
-    mass_product_.noalias() = mass_scratch_ * v;
-    *f -= alpha_ * mass_product_;
-  }
-  if (damping) {
-    Eigen::Map<Eigen::VectorXd> c(damping->valuePtr(), damping->nonZeros());
-    c = alpha_ * Eigen::Map<const Eigen::VectorXd>(mass_scratch_.valuePtr(), mass_scratch_.nonZeros());
-    if (beta_ > 0) {
-      CDPM_DEMAND(stiffness != nullptr);  // C = α M + β K needs the tangent
-      c += beta_ * Eigen::Map<const Eigen::VectorXd>(stiffness->valuePtr(), stiffness->nonZeros());
-    }
-  }
+  AddRayleighDamping(alpha_, beta_, mass_scratch_, v, f, stiffness, damping, &mass_product_);
 }
 
 Eigen::Vector3d PlatformDynamics::Cable1Midpoint(const Eigen::VectorXd& x) const {

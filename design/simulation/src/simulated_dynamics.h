@@ -70,6 +70,15 @@ std::unique_ptr<SimulatedPlant> MakePlatformPlant(const PlatformModel& model);
 // Position of entry (row, col) in the values of a compressed column-major matrix; −1 if absent.
 int PatternValueIndex(const Eigen::SparseMatrix<double>& m, int row, int col);
 
+// The mass-proportional part of Rayleigh damping and the damping tangent, on a fixed pattern:
+// *f −= α M v (f may be null), and *damping = α M + β K (damping may be null; K = *stiffness,
+// required when β > 0). The stiffness-proportional force β K v is the caller's (per element).
+// product: ndof scratch. Allocation-free.
+void AddRayleighDamping(double alpha, double beta, const Eigen::SparseMatrix<double>& mass,
+                        const Eigen::VectorXd& v, Eigen::VectorXd* f,
+                        const Eigen::SparseMatrix<double>* stiffness, Eigen::SparseMatrix<double>* damping,
+                        Eigen::VectorXd* product);
+
 // Middle of a cable minus the middle of its chord from `anchor` to `ee_end`, in the chord's frame
 // (axial along it, lateral = horizontal ⟂ it, normal = axial × lateral) [m].
 Eigen::Vector3d ChordFrameOffset(const Eigen::Vector3d& anchor, const Eigen::Vector3d& ee_end,

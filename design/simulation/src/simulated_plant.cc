@@ -5,6 +5,7 @@
 #include "cdpm/design/platform_sag_ik.h"
 #include "cdpm/design/platform_statics.h"
 #include "cdpm/design/static_equilibrium.h"
+#include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
 #include "fe_dynamics.h"
 #include "nominal_lengths.h"
@@ -18,6 +19,23 @@ int PatternValueIndex(const Eigen::SparseMatrix<double>& m, int row, int col) {
     if (m.innerIndexPtr()[e] == row) return e;
   }
   return -1;
+}
+
+void AddRayleighDamping(double alpha, double beta, const Eigen::SparseMatrix<double>& mass,
+                        const Eigen::VectorXd& v, Eigen::VectorXd* f,
+                        const Eigen::SparseMatrix<double>* stiffness, Eigen::SparseMatrix<double>* damping,
+                        Eigen::VectorXd* product) {
+  if (f && alpha > 0) {
+    product->noalias() = mass * v;
+    *f -= alpha * *product;
+  }
+  if (!damping) return;
+  Eigen::Map<Eigen::VectorXd> c(damping->valuePtr(), damping->nonZeros());
+  c = alpha * Eigen::Map<const Eigen::VectorXd>(mass.valuePtr(), mass.nonZeros());
+  if (beta > 0) {
+    CDPM_DEMAND(stiffness != nullptr);  // C = α M + β K needs the tangent
+    c += beta * Eigen::Map<const Eigen::VectorXd>(stiffness->valuePtr(), stiffness->nonZeros());
+  }
 }
 
 Eigen::Vector3d ChordFrameOffset(const Eigen::Vector3d& a, const Eigen::Vector3d& e, const Eigen::Vector3d& mid) {
