@@ -2,6 +2,7 @@
 // distribution, the massless IK for a pose, the FE equilibrium, and its errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -132,6 +133,40 @@ TEST(PlatformMasslessIk, APoseOutsideTheWorkspaceIsAnErrorNamingThePoseAndTheBou
                            "is unreachable: outside the wrench-feasible workspace: ", 0), 0u) << what;
       EXPECT_NE(what.find("T_m"), std::string::npos) << what;
     }
+  }
+}
+
+// Layout 2 from its generic configuration: Newton's first steps slacken elements, whose interior
+// nodes then carry their weight with no stiffness (the tangent is singular), and the solver used
+// to stop there; it now re-shapes the cables at the current pose and goes on. From 36 offsets of
+// 1 mm to 3 cm and 1 to 30 mrad around the solution (the simulation starts near its pose) it
+// converges on layouts 0 and 2, always to the same equilibrium. (Layout 1 at this pose still stops:
+// the line search finds no decrease at 62 N after the re-shapes.)
+TEST(PlatformEquilibrium, ConvergesFromGenericStartsAndOffsetsToOneEquilibrium) {
+  for (int layout : {0, 2}) {
+    const PlatformModel model(testing::PlatformLayout(layout));
+    PlatformState q;
+    Eigen::VectorXd L;
+    testing::GenericPlatformConfiguration(model, {0.3, -0.4, 2.0}, {0.05, -0.02, 0.08}, 7u, &q, &L);
+    const PlatformEquilibrium eq = SolvePlatformEquilibrium(model, L, q);
+    EXPECT_LE(eq.residual, eq.tolerance) << "layout " << layout;
+    EXPECT_GT(PlatformEeEndTensions(model, eq.state, L).minCoeff(), 0.0);
+    double worst = 0.0;
+    for (double d : {0.001, 0.01, 0.03}) {
+      for (int axis = 0; axis < 6; ++axis) {
+        for (int sign : {-1, 1}) {
+          PlatformState start = eq.state;
+          if (axis < 3) start.position[axis] += sign * d;
+          else start.rotation = RotationFromVector(sign * d * Eigen::Vector3d::Unit(axis - 3)) * start.rotation;
+          const PlatformEquilibrium again = SolvePlatformEquilibrium(model, L, start);
+          EXPECT_LE(again.residual, again.tolerance);
+          worst = std::max({worst, (again.state.position - eq.state.position).norm(),
+                            RotationVector(again.state.rotation * eq.state.rotation.transpose()).norm()});
+        }
+      }
+    }
+    // The same equilibrium to what the residual tolerance allows.
+    EXPECT_LT(worst, 1e-9) << "layout " << layout;
   }
 }
 

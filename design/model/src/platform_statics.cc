@@ -63,7 +63,8 @@ PlatformEquilibrium SolvePlatformEquilibrium(const PlatformModel& model, const E
   const bool neutral_rotation = MomentScale(model) == 0.0;
   Eigen::VectorXd F, F_trial;
   Eigen::MatrixXd K;
-  int iteration = 0;
+  int iteration = 0, reshapes = 0;
+  constexpr int kMaxReshapes = 5;
   ComputePlatformForces(model, q, L, &F, &K, options.external);
   double residual = PlatformResidual(model, F);
   while (!(residual <= tolerance)) {
@@ -77,6 +78,16 @@ PlatformEquilibrium SolvePlatformEquilibrium(const PlatformModel& model, const E
     // coupling (K's θ rows and columns are exactly zero), any R is an equilibrium: keep it.
     if (neutral_rotation) K.block<3, 3>(model.platform_dof() + 3, model.platform_dof() + 3).setIdentity();
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(K);
+    if (!(lu.rcond() > 1e-15) && reshapes < kMaxReshapes) {
+      // A singular tangent: interior nodes between slack elements carry their weight and no
+      // stiffness (a step made them slack). Re-shape every cable as its chain between the anchor
+      // and the current attachment, as at the start, and go on from there.
+      ++reshapes;
+      ShapeCables(model, L, &q);
+      ComputePlatformForces(model, q, L, &F, &K, options.external);
+      residual = PlatformResidual(model, F);
+      continue;
+    }
     if (!(lu.rcond() > 1e-15)) {
       throw InputError("static equilibrium (platform): singular tangent stiffness (reciprocal "
                        "condition " + FormatNumber(lu.rcond()) + ") at residual " +
@@ -94,6 +105,15 @@ PlatformEquilibrium SolvePlatformEquilibrium(const PlatformModel& model, const E
         accepted = true;
         break;
       }
+    }
+    if (!accepted && reshapes < kMaxReshapes) {
+      // No decrease along Newton's step (a slack/taut kink on the way): re-shape the cables at the
+      // current pose as above.
+      ++reshapes;
+      ShapeCables(model, L, &q);
+      ComputePlatformForces(model, q, L, &F, &K, options.external);
+      residual = PlatformResidual(model, F);
+      continue;
     }
     if (!accepted) {
       throw InputError("static equilibrium (platform): the line search found no decrease at "

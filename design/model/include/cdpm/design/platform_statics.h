@@ -34,7 +34,10 @@ double PlatformResidual(const PlatformModel& model, const Eigen::VectorXd& force
 
 // Solves F(q, L) = 0 (platform_forces.h) by Newton on q ⊕ δ with a backtracking line search on
 // |F|, from `initial` (its pose; its interior nodes are replaced by every cable's fixed-ends chain
-// equilibrium, cable_chain.h, or the straight chord where the chain has no taut solution). Throws
+// equilibrium, cable_chain.h, or the straight chord where the chain has no taut solution). Where
+// Newton stops (a tangent made singular by slack elements, whose interior nodes then have no
+// stiffness, or no decrease along its step) the cables are re-shaped so at the current pose and
+// Newton goes on, at most 5 times (successful iterations are unchanged). Throws
 // InputError naming the cable and the element when an element is slack at the solution, or the
 // residual when the tangent is singular or Newton does not converge. With every attachment at G
 // (b_i = 0, the point-mass limit, refused in robot files) the rotation is neutral: K's rotational
