@@ -118,6 +118,15 @@ void GeneralizedAlphaIntegrator::NewmarkIterate(double h) {
 
 void GeneralizedAlphaIntegrator::NegativeResidual() {
   const double am = p_.alpha_m, af = p_.alpha_f;
+  if (system_->mass_depends_on_state()) {
+    // M(x): the inertial forces averaged, M1 a1 at the iterate and M0 a0 kept from the last
+    // state (M1 (1−α_m) a1 + M1 α_m a0 would err by (M1 − M0) a0 = O(h) and make the scheme
+    // first order on a rotating body).
+    residual_ = (1.0 - af) * f1_ + af * f_ - am * inertial_force_;
+    inertia_ = (1.0 - am) * a1_;
+    residual_.noalias() -= mass_ * inertia_;
+    return;
+  }
   if (mass_diagonal_index_.empty()) {
     residual_ = (1.0 - af) * f1_ + af * f_;
     inertia_ = (1.0 - am) * a1_ + am * a_;
@@ -145,11 +154,12 @@ void GeneralizedAlphaIntegrator::Initialize(double t, const Eigen::VectorXd& x,
   v_ = v;
   factorized_ = false;
   system_->Evaluate(t_, x_, v_, &f_, nullptr, nullptr);
-  system_->Mass(t_, &mass_);
+  system_->MassAt(t_, x_, &mass_);
   RequireSamePattern(mass_, jacobian_);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> mass_solver(mass_);
   CDPM_DEMAND(mass_solver.info() == Eigen::Success);
   a_ = mass_solver.solve(f_);
+  if (system_->mass_depends_on_state()) inertial_force_ = mass_ * a_;
   history_ = 0;
 }
 
@@ -169,7 +179,8 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   const double c_m = (1.0 - am) / (beta * h * h);
   const double c_c = (1.0 - af) * gamma / (beta * h);
   const double c_k = 1.0 - af;
-  system_->Mass(t1, &mass_);
+  const bool moving_mass = system_->mass_depends_on_state();
+  if (!moving_mass) system_->Mass(t1, &mass_);
   Predict(h);
   IntegratorStats stats;
   stats.converged = false;
@@ -182,6 +193,7 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   for (int it = 1; it <= max_iterations_; ++it) {
     // x̂ = x0 + h v0 + h² (1/2 − β) a0, v̂ = v0 + h (1 − γ) a0.
     NewmarkIterate(h);
+    if (moving_mass) system_->MassAt(t1, x1_, &mass_);
     const bool refresh = !factorized_;
     system_->Evaluate(t1, x1_, v1_, &f1_, refresh ? &stiffness_ : nullptr,
                       refresh && damped ? &damping_ : nullptr);
@@ -235,6 +247,11 @@ IntegratorStats GeneralizedAlphaIntegrator::Step(double h) {
   t_ = t1;
   x_.swap(x1_);
   v_.swap(v1_);
+  if (moving_mass) {
+    system_->MassAt(t1, x_, &mass_);  // at the converged state (the last iterate moved by dx)
+    inertial_force_.noalias() = mass_ * a1_;  // a1_: the step's acceleration (swapped below)
+  }
+  system_->AcceptState(&x_);  // a rotation increment folded into the system's rotation
   // The accelerations of the last steps move back by one (a1_ becomes scratch).
   previous_a_[2].swap(previous_a_[1]);
   previous_a_[1].swap(previous_a_[0]);
