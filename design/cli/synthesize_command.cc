@@ -140,6 +140,12 @@ std::string SummaryJson(const ScheduleDesign& design, const std::string& out_pat
 // samples, mean J 1.46e-3); with 100 it stays on one (changes <= 3 %, dips <= 3e-4, mean J
 // 1.09e-3): docs/synthesis.md, "Gain continuity of the min-vibration goal".
 constexpr double kScheduleVibrationContinuity = 100.0;
+// min-vibration with the rate actuator: w_T [m/N] of the start transient's EE-end tensions
+// (VibrationWeights::tension, whose 0 leaves z as it was). Without it the 40-sample circle's run
+// from rest slackens cables 3 and 4 (19 events, the winches pay out too fast for too long); the
+// smallest weight of the sweep 3e-4 / 5e-4 / 6e-4 / 7e-4 / 1e-3 whose run keeps >= 10 % of the
+// reference tension (17.5 N of 145 N; 5e-4 keeps 5.8 N): docs/synthesis.md, "Slack at the start".
+constexpr double kScheduleVibrationTensionWeight = 6e-4;
 
 int RunSynthesize(const std::vector<std::string>& args) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -200,6 +206,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    FormatSignificant(defaults.synthesis.vibration.rate, 6));
   parser.AddOption("offset-weight", "WL", "min-vibration: weight w_L [-] of the winch offsets in z",
                    FormatSignificant(defaults.synthesis.vibration.offset, 6));
+  parser.AddOption("tension-weight", "WT",
+                   "min-vibration, rate: weight w_T [m/N] of the start transient's EE-end tension "
+                   "variations in z (docs/synthesis.md, \"Slack at the start\"; 0: none); default: " +
+                       FormatSignificant(kScheduleVibrationTensionWeight, 6) + " for rate, 0 for length");
   parser.AddOption("impulse-weights", "WX,WY,WZ",
                    "min-vibration: weights of the unit EE force impulses along x, y, z (0: drop)",
                    FormatSignificant(defaults.synthesis.vibration.impulse_x, 6) + "," +
@@ -260,6 +270,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
           : (vibration ? kMinVibrationDampingFloor : defaults.synthesis.damping_target);
   synthesis.vibration.rate = parser.Number("rate-weight", 0.0, lim.max_gain_bound, "s");
   synthesis.vibration.offset = parser.Number("offset-weight", 0.0, lim.max_gain_bound);
+  synthesis.vibration.tension =
+      parser.Given("tension-weight") ? parser.Number("tension-weight", 0.0, lim.max_gain_bound, "m/N")
+      : options.actuator.kind == ActuatorKind::kRate ? kScheduleVibrationTensionWeight
+                                                     : 0.0;
   const Eigen::VectorXd impulse = parser.Numbers("impulse-weights", 3, lim.max_gain_bound);
   if (impulse.minCoeff() < 0.0) {
     throw InputError("synthesize: --impulse-weights " + parser.String("impulse-weights") +
@@ -300,7 +314,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
        {"synthesis.damping_target", "damping-target"}, {"synthesis.gain_bound", "gain-bound"},
        {"synthesis.leak_min", "leak-min"}, {"synthesis.leak_max", "leak-max"},
        {"synthesis.tie_tolerance", "tie-tolerance"}, {"synthesis.max_iterations", "max-iterations"},
-       {"synthesis.vibration.start", "start-weight"},
+       {"synthesis.vibration.start", "start-weight"}, {"design.synthesis.vibration.tension", "tension-weight"},
        {"synthesis.vibration_continuity", "continuity"}});
   const bool extended_sensors = synthesis.sensors != SensorSet{};
   if (extended_sensors && options.baseline) {

@@ -146,6 +146,11 @@ ScheduleDesignRecord ParseDesignRecord(const JsonField& f) {
     const Eigen::VectorXd impulse = (*v)["impulse_weights"].Vector(3);
     for (int i = 0; i < 3; ++i) w.impulse_weights[i] = impulse(i);
     w.start_weight = (*v)["start_weight"].Number();
+    if (const std::optional<JsonField> t = v->Optional("tension_weight")) w.tension_weight = t->Number();
+    if (const std::optional<JsonField> c = v->Optional("continuity")) w.continuity = c->Number();
+    if (const std::optional<JsonField> m = v->Optional("repair_damping_margin_max")) {
+      w.repair_damping_margin_max = m->Number();
+    }
     r.vibration = w;
   }
   return r;

@@ -64,6 +64,12 @@ OrderedJson DesignJson(const ScheduleDesignRecord& r) {
                         {"impulse_weights",
                          {w.impulse_weights[0], w.impulse_weights[1], w.impulse_weights[2]}},
                         {"start_weight", w.start_weight}};
+    // Written only when set, so that a file from before these keys reads back as it was.
+    if (w.tension_weight != 0.0) out["vibration"]["tension_weight"] = w.tension_weight;
+    if (w.continuity) out["vibration"]["continuity"] = *w.continuity;
+    if (w.repair_damping_margin_max) {
+      out["vibration"]["repair_damping_margin_max"] = *w.repair_damping_margin_max;
+    }
   }
   return out;
 }

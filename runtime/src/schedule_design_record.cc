@@ -78,6 +78,9 @@ void ValidateDesignRecord(const std::string& path, ScheduleDesignRecord* record)
     weight(v + ".offset_weight", w.offset_weight);
     for (int i = 0; i < 3; ++i) weight(v + ".impulse_weights[" + std::to_string(i) + "]", w.impulse_weights[i]);
     weight(v + ".start_weight", w.start_weight);
+    weight(v + ".tension_weight", w.tension_weight);
+    if (w.continuity) weight(v + ".continuity", *w.continuity);
+    if (w.repair_damping_margin_max) RequireFraction(v + ".repair_damping_margin_max", *w.repair_damping_margin_max);
     if (w.impulse_weights[0] + w.impulse_weights[1] + w.impulse_weights[2] + w.start_weight <= 0) {
       Fail(v, "expected at least one direction weight > 0 (impulse_weights, start_weight)");
     }

@@ -43,7 +43,8 @@ const std::vector<std::string>& ScheduleDesignKeys() {
 
 const std::vector<std::string>& ScheduleVibrationKeys() {
   static const std::vector<std::string> keys = {"rate_weight", "offset_weight", "impulse_weights",
-                                                "start_weight"};
+                                                "start_weight", "tension_weight", "continuity",
+                                                "repair_damping_margin_max"};
   return keys;
 }
 

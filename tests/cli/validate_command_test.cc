@@ -64,26 +64,18 @@ TEST(StoredSchedules, EveryOneValidates) {
     if (name == "three-cable.json" || name == "redundant-eight.json") continue;
     // The workspace schedule has its own checks: tests/validation/stored_workspace_validation_test.cc.
     if (name == "paper-workspace.json") continue;
-    // The min-vibration schedule's run from rest goes slack in its first 53 ms (docs/synthesis.md,
-    // "The vibration targets on the paper case: measured"): that one check is excused, every other
-    // one is required.
-    const bool known_slack = name == "paper-circle-min-vibration.json";
+    // Every check is required, the min-vibration schedule's slack included (its start transient's
+    // tension weight keeps cables 3 and 4 taut: docs/synthesis.md, "Slack at the start").
     const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --json");
-    if (!known_slack) {
-      EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-    }
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    if (!known_slack) {
-      EXPECT_TRUE(j.at("passed").get<bool>()) << j.dump(1);
-    }
+    EXPECT_TRUE(j.at("passed").get<bool>()) << j.dump(1);
     ASSERT_GE(j.at("checks").size(), 20u);
     EXPECT_EQ(j["checks"][0]["name"], "fingerprint");
     std::vector<std::string> names;
     for (const auto& c : j["checks"]) {
       for (const char* key : {"name", "passed", "value", "limit"}) EXPECT_TRUE(c.contains(key)) << c.dump();
-      if (!(known_slack && c["name"] == "simulation.slack_events")) {
-        EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
-      }
+      EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
       names.push_back(c["name"]);
     }
     // The checks of the issue are all there: (b) closed loop, (c) robustness, (d) simulation.

@@ -28,8 +28,8 @@ std::string Slurp(const std::string& path) {
   return text.str();
 }
 
-// The command's design (`synthesize --goal min-vibration`): the floors and weights its record
-// states, the continuity weight its provenance states.
+// The command's design (`synthesize --goal min-vibration`): the floors, weights and continuity
+// weight its record states.
 DesignOptions RecordedOptions(const ScheduleData& data) {
   DesignOptions options;
   options.samples = data.design->samples;
@@ -44,7 +44,8 @@ DesignOptions RecordedOptions(const ScheduleData& data) {
   s.vibration.impulse_y = w.impulse_weights[1];
   s.vibration.impulse_z = w.impulse_weights[2];
   s.vibration.start = w.start_weight;
-  s.vibration_continuity = std::stod(data.provenance.extras.at("vibration_continuity"));
+  s.vibration.tension = w.tension_weight;
+  s.vibration_continuity = w.continuity.value();
   options.date = data.provenance.date;
   return options;
 }

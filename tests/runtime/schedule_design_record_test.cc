@@ -162,5 +162,56 @@ TEST(ScheduleDesignRecord, VibrationWeightsRoundTripAndAreValidated) {
             "schedule.design.vibration.offset_weight: expected a non-negative number, got nan");
 }
 
+// The keys added later (tension_weight, continuity, repair_damping_margin_max): a record without
+// them (a file from before) reads back without them and writes the same text; with them they
+// round-trip exactly; bad values are one-line errors naming the key.
+TEST(ScheduleDesignRecord, LaterVibrationKeysAreOptionalRoundTripAndAreValidated) {
+  ScheduleData data = WithRecord();
+  ScheduleVibrationWeights w;
+  w.rate_weight = 0.3;
+  w.offset_weight = 1.0;
+  w.impulse_weights[0] = w.impulse_weights[1] = w.impulse_weights[2] = 1.0;
+  w.start_weight = 1.0;
+  data.design->vibration = w;
+  const std::string old_text = GainScheduleToJson(GainSchedule::FromData(data));
+  EXPECT_EQ(old_text.find("tension_weight"), std::string::npos);
+  EXPECT_EQ(old_text.find("continuity"), std::string::npos);
+  const GainSchedule old_read = ParseGainSchedule(old_text, "s");
+  const ScheduleVibrationWeights& o = *old_read.data().design->vibration;
+  EXPECT_EQ(o.tension_weight, 0.0);
+  EXPECT_FALSE(o.continuity);
+  EXPECT_FALSE(o.repair_damping_margin_max);
+  EXPECT_EQ(GainScheduleToJson(old_read), old_text);
+
+  data.design->vibration->tension_weight = 6e-4;
+  data.design->vibration->continuity = 100.0;
+  data.design->vibration->repair_damping_margin_max = 1.0 / 3.0;
+  const auto read = ParseGainSchedule(GainScheduleToJson(GainSchedule::FromData(data)), "s").data().design->vibration;
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->tension_weight, 6e-4);
+  EXPECT_EQ(read->continuity, 100.0);
+  EXPECT_EQ(read->repair_damping_margin_max, 1.0 / 3.0);
+
+  ScheduleData bad = data;
+  bad.design->vibration->tension_weight = -1e-4;
+  EXPECT_EQ(testing::RejectionMessage([&] { GainSchedule::FromData(bad); }),
+            "schedule.design.vibration.tension_weight: expected a non-negative number, got -1e-04");
+  bad = data;
+  bad.design->vibration->continuity = INFINITY;
+  EXPECT_EQ(testing::RejectionMessage([&] { GainSchedule::FromData(bad); }),
+            "schedule.design.vibration.continuity: expected a non-negative number, got inf");
+  bad = data;
+  bad.design->vibration->repair_damping_margin_max = 1.5;
+  EXPECT_EQ(testing::RejectionMessage([&] { GainSchedule::FromData(bad); }),
+            "schedule.design.vibration.repair_damping_margin_max: expected a number in [0, 1], got 1.5");
+  // Through the file reader as well: the same message from the text.
+  std::string text = GainScheduleToJson(GainSchedule::FromData(data));
+  const std::string key = "\"continuity\": 100";
+  ASSERT_NE(text.find(key), std::string::npos) << text.substr(0, 2000);
+  text.replace(text.find(key), key.size(), "\"continuity\": -3");
+  EXPECT_EQ(testing::RejectionMessage([&] { ParseGainSchedule(text, "s"); }),
+            "s.design.vibration.continuity: expected a non-negative number, got -3");
+}
+
 }  // namespace
 }  // namespace cdpm

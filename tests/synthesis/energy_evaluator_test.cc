@@ -23,6 +23,7 @@ struct Case {
   ActuatorKind kind;
   double lag;
   bool reduced;  // a truncated modal plant instead of every mode
+  double tension = 0.0;  // w_T [m/N] of the tension rows of z (rate only)
 };
 void PrintTo(const Case& c, std::ostream* out) { *out << c.name; }
 
@@ -41,6 +42,7 @@ TEST_P(EnergyGradientTest, MatchesCentralDifferences) {
   w.rate = 0.2;
   w.offset = 0.8;
   w.impulse_y = 2.0;
+  w.tension = c.tension;
   const Eigen::Vector4d length_rate(0.1, -0.2, 0.05, 0.15);
   EnergyEvaluator evaluator(model, plant, actuator, w, length_rate);
 
@@ -134,7 +136,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"rate", ActuatorKind::kRate, 0.0, false},
                       Case{"rate_reduced", ActuatorKind::kRate, 0.0, true},
                       Case{"rate_lag", ActuatorKind::kRate, 0.05, false},
-                      Case{"length", ActuatorKind::kLength, 0.0, false}),
+                      Case{"length", ActuatorKind::kLength, 0.0, false},
+                      Case{"rate_tension", ActuatorKind::kRate, 0.0, false, 1e-3},
+                      Case{"rate_reduced_tension", ActuatorKind::kRate, 0.0, true, 1e-3},
+                      Case{"rate_lag_tension", ActuatorKind::kRate, 0.05, false, 1e-3}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
 TEST(EnergyEvaluatorTest, ModalPlantWithEveryModeEqualsThePhysicalModel) {

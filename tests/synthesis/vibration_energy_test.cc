@@ -5,7 +5,9 @@
 #include "cdpm/design/vibration_energy.h"
 
 #include <cmath>
+#include <complex>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "cdpm/design/closed_loop.h"
@@ -117,6 +119,57 @@ TEST(VibrationEnergyTest, UnstableIsInfiniteAndBadInputThrows) {
   VibrationWeights none;
   none.impulse_x = none.impulse_y = none.impulse_z = none.start = 0.0;
   EXPECT_THROW(none.Validate(), InputError);
+}
+
+// The start direction's tension rows (w_T > 0, rate): J(w_T) − J(0) = w_T² ∫₀^∞ ‖ΔT(t)‖² dt along
+// the start direction alone (the impulses' z has no tension rows), the integral from the closed
+// loop's eigendecomposition instead of a Lyapunov equation: with ΔT(t) = Σⱼ aⱼ e^{λⱼ t},
+// ∫ ΔT ΔT* dt = Σⱼₖ aⱼ āₖ / −(λⱼ + λ̄ₖ).
+TEST(VibrationEnergyTest, TensionRowsAddTheTensionsEnergy) {
+  const LinearModel model = testing::PaperLinearModel({0.7, -0.4, 0.2}, 2, 1e-4);
+  const int N = model.num_cables(), n = model.num_dofs();
+  const ActuatorModel actuator;  // rate, τ = 0: s = [Δx; Δẋ; ΔL]
+  const Gains gains{Eigen::MatrixXd(-2e-4 * Eigen::MatrixXd::Identity(N, N)), Eigen::VectorXd::Constant(N, 5.0)};
+  const Eigen::Vector4d length_rate(0.2, -0.1, -0.15, 0.05);
+  VibrationWeights w;
+  const double j0 = VibrationEnergy(model, actuator, gains, w, length_rate);
+  w.tension = 3e-4;
+  const double jt = VibrationEnergy(model, actuator, gains, w, length_rate);
+
+  Eigen::MatrixXd tension = Eigen::MatrixXd::Zero(N, 2 * n + N);  // ΔT = C Δx + D ΔL
+  tension.leftCols(n) = model.output;
+  tension.rightCols(N) = model.feedthrough.asDiagonal();
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(ClosedLoopMatrix(model, actuator, gains));
+  const Eigen::MatrixXcd v = eig.eigenvectors();
+  const Eigen::VectorXcd lambda = eig.eigenvalues();
+  const Eigen::MatrixXcd modal_output = tension * v;
+  const Eigen::MatrixXcd start = v.partialPivLu().solve(
+      DisturbanceDirections(model, actuator, w, length_rate).cast<std::complex<double>>());
+  double integral = 0.0;
+  for (int d = start.cols() - 1; d < start.cols(); ++d) {  // the start: the last direction
+    for (int row = 0; row < N; ++row) {
+      const Eigen::VectorXcd a = modal_output.row(row).transpose().cwiseProduct(start.col(d));
+      for (int j = 0; j < a.size(); ++j)
+        for (int k = 0; k < a.size(); ++k)
+          integral += (a(j) * std::conj(a(k)) / -(lambda(j) + std::conj(lambda(k)))).real();
+    }
+  }
+  ASSERT_GT(jt - j0, 0.01 * j0);  // the rows really weigh in
+  EXPECT_NEAR(jt - j0, w.tension * w.tension * integral, 1e-7 * jt);
+  VibrationWeights impulses_only = w;  // no start direction: w_T changes nothing
+  EXPECT_EQ(VibrationEnergy(model, actuator, gains, impulses_only, {}),
+            VibrationEnergy(model, actuator, gains, VibrationWeights{}, {}));
+
+  // ΔT depends on the gains for length (ΔL = −(I + K D)⁻¹ K C Δx): refused in one line.
+  const Gains length_gains{Eigen::MatrixXd(-1e-6 * Eigen::MatrixXd::Identity(N, N)), Eigen::VectorXd::Zero(N)};
+  try {
+    VibrationEnergy(model, ActuatorModel{ActuatorKind::kLength, 0.0}, length_gains, w, length_rate);
+    ADD_FAILURE() << "a tension weight with the length actuator was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("synthesis.vibration.tension"), std::string::npos) << e.what();
+  }
+  w.tension = -1.0;
+  EXPECT_THROW(w.Validate(), InputError);
 }
 
 }  // namespace

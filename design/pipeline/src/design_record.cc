@@ -45,12 +45,14 @@ ScheduleDesignRecord MakeDesignRecord(const Trajectory& trajectory, IkMethod ik,
     out.impulse_weights[1] = w.impulse_y;
     out.impulse_weights[2] = w.impulse_z;
     out.start_weight = w.start;
+    out.tension_weight = w.tension;
+    out.continuity = targets.vibration_continuity;
   }
   return record;
 }
 
-// Extras keep only what the record does not hold: the baseline's leak, min-vibration's continuity
-// weight and the largest repair margin, and the figures between samples.
+// Extras keep only what the record does not hold: the baseline's leak and the figures between
+// samples (min-vibration's continuity weight and largest repair margin are design.vibration's).
 void FillProvenance(DesignState* state) {
   const DesignOptions& options = state->options;
   const SynthesisOptions& synthesis = options.synthesis;
@@ -66,15 +68,13 @@ void FillProvenance(DesignState* state) {
   design.schedule.design = MakeDesignRecord(state->trajectory, options.ik, state->plan.count,
                                             prov.goal, synthesis.structure, synthesis,
                                             state->structural_damping);
-  auto& extras = prov.extras;
-  if (options.baseline) extras["baseline_leak"] = FormatShortest(options.baseline_leak);
-  if (!options.baseline && synthesis.goal == SynthesisGoal::kMinVibration) {
-    // How the samples were kept together and above the floor (design.vibration holds the weights).
-    extras["vibration_continuity"] = FormatShortest(synthesis.vibration_continuity);
+  if (design.schedule.design->vibration) {
     double repair_margin = 0.0;
     for (double m : state->repair_margin) repair_margin = std::max(repair_margin, m);
-    extras["vibration_repair_damping_margin_max"] = FormatShortest(repair_margin);
+    design.schedule.design->vibration->repair_damping_margin_max = repair_margin;
   }
+  auto& extras = prov.extras;
+  if (options.baseline) extras["baseline_leak"] = FormatShortest(options.baseline_leak);
   double mid_min_damping = 1.0, mid_abscissa = -INFINITY;
   for (const MidpointCheck& mid : design.midpoints) {
     mid_min_damping = std::min(mid_min_damping, mid.figures.min_ee_damping);

@@ -57,6 +57,11 @@ void DesignOptions::Validate() const {
   }
   actuator.Validate();
   synthesis.Validate();
+  if (synthesis.goal == SynthesisGoal::kMinVibration && synthesis.vibration.tension > 0.0 &&
+      actuator.kind != ActuatorKind::kRate) {
+    FailOption("synthesis.vibration.tension", synthesis.vibration.tension,
+               "needs the rate actuator (with length the EE-end tensions depend on the gains)");
+  }
 }
 
 ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& trajectory,

@@ -28,6 +28,10 @@ EnergyEvaluator::EnergyEvaluator(const LinearModel& model, const FirstOrderPlant
   if (!length_rate.allFinite()) {
     throw InputError("synthesis.nominal_length_rate: expected finite numbers [m/s]");
   }
+  if (weights_.tension > 0.0 && actuator_.kind != ActuatorKind::kRate) {
+    throw InputError("synthesis.vibration.tension = " + std::to_string(weights_.tension) +
+                     ": the tension weight needs the rate actuator (with length ΔT depends on the gains)");
+  }
   CDPM_DEMAND(np % 2 == 0 && model.ee_dof >= 0 && model.ee_dof + 3 <= n);
   rows_ = CommandRowsOf(plant_, actuator_);
   num_states_ = ClosedLoopStateCount(0, N, actuator_) + np;
@@ -52,6 +56,7 @@ EnergyEvaluator::EnergyEvaluator(const LinearModel& model, const FirstOrderPlant
     const Eigen::VectorXd velocity = stiffness.solve(model.input * length_rate);
     forces.push_back(model.mass * velocity);
     omega.push_back(weights_.start);
+    start_column_ = static_cast<int>(forces.size()) - 1;
   }
   const Eigen::MatrixXd phi =
       plant_.displacement.leftCols(r) * plant_.A.topRightCorner(r, r);  // Δẋ = Φ v
@@ -68,6 +73,12 @@ EnergyEvaluator::EnergyEvaluator(const LinearModel& model, const FirstOrderPlant
     tension_.middleCols(rows_.length_state, N) = plant_.D;
   } else {
     tension_ = plant_.C;
+  }
+  // w_T ΔT on the start direction: the EE-end tensions (the first N measurements), which do not
+  // depend on the gains for rate.
+  if (weights_.tension > 0.0 && start_column_ >= 0) {
+    const Eigen::MatrixXd ct = weights_.tension * tension_.topRows(N);
+    start_tension_q_ = ct.transpose() * ct;
   }
 }
 
@@ -105,12 +116,26 @@ bool EnergyEvaluator::Evaluate(const Eigen::MatrixXd& K_T, const Eigen::VectorXd
   Eigen::MatrixXd p;
   if (!solver.SolveObservability(cz.transpose() * cz, &p)) return false;
   *j = (x0_.transpose() * p * x0_).trace();
+  // The start transient's tension energy: its own P_T (K-independent output), so that
+  // J_T = x_sᵀ P_T x_s and dJ_T = 2 ⟨P_T S_s, dA⟩ with A S_s + S_s Aᵀ + x_s x_sᵀ = 0.
+  const bool start_tension = start_tension_q_.size() > 0;
+  Eigen::MatrixXd p_t;
+  if (start_tension) {
+    if (!solver.SolveObservability(start_tension_q_, &p_t)) return false;
+    *j += x0_.col(start_column_).dot(p_t * x0_.col(start_column_));
+  }
   if (!std::isfinite(*j)) return false;
   if (dK_T == nullptr && dK_L == nullptr) return true;
   Eigen::MatrixXd s;
   if (!solver.SolveControllability(x0_ * x0_.transpose(), &s)) return false;
   const double unit = plant_.length_unit;
-  const Eigen::MatrixXd ps = p * s;
+  Eigen::MatrixXd ps = p * s;
+  if (start_tension) {
+    Eigen::MatrixXd s_start;
+    const Eigen::VectorXd x_s = x0_.col(start_column_);
+    if (!solver.SolveControllability(x_s * x_s.transpose(), &s_start)) return false;
+    ps += p_t * s_start;
+  }
   if (actuator_.kind == ActuatorKind::kRate) {
     const double wu = weights_.rate * unit;
     Eigen::MatrixXd df = 2.0 * rows_.factor * ps.middleRows(rows_.first_row, N);

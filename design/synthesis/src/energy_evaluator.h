@@ -11,8 +11,10 @@
 //   length: A = A_p − B H C, H = (I + K_T D)⁻¹ K_T, z_u,L = −unit·w H C x_p,
 //           dJ/dH = −2 Bᵀ P S Cᵀ + 2 W H C S Cᵀ (W = (w_u² + w_L²) unit²),
 //           dJ/dK_T = (I + K_T D)⁻ᵀ (dJ/dH) (I + D K_T)⁻ᵀ.
+// With w_T > 0 (rate) the start direction x_s also weighs its EE-end tensions ΔT = C_T s:
+//   J += x_sᵀ P_T x_s,  Aᵀ P_T + P_T A + C_Tᵀ C_T = 0,  dJ += 2 ⟨P_T S_s, dA⟩ (C_T: no K in it).
 // Cost per evaluation: one complex Schur form of A (n_s × n_s) and two Lyapunov solves
-// (lyapunov.h), O(n_s³).
+// (lyapunov.h), four with the start's tension term, O(n_s³).
 #include <Eigen/Core>
 
 #include "cdpm/design/actuator_model.h"
@@ -51,6 +53,8 @@ class EnergyEvaluator final {
   Eigen::MatrixXd ee_;       // 3 × n_p: Δx_EE of the plant state
   Eigen::MatrixXd tension_;  // m × n_s: y = [C, D, 0] s (rate); m × n_p, C (length)
   Eigen::MatrixXd a_cl_;
+  int start_column_ = -1;            // the start direction's column of x0_, −1: none
+  Eigen::MatrixXd start_tension_q_;  // C_Tᵀ C_T, C_T = w_T [ΔT rows of tension_]; empty: none
 };
 
 }  // namespace cdpm::detail

@@ -24,6 +24,7 @@ void RequireWeight(double value, const char* field) {
 void VibrationWeights::Validate() const {
   RequireWeight(rate, "rate");
   RequireWeight(offset, "offset");
+  RequireWeight(tension, "tension");
   RequireWeight(impulse_x, "impulse_x");
   RequireWeight(impulse_y, "impulse_y");
   RequireWeight(impulse_z, "impulse_z");

@@ -87,6 +87,13 @@ struct ScheduleVibrationWeights {
   double offset_weight = 0.0;  // w_L [-] of the winch offsets in z, >= 0
   double impulse_weights[3] = {0.0, 0.0, 0.0};  // of the EE impulses along x, y, z, >= 0
   double start_weight = 0.0;   // of the trajectory's quasi-static start direction, >= 0
+  // The keys below are absent in files written before they existed (read as 0 / not recorded).
+  double tension_weight = 0.0;  // w_T [m/N] of the EE-end tension variations in z, >= 0
+  // μ of the continuity term toward each sample's warm start, >= 0 (older files: in
+  // provenance.extras.vibration_continuity, kept there verbatim).
+  std::optional<double> continuity;
+  // The largest ζ margin above damping_target that a repair gave a sample, in [0, 1].
+  std::optional<double> repair_damping_margin_max;
 };
 
 struct ScheduleDesignRecord {

@@ -15,7 +15,8 @@
 //   start:             the quasi-static velocity field of the trajectory at the sample,
 //                      Δẋ = K⁻¹ B L̇_nom (L̇_nom: N nominal length rates [m/s]), Δx = 0: the
 //                      velocity error an abrupt start (or stop) of the nominal lengths leaves,
-//                      the winch parts zero since L_nom(t) is commanded feed-forward.
+//                      the winch parts zero since L_nom(t) is commanded feed-forward;
+//                      with w_T > 0 its z is [z; w_T ΔT] (ΔT = C Δx + D ΔL, the EE-end tensions).
 #include <Eigen/Core>
 
 #include "cdpm/design/actuator_model.h"
@@ -27,6 +28,10 @@ namespace cdpm {
 struct VibrationWeights {
   double rate = 0.3;     // w_u [s]: weight of the command u (rate) in z; for length, of ΔL [-]
   double offset = 1.0;   // w_L [-]: weight of the winch offsets ΔL in z
+  // w_T [m/N] (rate only): the start direction's z also carries w_T·ΔT, its EE-end tension
+  // variations, so that the winches follow the start's payout fast enough for the trailing
+  // cables to stay taut (docs/synthesis.md, "Slack at the start"). 0: none.
+  double tension = 0.0;
   // ωᵢ of the impulse directions along x, y, z [1/(N·s)²] and of the start direction [-];
   // 0 drops a direction (the start direction is dropped when L̇_nom is absent or zero).
   double impulse_x = 1.0, impulse_y = 1.0, impulse_z = 1.0;
@@ -48,7 +53,7 @@ Eigen::MatrixXd DisturbanceDirections(const LinearModel& model, const ActuatorMo
 Eigen::MatrixXd PerformanceOutput(const LinearModel& model, const ActuatorModel& actuator,
                                   const Gains& gains, const VibrationWeights& weights);
 
-// J at the gains on the full physical model (dense Lyapunov solve, lyapunov.h); +inf when the
+// J at the gains on the full physical model, with the start's tension term when w_T > 0 (dense Lyapunov solve, lyapunov.h); +inf when the
 // closed loop is not strictly stable. Units: m²·s per (N·s)² for the impulses, m²·s for the start.
 double VibrationEnergy(const LinearModel& model, const ActuatorModel& actuator, const Gains& gains,
                        const VibrationWeights& weights, const Eigen::VectorXd& length_rate);
