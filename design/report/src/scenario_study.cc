@@ -14,6 +14,7 @@
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/runtime/demand.h"
 #include "cdpm/runtime/input_error.h"
+#include "linear_response.h"
 
 namespace cdpm {
 namespace detail {
@@ -57,33 +58,6 @@ Disturbance Impulse(double J, int axis, double t0) {
   d.start = t0;
   d.spec = "impulse:" + FormatSignificant(J, 6) + "," + kAxisNames[axis] + "," + FormatSignificant(t0, 6);
   return d;
-}
-
-// The EE displacement of ṡ = F s from s₀ at the instants k h, k = 0..steps: RMS, peak and
-// settling per axis (the rows of the output [mm, s]).
-void LinearResponse(const Eigen::MatrixXd& F, const Eigen::VectorXd& s0, int ee_dof, double h, int steps,
-                    Eigen::Ref<Eigen::Vector3d> rms, Eigen::Ref<Eigen::Vector3d> peak,
-                    Eigen::Ref<Eigen::Vector3d> settling) {
-  const Eigen::MatrixXd step = (F * h).exp();
-  std::vector<double> time(steps + 1);
-  std::vector<std::vector<double>> e(3, std::vector<double>(steps + 1));
-  Eigen::VectorXd s = s0, next(s0.size());
-  for (int k = 0; k <= steps; ++k) {
-    time[k] = k * h;
-    for (int a = 0; a < 3; ++a) e[a][k] = 1000.0 * s[ee_dof + a];
-    next.noalias() = step * s;
-    s.swap(next);
-  }
-  double largest = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    double sum = 0.0, p = 0.0;
-    for (double v : e[a]) sum += v * v, p = std::max(p, std::abs(v));
-    rms[a] = std::sqrt(sum / e[a].size());
-    peak[a] = p;
-    largest = std::max(largest, p);
-  }
-  // Not excited (rounding), as the simulation's settling: 0.
-  for (int a = 0; a < 3; ++a) settling[a] = peak[a] <= 1e-6 * largest ? 0.0 : SettlingTime(time, e[a]);
 }
 
 }  // namespace
