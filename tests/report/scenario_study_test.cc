@@ -196,6 +196,62 @@ TEST_F(ScenarioStudyRun, ThePageAndTheSummaryCarryTheTables) {
   EXPECT_TRUE(j["scenarios"]["scenarios"]["gust_hold"]["rows"][1]["rms_mm"][0].is_null());
   EXPECT_TRUE(j["scenarios"]["lqr_reference"]["solved"].get<bool>());
   EXPECT_FALSE(j["scenarios"]["mode_limits"]["modes"].empty());
+  // The gains of the schedule and the sensor-set comparison (its figures: sensor_set_comparison_test).
+  EXPECT_NE(html.find("Gains of the schedules"), std::string::npos);
+  EXPECT_NE(html.find("Sensor sets against the full-state LQR bound"), std::string::npos);
+  ASSERT_EQ(study_->gains.size(), 1u);
+  EXPECT_EQ(study_->gains[0].sensors, "ee-tension");
+  EXPECT_EQ(j["scenarios"]["sensor_sets"]["rows"].size(), 6u);
+  EXPECT_EQ(j["scenarios"]["sensor_sets"]["rows"][1]["key"], "lqr");
+}
+
+}  // namespace
+}  // namespace cdpm
+
+namespace cdpm {
+namespace {
+
+// The gain blocks of a schedule with anchor load cells and an EE velocity sensor: K_A and K_V at
+// the first sample as stored, every block's norm range over the samples; and on the page.
+TEST(ScenarioGains, TheExtraSensorsBlocksAreSummarisedAndShown) {
+  ScheduleData data =
+      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json").data();
+  data.sensors.anchor_tension = data.sensors.ee_velocity = true;
+  const int N = static_cast<int>(data.samples.front().K_T.rows());
+  for (size_t k = 0; k < data.samples.size(); ++k) {
+    ScheduleSample& s = data.samples[k];
+    s.K_A = (1e-5 * (1.0 + k)) * Eigen::MatrixXd::Identity(N, N);
+    s.anchor_tensions_ref = s.tensions_ref;
+    s.K_V = Eigen::MatrixXd::Constant(N, 3, 0.01 * (1.0 + k));
+    s.ee_velocity_ref = Eigen::Vector3d::Zero();
+  }
+  data.design.reset();  // the record's sensors are not the point here
+  const GainSchedule schedule = GainSchedule::FromData(data);
+  const GainBlockSummary g = SummariseGains("test", schedule);
+  const int K = static_cast<int>(data.samples.size());
+  EXPECT_EQ(g.sensors, "ee-tension,anchor-tension,ee-velocity");
+  EXPECT_EQ(g.samples, K);
+  EXPECT_TRUE(g.first_k_a.isApprox(1e-5 * Eigen::MatrixXd::Identity(N, N)));
+  EXPECT_TRUE(g.first_k_v.isApprox(Eigen::MatrixXd::Constant(N, 3, 0.01)));
+  EXPECT_NEAR(g.k_a[0], 1e-5 * std::sqrt(N), 1e-18);
+  EXPECT_NEAR(g.k_a[1], 1e-5 * K * std::sqrt(N), 1e-15);
+  EXPECT_NEAR(g.k_v[1], 0.01 * K * std::sqrt(3.0 * N), 1e-12);
+  const GainBlockSummary plain =
+      SummariseGains("plain", LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json"));
+  EXPECT_TRUE(std::isnan(plain.k_a[0]) && std::isnan(plain.k_v[0]));
+  EXPECT_EQ(plain.first_k_a.size(), 0);
+
+  StudyInputs in;
+  in.robot = PaperRobot();
+  in.scenarios.gains = {plain, g};
+  in.scenarios.scenarios.push_back(ScenarioResult{});  // not empty: the sections render
+  const std::string html = RenderStudyReport(in);
+  EXPECT_NE(html.find("Gains of the schedules"), std::string::npos);
+  EXPECT_NE(html.find("test: K_A (anchor-end tensions) at the first sample"), std::string::npos);
+  EXPECT_NE(html.find("test: K_V (EE velocity) at the first sample"), std::string::npos);
+  EXPECT_EQ(html.find("plain: K_A"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(StudySummaryJson(in));
+  EXPECT_EQ(j["scenarios"]["gains"][1]["first_k_v"][0][2].get<double>(), 0.01);
 }
 
 }  // namespace

@@ -149,6 +149,71 @@ void LimitChart(HtmlDocument* doc, const ModeLimitChart& limits) {
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {Num(v[0]), Num(v[1]), Num(v[2])}; }
 
+std::string Range(const Eigen::Vector2d& r) {
+  if (std::isnan(r[0])) return "-";
+  return FormatSignificant(r[0], 4) + " .. " + FormatSignificant(r[1], 4);
+}
+
+// A gain block's rows: one per cable, the entries to 4 significant digits.
+std::vector<std::vector<std::string>> MatrixRows(const std::string& label, const Eigen::MatrixXd& k) {
+  std::vector<std::vector<std::string>> rows;
+  for (int i = 0; i < k.rows(); ++i) {
+    std::vector<std::string> row = {i == 0 ? label : "", "cable " + std::to_string(i + 1)};
+    for (int j = 0; j < k.cols(); ++j) row.push_back(FormatSignificant(k(i, j), 4));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void GainSections(HtmlDocument* doc, const std::vector<GainBlockSummary>& gains) {
+  if (gains.empty()) return;
+  doc->Heading("Gains of the schedules", 3);
+  std::vector<std::vector<std::string>> rows;
+  for (const GainBlockSummary& g : gains) {
+    rows.push_back({g.label, g.sensors, std::to_string(g.samples), Range(g.k_t), Range(g.k_a), Range(g.k_v),
+                    Range(g.k_l)});
+  }
+  doc->Table({"schedule", "sensors", "samples", "|K_T|_F", "|K_A|_F", "|K_V|_F", "|K_L|"},
+             rows, "The gain blocks along the circle: the range of each block's Frobenius norm over the samples "
+                   "(-: the schedule does not measure that sensor); the law is dL/dt = -K_T dT - K_A dT_a - K_V dv "
+                   "- K_L dL (rate: K_T, K_A in m/(s N), K_V in m/m, K_L in 1/s; the seed's length law: "
+                   "dL = -K_T dT, K_T in m/N; docs/schedule-format.md)");
+  for (const GainBlockSummary& g : gains) {
+    if (g.first_k_a.size() > 0) {
+      doc->Table({"schedule", "row", "dT_a,1", "dT_a,2", "dT_a,3", "dT_a,4"}, MatrixRows(g.label, g.first_k_a),
+                 g.label + ": K_A (anchor-end tensions) at the first sample");
+    }
+    if (g.first_k_v.size() > 0) {
+      doc->Table({"schedule", "row", "dv_x", "dv_y", "dv_z"}, MatrixRows(g.label, g.first_k_v),
+                 g.label + ": K_V (EE velocity) at the first sample");
+    }
+  }
+}
+
+void SensorSetSection(HtmlDocument* doc, const SensorSetComparison& c) {
+  if (c.rows.empty()) {
+    if (!c.where.empty()) doc->Paragraph("Sensor sets: " + c.where);
+    return;
+  }
+  doc->Heading("Sensor sets against the full-state LQR bound (linear model)", 3);
+  std::vector<std::vector<std::string>> rows;
+  for (const SensorSetRow& r : c.rows) {
+    std::string status = r.start_status.empty() ? "" : r.start_status + " / " + r.hold_status;
+    if (!std::isnan(r.start_min_ee_damping)) {
+      status += ", min EE zeta " + Fixed(r.start_min_ee_damping, 3) + " / " + Fixed(r.hold_min_ee_damping, 3);
+    }
+    if (!r.stable) status += ", NOT STABLE";
+    rows.push_back({r.label, Triple(r.start_residual_mm, 3), Triple(r.hammer_rms_mm, 3),
+                    Triple(r.hammer_settling_s, 2), Triple(r.gust_rms_mm, 3), status});
+  }
+  doc->Table({"feedback", "start at rest: residual RMS x/y/z [mm] (t >= 5 s)", "hammer 2 N s: 10 s RMS x/y/z [mm]",
+              "hammer settling x/y/z [s]", "gust 5 N, 2 Hz, 60 s: RMS x/y/z [mm]", "designs (start / hold)"},
+             rows, c.where + "; each sensor set's min-vibration design (floors zeta >= 0.3, sigma >= 0.5 1/s; "
+                             "the start's with its tension weight) against no control and the full-state LQR "
+                             "of the same winch rates (docs/synthesis.md, \"Sensor sets against the LQR bound on the "
+                             "targets\")");
+}
+
 }  // namespace
 
 void RenderScenarioSections(HtmlDocument* doc, const ScenarioStudy& study) {
@@ -201,6 +266,8 @@ void RenderScenarioSections(HtmlDocument* doc, const ScenarioStudy& study) {
       for (int a = 0; a < 3; ++a) PsdFigure(doc, s, a, s.title + ": one-sided PSD along " + std::string(kAxes[a]));
     }
   }
+  GainSections(doc, study.gains);
+  SensorSetSection(doc, study.sensor_sets);
   doc->Heading("What winch control can reach, per mode", 3);
   for (const auto& note : study.limits.notes) doc->Paragraph("Limits: " + note);
   LimitChart(doc, study.limits);
@@ -243,6 +310,31 @@ std::string ScenarioStudyJson(const ScenarioStudy& study) {
                      {"scheduled_damping", Num(m.scheduled_damping)},
                      {"lqr_best_damping", Num(m.lqr_best_damping)}});
   }
+  nlohmann::json gains = nlohmann::json::array();
+  for (const GainBlockSummary& g : study.gains) {
+    auto range = [](const Eigen::Vector2d& r) { return nlohmann::json{Num(r[0]), Num(r[1])}; };
+    auto matrix = [](const Eigen::MatrixXd& k) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (int i = 0; i < k.rows(); ++i) {
+        nlohmann::json row = nlohmann::json::array();
+        for (int j = 0; j < k.cols(); ++j) row.push_back(Num(k(i, j)));
+        rows.push_back(row);
+      }
+      return rows;
+    };
+    gains.push_back({{"label", g.label}, {"sensors", g.sensors}, {"samples", g.samples},
+                     {"k_t_norm", range(g.k_t)}, {"k_a_norm", range(g.k_a)}, {"k_v_norm", range(g.k_v)},
+                     {"k_l_norm", range(g.k_l)}, {"first_k_a", matrix(g.first_k_a)},
+                     {"first_k_v", matrix(g.first_k_v)}});
+  }
+  nlohmann::json sets = nlohmann::json::array();
+  for (const SensorSetRow& r : study.sensor_sets.rows) {
+    sets.push_back({{"key", r.key}, {"label", r.label}, {"start_status", r.start_status},
+                    {"hold_status", r.hold_status}, {"start_min_ee_damping", Num(r.start_min_ee_damping)},
+                    {"hold_min_ee_damping", Num(r.hold_min_ee_damping)}, {"stable", r.stable},
+                    {"start_residual_mm", Vec(r.start_residual_mm)}, {"hammer_rms_mm", Vec(r.hammer_rms_mm)},
+                    {"hammer_settling_s", Vec(r.hammer_settling_s)}, {"gust_rms_mm", Vec(r.gust_rms_mm)}});
+  }
   const LinearHammerReference& l = study.lqr;
   const nlohmann::json root = {
       {"controllers", study.controllers},
@@ -253,6 +345,8 @@ std::string ScenarioStudyJson(const ScenarioStudy& study) {
                          {"impulse_cost", Vec(l.impulse_cost)},
                          {"h2_cost", Num(l.h2_cost)}}},
       {"mode_limits", {{"where", study.limits.where}, {"modes", modes}}},
+      {"gains", gains},
+      {"sensor_sets", {{"where", study.sensor_sets.where}, {"rows", sets}}},
       {"notes", study.notes},
       {"wall_time_s", study.wall_time_s}};
   return root.dump();

@@ -149,6 +149,27 @@ ScenarioRow MotionRow(const std::string& key, const std::string& label, const Si
   return row;
 }
 
+GainBlockSummary SummariseGains(const std::string& label, const GainSchedule& schedule) {
+  const ScheduleData& d = schedule.data();
+  GainBlockSummary g;
+  g.label = label;
+  g.sensors = SensorSet{true, d.sensors.anchor_tension, d.sensors.ee_velocity}.ListName();
+  g.samples = static_cast<int>(d.samples.size());
+  auto widen = [](Eigen::Vector2d* range, double value) {
+    (*range)[0] = std::isnan((*range)[0]) ? value : std::min((*range)[0], value);
+    (*range)[1] = std::isnan((*range)[1]) ? value : std::max((*range)[1], value);
+  };
+  for (const ScheduleSample& s : d.samples) {
+    widen(&g.k_t, s.K_T.norm());
+    if (s.K_L.size() > 0) widen(&g.k_l, s.K_L.norm());
+    if (d.sensors.anchor_tension) widen(&g.k_a, s.K_A.norm());
+    if (d.sensors.ee_velocity) widen(&g.k_v, s.K_V.norm());
+  }
+  if (!d.samples.empty() && d.sensors.anchor_tension) g.first_k_a = d.samples.front().K_A;
+  if (!d.samples.empty() && d.sensors.ee_velocity) g.first_k_v = d.samples.front().K_V;
+  return g;
+}
+
 ScenarioStudy RunScenarioStudy(const ScenarioStudyInputs& in, const ScenarioStudyOptions& o) {
   using namespace detail;
   const auto start = std::chrono::steady_clock::now();
@@ -211,6 +232,9 @@ ScenarioStudy RunScenarioStudy(const ScenarioStudyInputs& in, const ScenarioStud
   std::vector<ScenarioJob> jobs;
   ScenarioStudy study;
   for (const auto& c : in.controllers) study.controllers.push_back(c.label);
+  for (const auto& c : in.controllers) {
+    if (c.circle != nullptr) study.gains.push_back(SummariseGains(c.label, *c.circle));
+  }
   study.scenarios.resize(specs.size());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const ScenarioSpec& spec = specs[i];
@@ -252,11 +276,27 @@ ScenarioStudy RunScenarioStudy(const ScenarioStudyInputs& in, const ScenarioStud
   const int num_jobs = static_cast<int>(jobs.size());
   std::vector<SimulationResult> runs(num_jobs);
   std::vector<std::string> task_notes(num_jobs + 2);
-  ParallelFor(num_jobs + 2, o.threads, [&](int t) {
+  ParallelFor(num_jobs + 3, o.threads, [&](int t) {
     if (t < num_jobs) {
       const ScenarioJob& job = jobs[t];
       SimulationController controller{in.controllers[job.controller].kind, job.schedule};
       runs[t] = Simulate(model, job.trajectory, controller, job.options);
+      return;
+    }
+    if (t == num_jobs + 2) {  // each sensor set against the LQR bound (sensor_set_comparison.h)
+      if (in.actuator.kind != ActuatorKind::kRate) {
+        study.sensor_sets.where = "not compared: the comparison's designs need the rate actuator";
+        return;
+      }
+      SensorSetComparisonOptions options;
+      options.impulse = o.impulse;
+      options.hammer_window = o.window;
+      options.residual_from = o.residual_from;
+      options.gust_rms = o.gust_rms;
+      options.gust_corner_hz = o.gust_corner_hz;
+      options.gust_duration = o.gust_duration;
+      study.sensor_sets =
+          ComparePaperSensorSets(model, in.circle, in.hold_point, in.ik, in.damping, in.actuator, options);
       return;
     }
     if (t == num_jobs) {  // the full-state LQR reference for the held hammer

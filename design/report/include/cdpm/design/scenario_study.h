@@ -21,6 +21,7 @@
 #include "cdpm/design/mode_limits.h"
 #include "cdpm/design/nominal_point.h"
 #include "cdpm/design/power_spectrum.h"
+#include "cdpm/design/sensor_set_comparison.h"
 #include "cdpm/design/simulation.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/runtime/gain_schedule.h"
@@ -127,11 +128,28 @@ struct ModeLimitChart {
   std::vector<std::string> notes;
 };
 
+// The gain blocks of one controller's schedule along the circle (docs/report-command.md, "Gains"):
+// the Frobenius norm's range over the samples per block (NaN: the schedule has no such block) and
+// the extra sensors' blocks at the first sample.
+struct GainBlockSummary {
+  std::string label;    // the controller's
+  std::string sensors;  // SensorSet::ListName of the schedule's set
+  int samples = 0;
+  Eigen::Vector2d k_t{NAN, NAN}, k_a{NAN, NAN}, k_v{NAN, NAN}, k_l{NAN, NAN};  // [min, max]
+  Eigen::MatrixXd first_k_a, first_k_v;  // empty without the block
+};
+
+// The summary of `schedule`'s samples (the report's "Gains of the schedules").
+GainBlockSummary SummariseGains(const std::string& label, const GainSchedule& schedule);
+
 struct ScenarioStudy {
   std::vector<std::string> controllers;   // labels, in order
   std::vector<ScenarioResult> scenarios;  // in the order of the tables
   LinearHammerReference lqr;
   ModeLimitChart limits;
+  std::vector<GainBlockSummary> gains;  // the controllers with a circle schedule, in order
+  // Each sensor set's min-vibration design against the LQR bound on the linear model (rate only).
+  SensorSetComparison sensor_sets;
   std::vector<std::string> notes;
   double wall_time_s = 0.0;
   bool empty() const { return scenarios.empty(); }
