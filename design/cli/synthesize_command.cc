@@ -223,6 +223,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    InterpolationName(defaults.nominal_interpolation));
   parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
                              "(1-D scan) with a fixed leak");
+  parser.AddOption("length-tolerance", "M",
+                   "samples are inserted where the interpolated nominal lengths miss the IK by more "
+                   "than M [m] between samples (0: never; docs/synthesis.md)",
+                   FormatShortest(defaults.nominal_length_tolerance));
   parser.AddOption("baseline-leak", "KL", "baseline's fixed leak K_L [1/s]",
                    FormatSignificant(defaults.baseline_leak, 6));
   parser.AddOption("threads", "T", "worker threads (the result does not depend on it)",
@@ -282,6 +286,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   if (parser.Has("beta")) options.structural_beta = parser.Number("beta", 0.0, lim.max_beta, "s");
   options.interpolation = kInterpolationChoices.Parse(parser, "interpolation");
   options.nominal_interpolation = kInterpolationChoices.Parse(parser, "nominal-interpolation");
+  options.nominal_length_tolerance = parser.Number("length-tolerance", 0.0, 1.0, "m");
   options.baseline = parser.Flag("baseline");
   options.baseline_leak = parser.Number("baseline-leak", 0.0, lim.max_rate_gain, "1/s");
   options.threads = parser.Integer("threads", 1, lim.max_threads);

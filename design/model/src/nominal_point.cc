@@ -32,13 +32,21 @@ void CheckTensionLimits(const FeModel& model, const Equilibrium& eq, const std::
   }
 }
 
+Eigen::VectorXi TensionBoundsKey(const IkCertificate& certificate) {
+  Eigen::VectorXi key = certificate.active;
+  for (int i : certificate.raised_lower_bounds) key[i] += 3;
+  return key;
+}
+
 NominalPoint ComputeNominalPoint(const FeModel& model, const Eigen::Vector3d& position,
                                  const Eigen::Vector3d& acceleration, IkMethod ik,
                                  const StructuralDamping& damping, const std::string& label,
                                  const Equilibrium* warm_start) {
   NominalPoint nominal;
   try {
-    nominal.equilibrium = SolveInverseKinematics(model, position, acceleration, ik, warm_start);
+    IkResult result = SolveInverseKinematicsCertified(model, position, acceleration, ik, warm_start);
+    nominal.equilibrium = std::move(result.equilibrium);
+    nominal.tension_bounds = TensionBoundsKey(result.certificate);
   } catch (const InputError& e) {
     throw InputError(label + ": " + e.what());
   }

@@ -2,6 +2,8 @@
 // The phases of DesignSchedule (schedule_synthesis.h), in the order it runs them, over the shared
 // DesignState; each phase is one file. Deterministic for any thread count: work is split by
 // sample, and choices between results are made in sample order afterwards.
+#include <map>
+
 #include "design_state.h"
 
 namespace cdpm::detail {
@@ -11,7 +13,13 @@ namespace cdpm::detail {
 // stated in design.notes (nominal_synthesis.cc).
 void ChooseStructuralDamping(DesignState* state);
 // 1. Nominal configurations and linearisations at every sample and every time between samples (nominal_synthesis.cc).
-void ComputeNominals(DesignState* state);
+// `known`: points already computed, by time (RefineSamples).
+void ComputeNominals(DesignState* state, const std::map<double, NominalPoint>* known = nullptr);
+// 1a. Samples inserted where the runtime's interpolated nominal lengths miss the IK between samples
+// by more than DesignOptions::nominal_length_tolerance: at the active-set changes of the tension
+// criterion (the kinks of L(s)), else halfway; the plan and the nominal points are redone, and
+// the points reused (sample_refinement.cc).
+void RefineSamples(DesignState* state);
 // 1b. π_min and σ_min derived from the open-loop modes at the samples when the options ask for it
 // (design_targets.h), stated in design.notes (nominal_synthesis.cc).
 void ChooseTargets(DesignState* state);

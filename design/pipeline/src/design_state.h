@@ -51,7 +51,7 @@ struct DesignState {
   // A copy: ChooseTargets replaces the derived targets of options.synthesis.
   DesignOptions options;
   ProgressReporter progress;
-  const SamplePlan plan;
+  SamplePlan plan;  // replaced only by RefineSamples, before any gains
   std::vector<NominalPoint> nominal, between_nominal;  // at plan.times, plan.between_times
   // L̇_nom at every sample [m/s] (N each), from the nominal lengths next to it (min-vibration's
   // start direction, vibration_energy.h); filled with the nominal points.

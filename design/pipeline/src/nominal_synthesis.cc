@@ -98,20 +98,26 @@ void ChooseStructuralDamping(DesignState* state) {
   }
 }
 
-// Every sample and every time between samples, independent.
-void ComputeNominals(DesignState* state) {
+// Every sample and every time between samples, independent; a time found in `known` is copied
+// from there (the same point: NominalAt depends on the time alone).
+void ComputeNominals(DesignState* state, const std::map<double, NominalPoint>* known) {
   const SamplePlan& plan = state->plan;
   const int count = plan.count, num_between = plan.num_between();
-  state->nominal.resize(count);
-  state->between_nominal.resize(num_between);
+  state->nominal.assign(count, NominalPoint());
+  state->between_nominal.assign(num_between, NominalPoint());
   state->progress.Start("nominal", count + num_between);
   ParallelFor(count + num_between, state->options.threads, [&](int task) {
     const bool between = task >= count;
     const int k = between ? task - count : task;
     const double t = between ? plan.between_times[k] : plan.times[k];
-    const std::string label = between ? BetweenLabel(plan, k) : SampleLabel(k, t);
-    (between ? state->between_nominal[k] : state->nominal[k]) =
-        NominalAt(*state, state->trajectory.Evaluate(t), label);
+    NominalPoint& out = between ? state->between_nominal[k] : state->nominal[k];
+    const auto reused = known != nullptr ? known->find(t) : std::map<double, NominalPoint>::const_iterator();
+    if (known != nullptr && reused != known->end()) {
+      out = reused->second;
+    } else {
+      const std::string label = between ? BetweenLabel(plan, k) : SampleLabel(k, t);
+      out = NominalAt(*state, state->trajectory.Evaluate(t), label);
+    }
     state->progress.Tick();
   });
   state->length_rates = NominalLengthRates(*state);

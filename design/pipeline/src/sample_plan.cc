@@ -1,5 +1,7 @@
 #include "sample_plan.h"
 
+#include <utility>
+
 #include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/schedule_synthesis.h"
@@ -19,11 +21,16 @@ std::vector<double> SampleTimes(const Trajectory& trajectory, int samples) {
 namespace detail {
 
 SamplePlan MakeSamplePlan(const Trajectory& trajectory, int count) {
+  return MakeSamplePlan(trajectory, SampleTimes(trajectory, count));
+}
+
+SamplePlan MakeSamplePlan(const Trajectory& trajectory, std::vector<double> times) {
   SamplePlan plan;
+  const int count = static_cast<int>(times.size());
   plan.count = count;
   plan.periodic = trajectory.periodic();
   plan.duration = trajectory.duration();
-  plan.times = SampleTimes(trajectory, count);
+  plan.times = std::move(times);
   plan.num_intervals = plan.periodic ? count : count - 1;
   for (int k = 0; k < plan.num_intervals; ++k) {
     const double next = k + 1 < count ? plan.times[k + 1] : plan.duration;

@@ -14,7 +14,7 @@ struct SamplePlan {
   int count = 0;                  // K samples
   bool periodic = false;          // the trajectory's; the last interval then wraps to sample 0
   double duration = 0.0;          // the trajectory's [s]
-  std::vector<double> times;      // SampleTimes: K values [s]
+  std::vector<double> times;      // K values [s]: SampleTimes, and any inserted (sample_refinement.h)
   // The closed loop is checked between samples k and k+1 (wrapping when periodic) at
   // PointsBetween(times[k], times[k+1], kPointsBetweenSamples), the points the validation scans
   // (closed_loop_criteria.h); all intervals' points in order, interval_of telling whose each is.
@@ -31,6 +31,9 @@ struct SamplePlan {
 };
 
 SamplePlan MakeSamplePlan(const Trajectory& trajectory, int count);
+// The same on given sample times (strictly increasing, the first at 0; an open trajectory's
+// last at its duration): the uniform times with samples inserted (sample_refinement.h).
+SamplePlan MakeSamplePlan(const Trajectory& trajectory, std::vector<double> times);
 
 // The warm-start chains: one anchor sample solved from the synthesis' own start, then two chains
 // leaving it in opposite directions, each sample warm-started from the previous one of its chain.

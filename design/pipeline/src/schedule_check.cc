@@ -24,23 +24,26 @@ ScheduleData BuildScheduleData(const DesignState& state) {
   data.nominal_interpolation = options.nominal_interpolation;
   data.sensors = ScheduleSensorsOf(options.synthesis.sensors);
   data.samples.resize(plan.count);
+  const int N = state.model.num_cables();
+  const bool have_gains = !state.results.empty();  // before the synthesis: zero gains
   for (int k = 0; k < plan.count; ++k) {
     const Equilibrium& eq = state.nominal[k].equilibrium;
     ScheduleSample& sample = data.samples[k];
+    const Gains gains = have_gains ? state.results[k].gains
+                                   : Gains{Eigen::MatrixXd::Zero(N, N), Eigen::VectorXd::Zero(N),
+                                           Eigen::MatrixXd::Zero(N, N), Eigen::MatrixXd::Zero(N, 3)};
     sample.s = plan.times[k];
     sample.ee_position = eq.ee_position();
     sample.lengths = eq.L;
     sample.tensions_ref = eq.tension_ee_end;
-    sample.K_T = state.results[k].gains.K_T;
-    sample.K_L = options.actuator.kind == ActuatorKind::kLength
-                     ? Eigen::VectorXd::Zero(state.model.num_cables())
-                     : state.results[k].gains.K_L;
+    sample.K_T = gains.K_T;
+    sample.K_L = options.actuator.kind == ActuatorKind::kLength ? Eigen::VectorXd::Zero(N) : gains.K_L;
     if (data.sensors.anchor_tension) {
-      sample.K_A = state.results[k].gains.K_A;
+      sample.K_A = gains.K_A;
       sample.anchor_tensions_ref = eq.tension_anchor_end;
     }
     if (data.sensors.ee_velocity) {
-      sample.K_V = state.results[k].gains.K_V;
+      sample.K_V = gains.K_V;
       // v_ref: the nominal EE velocity (the feedback acts on the deviation from the motion).
       sample.ee_velocity_ref = state.trajectory.Evaluate(sample.s).velocity;
     }

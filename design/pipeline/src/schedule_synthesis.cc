@@ -41,6 +41,9 @@ template <typename T>
 void DesignOptions::Validate() const {
   if (samples < 2) FailOption("samples", samples, "must be >= 2");
   if (threads < 1) FailOption("threads", threads, "must be >= 1");
+  if (!(std::isfinite(nominal_length_tolerance) && nominal_length_tolerance >= 0.0)) {
+    FailOption("nominal_length_tolerance", nominal_length_tolerance, "must be a finite number >= 0");
+  }
   if (structural_beta && !(std::isfinite(*structural_beta) && *structural_beta >= 0.0)) {
     FailOption("structural_beta", *structural_beta, "must be a finite number >= 0");
   }
@@ -70,6 +73,7 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   detail::ChooseStructuralDamping(&state);
   Timed(&design.wall_time_s.nominal, [&] {
     detail::ComputeNominals(&state);
+    detail::RefineSamples(&state);
     detail::ChooseTargets(&state);
   });
   Timed(&design.wall_time_s.synthesis, [&] {

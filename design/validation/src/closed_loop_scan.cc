@@ -12,6 +12,7 @@
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/design/scheduled_gains.h"
 #include "cdpm/design/static_equilibrium.h"
+#include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "validation_check.h"
 
@@ -27,6 +28,26 @@ constexpr double kReproductionTolerance = 1e-4;
 // The runtime's interpolated nominal lengths must stay this close to the recomputed IK between
 // samples [m]: a length error moves the EE by about as much.
 constexpr double kLengthInterpolationLimit = 1e-3;
+
+// The variant's equilibrium under the schedule's lengths, from the neighbour's when there is one.
+// SolveEquilibrium's own fallback, the cold start with the EE below the anchors' centroid, can
+// fail where a very slack cable's chain does not converge there (redundant-eight, whose anchors
+// surround the EE; the sag IK of a ±20 % EE mass fails there for the same reason). It is then
+// started from the schedule's own robot's IK configuration at the desired point, near the
+// solution (only a start: the lengths solved for are the schedule's, the robot the variant's).
+Equilibrium SolveVariantEquilibrium(const FeModel& model, const RobotDescription& design_robot,
+                                    const Eigen::VectorXd& lengths, const EquilibriumOptions& options,
+                                    const TrajectoryPoint& point, IkMethod ik,
+                                    const Eigen::VectorXd* previous) {
+  try {
+    return SolveEquilibrium(model, lengths, options, previous);
+  } catch (const InputError&) {
+    const FeModel design_model(design_robot);
+    if (design_model.num_dofs() != model.num_dofs()) throw;
+    const Equilibrium start = SolveInverseKinematics(design_model, point.position, point.acceleration, ik);
+    return SolveEquilibrium(model, lengths, options, &start.x);
+  }
+}
 
 }  // namespace
 
@@ -72,8 +93,8 @@ std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const Schedul
         } else {
           EquilibriumOptions eo;
           eo.ee_force = -variant.robot.ee_mass * tp.acceleration;
-          nominal.equilibrium =
-              SolveEquilibrium(model, evaluation.lengths, eo, have_previous ? &previous.x : nullptr);
+          nominal.equilibrium = SolveVariantEquilibrium(model, schedule.data().robot, evaluation.lengths, eo,
+                                                        tp, context.ik, have_previous ? &previous.x : nullptr);
           nominal.linear = Linearize(model, nominal.equilibrium);
           ApplyStructuralDamping(damping, &nominal.linear);
         }

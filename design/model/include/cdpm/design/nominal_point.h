@@ -34,7 +34,14 @@ void CheckTensionLimits(const FeModel& model, const Equilibrium& equilibrium, co
 struct NominalPoint {
   Equilibrium equilibrium;  // the IK's FE equilibrium, ee_force = −m·acceleration
   LinearModel linear;       // Linearize at it, damping = `damping`
+  // The tension criterion's active set there (IkCertificate::active: −1 at the lower bound, +1 at
+  // T_max, 0 free), + 3 where the lower bound was raised (raised_lower_bounds). Where it changes
+  // along a path, the nominal lengths have a kink.
+  Eigen::VectorXi tension_bounds;
 };
+
+// The same key from an IK certificate.
+Eigen::VectorXi TensionBoundsKey(const IkCertificate& certificate);
 
 // IK at `position` [m] with the d'Alembert force of `acceleration` [m/s²], the tension-limit check,
 // Linearize, and the assumed structural damping. Throws InputError whose message starts with

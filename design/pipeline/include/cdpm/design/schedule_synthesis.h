@@ -33,6 +33,10 @@ namespace cdpm {
 // undamped axial FE modes slightly into the right half plane) [s].
 constexpr double kAssumedStructuralBeta = 1e-5;
 
+// The sample refinement (DesignOptions::nominal_length_tolerance) stops at this many times the
+// requested samples.
+constexpr int kMaxSampleFactor = 4;
+
 struct DesignOptions {
   int samples = 40;                       // K >= 2; a periodic trajectory is sampled at k·T/K
                                           // (the end is not repeated), others at k·T/(K−1)
@@ -52,6 +56,13 @@ struct DesignOptions {
   // How it interpolates the nominal lengths, tensions and EE position: the C2 spline follows the
   // smooth nominal lengths to O(h⁴); PCHIP flattens their extrema (≈ 1 mm on the paper circle).
   Interpolation nominal_interpolation = Interpolation::kSpline;
+  // Samples are inserted where that interpolation of the nominal lengths misses the IK by more
+  // than this at the points between samples [m]: at the tension criterion's active-set changes
+  // inside the interval (kinks of L(s)), else halfway; at most kMaxSampleFactor × samples in all.
+  // 0: never. 1 mm: validate's limit (nominal.lengths_interpolated) at validate's own points, so a
+  // designed schedule passes that check; the paper case's 40 samples stay at 6 µm (docs/synthesis.md,
+  // "Samples where the active set changes").
+  double nominal_length_tolerance = 1e-3;
   int threads = 2;                        // worker threads >= 1 (results do not depend on it)
   // Smoothing: a sample whose normalised gains differ from the mean of its neighbours by more
   // than this fraction of their norm is re-solved from that mean [-].
