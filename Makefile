@@ -48,7 +48,8 @@ schedules: build
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
 	$(CDPM) synthesize --workspace --out schedules/paper-workspace.json
-# long-span has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
+# long-span has no stored schedule: its synthesis fails (README "Beyond the seed": floors the swing
+# mode cannot reach, and unstable gains between samples where it enters the EE set); to measure it:
 #   $(CDPM) synthesize --robot examples/robots/long-span.json \
 #     --trajectory examples/trajectories/long-span-line.json --samples 12 --out /tmp/long-span.json
 

@@ -32,13 +32,14 @@ namespace {
 struct Example {
   const char* robot;       // examples/robots/<robot>.json, schedules/<robot>.json
   const char* trajectory;  // examples/trajectories/<trajectory>.json
-  int samples;             // as in the Makefile's `schedules` target
+  int samples;             // as in the Makefile's `schedules` target (the design record's)
+  int stored_samples;      // in the file: those and the ones inserted at the kinks of L(s)
 };
 
 // long-span has no stored schedule: its synthesis fails at most samples (the slow cable-swing
 // modes that move the EE are not damped by EE-end tension feedback; README "Beyond the seed").
-const Example kExamples[] = {{"three-cable", "three-cable-circle", 24},
-                             {"redundant-eight", "redundant-eight-bounds", 16}};
+const Example kExamples[] = {{"three-cable", "three-cable-circle", 24, 24},
+                             {"redundant-eight", "redundant-eight-bounds", 16, 42}};
 
 void PrintTo(const Example& e, std::ostream* os) { *os << e.robot; }
 
@@ -78,7 +79,7 @@ TEST_P(ExampleSchedule, IsForTheCurrentRobotTrajectoryAndDerivedTargets) {
   EXPECT_EQ(ParseTrajectoryJson(record().trajectory_json).ToJson(), trajectory().ToJson());
   EXPECT_EQ(record().ik, "sag");
   EXPECT_EQ(record().samples, GetParam().samples);
-  EXPECT_EQ(schedule().num_samples(), GetParam().samples);
+  EXPECT_EQ(schedule().num_samples(), GetParam().stored_samples);
   // The targets are the rule's for this robot along this trajectory, from the open-loop modes.
   const FeModel model(robot_);
   std::vector<Modes> modes;
@@ -126,14 +127,32 @@ TEST_P(ExampleSchedule, MeetsTheClosedLoopCriteriaAtAndBetweenSamples) {
   }
   EXPECT_GE(worst_damping, 0.5) << "the issue's target: min EE damping >= 0.5";
   // validate's nominal.lengths_interpolated limit (1 mm). redundant-eight's trajectory crosses
-  // active tension bounds, where L(s) has kinks that the spline rounds off: it fails that check
-  // (8.76 mm at 16 samples, README "Beyond the seed"), so its figure is printed, not asserted.
-  if (std::string(GetParam().robot) == "redundant-eight") {
-    std::printf("%s: interpolated nominal lengths within %.3g mm of the IK between samples\n",
-                GetParam().robot, 1e3 * worst_length);
-  } else {
-    EXPECT_LT(worst_length, 1e-3);
+  // active tension bounds, where L(s) has kinks: the design inserted samples there (16 -> 42).
+  EXPECT_LT(worst_length, 1e-3);
+}
+
+// The interpolated nominal lengths against the IK at points the design and validate never
+// checked (9 per interval, at j/10 of it): the 1 mm holds between their points too.
+TEST_P(ExampleSchedule, InterpolatedLengthsHoldBetweenTheCheckedPoints) {
+  const FeModel model(robot_);
+  const ScheduleData& d = data();
+  ScheduleWorkspace workspace(schedule());
+  ScheduleEvaluation evaluation(schedule());
+  double worst = 0.0, at = 0.0;
+  const std::size_t K = d.samples.size();
+  for (std::size_t k = 0; k + 1 < K || (d.periodic && k < K); ++k) {
+    const double next = k + 1 < K ? d.samples[k + 1].s : d.s_max;  // the periodic wrap
+    for (const double s : PointsBetween(d.samples[k].s, next, 9)) {
+      const TrajectoryPoint p = path_->Evaluate(s);
+      const Equilibrium eq = SolveInverseKinematics(model, p.position, p.acceleration, IkMethod::kSag);
+      Evaluate(schedule(), s, &workspace, &evaluation);
+      const double e = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
+      if (e > worst) worst = e, at = s;
+    }
   }
+  std::printf("%s: interpolated nominal lengths within %.3g mm of the IK at 9 points per interval "
+              "(worst at s = %.4g s)\n", GetParam().robot, 1e3 * worst, at);
+  EXPECT_LT(worst, 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, ExampleSchedule, ::testing::ValuesIn(kExamples),

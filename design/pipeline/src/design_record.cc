@@ -63,7 +63,8 @@ void FillProvenance(DesignState* state) {
   prov.structural_alpha = design.structural_alpha;
   prov.structural_beta = design.structural_beta;
   prov.elements_per_cable = state->model.elements_per_cable();
-  design.schedule.design = MakeDesignRecord(state->trajectory, options.ik, state->plan.count,
+  // The requested K (it reproduces the design): samples RefineSamples inserted come on top.
+  design.schedule.design = MakeDesignRecord(state->trajectory, options.ik, options.samples,
                                             prov.goal, synthesis.structure, synthesis,
                                             state->structural_damping);
   auto& extras = prov.extras;
