@@ -224,8 +224,8 @@ int RunSynthesize(const std::vector<std::string>& args) {
   parser.AddFlag("baseline", "the plain baseline instead: one decentralised gain K_T = g I "
                              "(1-D scan) with a fixed leak");
   parser.AddOption("length-tolerance", "M",
-                   "samples are inserted where the interpolated nominal lengths miss the IK by more "
-                   "than M [m] between samples (0: never; docs/synthesis.md)",
+                   "where the tension bounds' active set changes, samples are inserted where the "
+                   "interpolated nominal lengths miss the IK by more than M [m] (0: never; docs/synthesis.md)",
                    FormatShortest(defaults.nominal_length_tolerance));
   parser.AddOption("baseline-leak", "KL", "baseline's fixed leak K_L [1/s]",
                    FormatSignificant(defaults.baseline_leak, 6));

@@ -1,5 +1,5 @@
 // Phase 1a of DesignSchedule (design_phases.h): samples inserted where the runtime's interpolation
-// of the nominal lengths misses the IK between samples.
+// of the nominal lengths misses the IK between samples, around the active set's changes.
 //
 // Why: where the tension criterion's active set changes (a cable reaches or leaves a bound), L(s)
 // has a kink, which a spline through uniform samples rounds off (redundant-eight: 10 mm at 16
@@ -63,18 +63,33 @@ struct Bracket {
   const Eigen::VectorXi* from;
 };
 
+// The sample and between points of interval k in order, with their nominal points.
+std::vector<std::pair<double, const NominalPoint*>> IntervalPoints(const DesignState& state, int k) {
+  const SamplePlan& plan = state.plan;
+  const int next = (k + 1) % plan.count;
+  std::vector<std::pair<double, const NominalPoint*>> points{{plan.times[k], &state.nominal[k]}};
+  for (int i = 0; i < plan.num_between(); ++i) {
+    if (plan.interval_of[i] == k) points.push_back({plan.between_times[i], &state.between_nominal[i]});
+  }
+  points.push_back({next == 0 ? plan.duration : plan.times[next], &state.nominal[next]});
+  return points;
+}
+
+bool HasActiveSetChange(const DesignState& state, int k) {
+  const auto points = IntervalPoints(state, k);
+  for (std::size_t j = 0; j + 1 < points.size(); ++j) {
+    if (points[j].second->tension_bounds != points[j + 1].second->tension_bounds) return true;
+  }
+  return false;
+}
+
 // The times to insert into the failing intervals: every active-set change between neighbouring
 // points of the interval (samples and the points between), else its midpoint.
 std::vector<double> Insertions(const DesignState& state, const std::vector<int>& failing) {
   const SamplePlan& plan = state.plan;
   std::vector<Bracket> brackets;
   for (int k : failing) {
-    const int next = (k + 1) % plan.count;
-    std::vector<std::pair<double, const NominalPoint*>> points{{plan.times[k], &state.nominal[k]}};
-    for (int i = 0; i < plan.num_between(); ++i) {
-      if (plan.interval_of[i] == k) points.push_back({plan.between_times[i], &state.between_nominal[i]});
-    }
-    points.push_back({next == 0 ? plan.duration : plan.times[next], &state.nominal[next]});
+    const auto points = IntervalPoints(state, k);
     for (std::size_t j = 0; j + 1 < points.size(); ++j) {
       const Eigen::VectorXi& from = points[j].second->tension_bounds;
       if (from != points[j + 1].second->tension_bounds) {
@@ -109,6 +124,13 @@ void RefineSamples(DesignState* state) {
   if (!(tolerance > 0.0)) return;
   const int requested = state->plan.count;
   const int max_count = kMaxSampleFactor * requested;
+  // Only on a trajectory along which the active set changes: the kinks are what uniform samples
+  // cannot follow. A smooth trajectory sampled coarsely is left as requested (validate says so);
+  // once kinks make the plan non-uniform, every interval off by more is refined (the natural
+  // spline's end intervals too: L'' is not 0 there, the acceleration term of the IK).
+  bool kinks = false;
+  for (int k = 0; k < state->plan.num_intervals && !kinks; ++k) kinks = HasActiveSetChange(*state, k);
+  if (!kinks) return;
   double worst = 0.0;
   for (;;) {
     const std::vector<double> errors = IntervalLengthErrors(*state);

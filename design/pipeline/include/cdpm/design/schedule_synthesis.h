@@ -56,8 +56,9 @@ struct DesignOptions {
   // How it interpolates the nominal lengths, tensions and EE position: the C2 spline follows the
   // smooth nominal lengths to O(h⁴); PCHIP flattens their extrema (≈ 1 mm on the paper circle).
   Interpolation nominal_interpolation = Interpolation::kSpline;
-  // Samples are inserted where that interpolation of the nominal lengths misses the IK by more
-  // than this at the points between samples [m]: at the tension criterion's active-set changes
+  // On a trajectory along which the tension criterion's active set changes, samples are inserted
+  // where that interpolation of the nominal lengths misses the IK by more than this at the points
+  // between samples [m]: at the tension criterion's active-set changes
   // inside the interval (kinks of L(s)), else halfway; at most kMaxSampleFactor × samples in all.
   // 0: never. 1 mm: validate's limit (nominal.lengths_interpolated) at validate's own points, so a
   // designed schedule passes that check; the paper case's 40 samples stay at 6 µm (docs/synthesis.md,
