@@ -58,10 +58,11 @@ TEST(StoredSchedules, EveryOneValidates) {
   ASSERT_FALSE(files.empty()) << "no schedule stored in schedules/";
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
-    // The example robots' schedules fail named checks of the full validation (README "Beyond the
-    // seed"); their closed-loop checks are tests/pipeline/example_schedules_test.cc.
+    // three-cable fails simulation.slack_events (README "Beyond the seed"); its closed-loop checks
+    // are tests/pipeline/example_schedules_test.cc. redundant-eight passes every check since the
+    // samples at its active-set changes.
     const std::string name = fs::path(file).filename().string();
-    if (name == "three-cable.json" || name == "redundant-eight.json") continue;
+    if (name == "three-cable.json") continue;
     // The workspace schedule has its own checks: tests/validation/stored_workspace_validation_test.cc.
     if (name == "paper-workspace.json") continue;
     // The min-vibration schedule's run from rest goes slack in its first 53 ms (docs/synthesis.md,
