@@ -34,7 +34,7 @@ cdpm_add_layer(synthesis DEPS cdpm::model PRIVATE_DEPS PkgConfig::IPOPT NLopt::n
 cdpm_add_layer(pipeline DEPS cdpm::synthesis cdpm::trajectory cdpm::support
                         PRIVATE_DEPS cdpm::json_internal)
 cdpm_add_layer(simulation DEPS cdpm::model cdpm::trajectory PRIVATE_DEPS cdpm::json_internal)
-cdpm_add_layer(validation DEPS cdpm::simulation cdpm::synthesis cdpm::support
+cdpm_add_layer(validation DEPS cdpm::simulation cdpm::pipeline cdpm::support
                           PRIVATE_DEPS cdpm::json_internal)
 cdpm_add_layer(report DEPS cdpm::validation PRIVATE_DEPS cdpm::json_internal)
 

@@ -11,9 +11,10 @@
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/lqr_reference.h"
 #include "cdpm/design/mode_limits.h"
-#include "cdpm/design/nominal_point.h"
+#include "cdpm/design/nominal_model.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "cdpm/design/schedule_validation.h"
+#include "cdpm/design/trajectory_target.h"
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/robot_description.h"
@@ -57,7 +58,7 @@ int RunLimits(const std::vector<std::string>& args) {
 
   RobotDescription robot;
   ActuatorModel actuator;
-  Eigen::Vector3d position, acceleration = Eigen::Vector3d::Zero();
+  NominalTarget target;  // the EE's (a platform's: at its nominal orientation without a schedule)
   IkMethod ik = IkMethod::kSag;
   StructuralDamping damping;
   std::optional<Gains> gains;
@@ -86,17 +87,16 @@ int RunLimits(const std::vector<std::string>& args) {
     if (evaluation.clamped) {
       throw InputError("limits: --s " + parser.String("s") + " is outside the schedule's range");
     }
-    const TrajectoryPoint tp = context.trajectory.Evaluate(evaluation.s_used);
-    position = tp.position;
-    acceleration = tp.acceleration;
+    target = TrajectoryTarget(context.trajectory, evaluation.s_used, robot);
     gains = GainsOf(evaluation);
     char buffer[160];
     std::snprintf(buffer, sizeof(buffer), "schedule %s at s = %.6g s: EE at (%.4g, %.4g, %.4g) m", path.c_str(), s,
-                  position.x(), position.y(), position.z());
+                  target.position.x(), target.position.y(), target.position.z());
     where = buffer;
   } else {
     robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot")) : PaperRobot();
-    position = parser.Numbers("at", 3, kOptionLimits.max_position);
+    target.position = parser.Numbers("at", 3, kOptionLimits.max_position);
+    if (robot.platform) target.rotation = RotationFromVector(robot.platform->orientation);
     if (parser.Has("ik")) ik = kIkChoices.Parse(parser, "ik");
     damping = RobotDamping(robot);
     if (damping.alpha == 0.0 && damping.beta == 0.0) {
@@ -105,17 +105,20 @@ int RunLimits(const std::vector<std::string>& args) {
     }
     char buffer[160];
     std::snprintf(buffer, sizeof(buffer), "robot %s at (%.4g, %.4g, %.4g) m, at rest (no schedule)",
-                  robot.name.c_str(), position.x(), position.y(), position.z());
+                  robot.name.c_str(), target.position.x(), target.position.y(), target.position.z());
     where = buffer;
   }
   if (beta) {
     damping.beta = *beta;
     notes.push_back("structural damping: beta from --beta");
   }
-  const FeModel model(robot);
-  const NominalPoint nominal = ComputeNominalPoint(model, position, acceleration, ik, damping, "limits: " + where);
+  const NominalModel model(robot);
+  const NominalPoint nominal = model.Compute(target, ik, damping, "limits: " + where);
+  const Gains* scheduled = gains ? &*gains : nullptr;
   const ModeLimitsReport report =
-      AnalyzeModeLimits(model, nominal.equilibrium, nominal.linear, actuator, gains ? &*gains : nullptr, options);
+      model.is_platform() ? AnalyzePlatformModeLimits(nominal.linear, actuator, scheduled, options)
+                          : AnalyzeModeLimits(model.point_mass(), nominal.equilibrium, nominal.linear, actuator,
+                                              scheduled, options);
   const VibrationLqrReference& vib = report.vibration;
 
   if (parser.Flag("json")) {

@@ -316,10 +316,14 @@ int RunSynthesize(const std::vector<std::string>& args) {
     std::fprintf(stderr, "synthesize: sensors %s (and the winch offsets)\n",
                  synthesis.sensors.ListName().c_str());
   }
+  if (WantsWorkspaceSchedule(parser) && robot.platform) {
+    throw InputError("synthesize: --region/--workspace: workspace schedules are for point-mass robots (version 1) "
+                     "in this version; a rigid platform's schedule is designed along a trajectory (--trajectory)");
+  }
   if (WantsWorkspaceSchedule(parser)) return RunWorkspaceSynthesize(parser, robot, options, out_path, json);
   // Working memory: the linear models at the samples and between them (mass, stiffness,
   // damping and their products, dense ndof x ndof).
-  const double ndof = 3.0 * (robot.num_cables() * (robot.elements_per_cable - 1) + 1);
+  const double ndof = 3.0 * robot.num_cables() * (robot.elements_per_cable - 1) + (robot.platform ? 6.0 : 3.0);
   const double memory = 2.0 * options.samples * 6.0 * ndof * ndof * sizeof(double);
   if (memory > lim.max_memory_bytes) {
     char message[256];

@@ -78,6 +78,26 @@ void ValidateSensorBlocks(const ScheduleSample& x, int n, const ScheduleSensors&
   }
 }
 
+// A rigid platform's nominal orientation: present exactly when the robot has a platform.
+void ValidateOrientation(const ScheduleSample& x, bool platform, const std::string& path) {
+  const std::string at = path + ".ee_orientation";
+  if (!platform) {
+    if (x.ee_orientation.size() != 0) {
+      Fail(at, "present, but the robot has a point-mass EE (version 1): only a rigid platform's "
+               "schedule has an orientation");
+    }
+    return;
+  }
+  if (x.ee_orientation.size() != 3) {
+    Fail(at, "expected 3 entries (the rotation vector of the platform's nominal orientation, "
+             "required for a rigid platform), got " + std::to_string(x.ee_orientation.size()));
+  }
+  RequireEntries(x.ee_orientation, at, "a finite number", [](double) { return true; });
+  if (!(x.ee_orientation.norm() <= M_PI)) {
+    Fail(at, "expected a rotation vector of norm <= pi, got norm " + Num(x.ee_orientation.norm()));
+  }
+}
+
 void ValidateSample(const ScheduleSample& x, int n, ActuatorKind actuator, const std::string& path) {
   const auto any = [](double) { return true; };
   if (!std::isfinite(x.s)) Fail(path + ".s", "expected a finite number, got " + Num(x.s));
@@ -113,7 +133,7 @@ bool SameValues(const ScheduleSample& a, const ScheduleSample& b) {
   const auto same = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
     return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
   };
-  return a.ee_position == b.ee_position && a.lengths == b.lengths &&
+  return a.ee_position == b.ee_position && same(a.ee_orientation, b.ee_orientation) && a.lengths == b.lengths &&
          a.tensions_ref == b.tensions_ref && a.K_T == b.K_T && a.K_L == b.K_L && same(a.K_A, b.K_A) &&
          same(a.anchor_tensions_ref, b.anchor_tensions_ref) && same(a.K_V, b.K_V) &&
          same(a.ee_velocity_ref, b.ee_velocity_ref);
@@ -204,6 +224,11 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
          "expected an integer >= 0, got " + std::to_string(p.elements_per_cable));
   }
   if (data.design) detail::ValidateDesignRecord(root + ".design", &*data.design);
+  if (data.robot.platform && data.sensors.ee_velocity) {
+    Fail(root + ".sensors", "ee-velocity is not supported for a rigid platform (robot version 2): its "
+                            "gains K_V act on the translational velocity alone, the angular velocity "
+                            "has no gains");
+  }
 
   auto& samples = data.samples;
   if (samples.size() < 2) {
@@ -212,6 +237,7 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
   for (std::size_t k = 0; k < samples.size(); ++k) {
     ValidateSample(samples[k], n, data.actuator, SamplePath(k));
     ValidateSensorBlocks(samples[k], n, data.sensors, SamplePath(k));
+    ValidateOrientation(samples[k], data.robot.platform.has_value(), SamplePath(k));
     if (samples[k].K_L.size() == 0) samples[k].K_L = Eigen::VectorXd::Zero(n);
     if (k > 0 && !(samples[k].s > samples[k - 1].s)) {
       Fail(SamplePath(k) + ".s", "expected s strictly increasing (greater than samples[" +

@@ -108,6 +108,8 @@ ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator, con
   ScheduleSample x;
   x.s = NumberField(f, "s");
   x.ee_position = VectorField(f, "ee_position", 3);
+  // Read wherever present: FromData requires it exactly for a rigid platform's schedule.
+  if (f.Has("ee_orientation")) x.ee_orientation = VectorField(f, "ee_orientation", 3);
   x.lengths = VectorField(f, "lengths", n);
   x.tensions_ref = VectorField(f, "tensions_ref", n);
   x.K_T = MatrixField(f, "K_T", n);
@@ -168,7 +170,8 @@ ScheduleData ParseScheduleHeader(const nlohmann::json& document, const std::stri
   ScheduleData data;
   const JsonField robot = root["robot"];
   robot.RequireObject();
-  data.robot = detail::ParseRobotJsonValue(robot.json(), robot.path(), /*reject_unknown_keys=*/true);
+  data.robot = detail::ParseRobotJsonValue(robot.json(), robot.path(), /*reject_unknown_keys=*/true,
+                                           /*allow_platform=*/true);
   const JsonField fingerprint = root["robot_fingerprint"];
   const std::string expected_fingerprint = RobotFingerprint(data.robot);
   if (fingerprint.String() != expected_fingerprint) {

@@ -28,10 +28,11 @@ OrderedJson MatrixJson(const Eigen::MatrixXd& m) {  // row by row
 OrderedJson SampleJson(const ScheduleSample& x, ActuatorKind actuator, const ScheduleSensors& sensors) {
   OrderedJson k_t = MatrixJson(x.K_T);
   OrderedJson out = {{"s", x.s},
-                     {"ee_position", VectorJson(x.ee_position)},
-                     {"lengths", VectorJson(x.lengths)},
-                     {"tensions_ref", VectorJson(x.tensions_ref)},
-                     {"K_T", k_t}};
+                     {"ee_position", VectorJson(x.ee_position)}};
+  if (x.ee_orientation.size() != 0) out["ee_orientation"] = VectorJson(x.ee_orientation);
+  out["lengths"] = VectorJson(x.lengths);
+  out["tensions_ref"] = VectorJson(x.tensions_ref);
+  out["K_T"] = k_t;
   if (actuator == ActuatorKind::kRate) out["K_L"] = VectorJson(x.K_L);
   if (sensors.anchor_tension) {
     out["K_A"] = MatrixJson(x.K_A);

@@ -48,7 +48,7 @@ const std::vector<std::string>& ScheduleVibrationKeys() {
 }
 
 const std::vector<std::string>& ScheduleSampleKeys() {
-  static const std::vector<std::string> keys = {"s",   "ee_position", "lengths",        "tensions_ref",
+  static const std::vector<std::string> keys = {"s",   "ee_position", "ee_orientation", "lengths",        "tensions_ref",
                                                 "K_T", "K_L",         "K_A",            "anchor_tensions_ref",
                                                 "K_V", "ee_velocity_ref", "min_ee_damping", "spectral_abscissa"};
   return keys;

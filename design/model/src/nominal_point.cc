@@ -18,10 +18,14 @@ void ApplyStructuralDamping(const StructuralDamping& damping, LinearModel* linea
 }
 
 void CheckTensionLimits(const FeModel& model, const Equilibrium& eq, const std::string& label) {
-  const RobotDescription& robot = model.robot();
-  for (int i = 0; i < model.num_cables(); ++i) {
-    for (const auto& [tension, end] : {std::pair{eq.tension_ee_end[i], "EE"},
-                                       std::pair{eq.tension_anchor_end[i], "anchor"}}) {
+  CheckTensionLimits(model.robot(), eq.tension_ee_end, eq.tension_anchor_end, label);
+}
+
+void CheckTensionLimits(const RobotDescription& robot, const Eigen::VectorXd& tension_ee_end,
+                        const Eigen::VectorXd& tension_anchor_end, const std::string& label) {
+  for (int i = 0; i < robot.num_cables(); ++i) {
+    for (const auto& [tension, end] : {std::pair{tension_ee_end[i], "EE"},
+                                       std::pair{tension_anchor_end[i], "anchor"}}) {
       if (!TensionWithinLimits(tension, robot.tension_min, robot.tension_max)) {
         throw InputError(label + ": cable " + std::to_string(i) + " needs an " + end +
                          "-end tension of " + FormatShortest(tension) + " N, outside the limits [" +

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cdpm/design/closed_loop_criteria.h"
-#include "cdpm/design/fe_model.h"
+#include "cdpm/design/nominal_model.h"
 #include "cdpm/design/schedule_synthesis.h"
 #include "design_criteria.h"
 #include "sample_plan.h"
@@ -46,7 +46,7 @@ struct DesignState {
         plan(MakeSamplePlan(trajectory, options.samples)),
         smoothed(options.samples, false), repair_margin(options.samples, 0.0) {}
 
-  const FeModel model;
+  const NominalModel model;  // the point mass's FeModel or the platform's PlatformModel
   const Trajectory& trajectory;
   // A copy: ChooseTargets replaces the derived targets of options.synthesis.
   DesignOptions options;

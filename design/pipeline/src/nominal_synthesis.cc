@@ -4,14 +4,15 @@
 #include "cdpm/design/modal_analysis.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
+#include "cdpm/design/trajectory_target.h"
 #include "design_phases.h"
 
 namespace cdpm::detail {
 namespace {
 
-NominalPoint NominalAt(const DesignState& state, const TrajectoryPoint& point, const std::string& label) {
+NominalPoint NominalAt(const DesignState& state, double t, const std::string& label) {
   const ScheduleDesign& design = state.design;
-  return ComputeNominalPoint(state.model, point.position, point.acceleration, state.options.ik,
+  return state.model.Compute(TrajectoryTarget(state.trajectory, t, state.model.robot()), state.options.ik,
                              StructuralDamping{design.structural_alpha, design.structural_beta},
                              label);
 }
@@ -111,7 +112,7 @@ void ComputeNominals(DesignState* state) {
     const double t = between ? plan.between_times[k] : plan.times[k];
     const std::string label = between ? BetweenLabel(plan, k) : SampleLabel(k, t);
     (between ? state->between_nominal[k] : state->nominal[k]) =
-        NominalAt(*state, state->trajectory.Evaluate(t), label);
+        NominalAt(*state, t, label);
     state->progress.Tick();
   });
   state->length_rates = NominalLengthRates(*state);

@@ -29,6 +29,7 @@ ScheduleData BuildScheduleData(const DesignState& state) {
     ScheduleSample& sample = data.samples[k];
     sample.s = plan.times[k];
     sample.ee_position = eq.ee_position();
+    if (state.model.is_platform()) sample.ee_orientation = state.nominal[k].ee_rotation_vector();
     sample.lengths = eq.L;
     sample.tensions_ref = eq.tension_ee_end;
     sample.K_T = state.results[k].gains.K_T;

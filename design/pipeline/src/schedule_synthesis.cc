@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "cdpm/design/number_format.h"
+#include "cdpm/design/trajectory_target.h"
 #include "cdpm/runtime/input_error.h"
 #include "design_phases.h"
 
@@ -63,6 +64,14 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
                               const DesignOptions& options,
                               const DesignProgressCallback& progress) {
   options.Validate();
+  CheckTrajectoryFitsRobot(trajectory, robot, "trajectory");
+  // A platform's linearisation has no anchor-end tension rows, and K_V would miss the angular
+  // velocity: only the EE-end tensions are fed back on a platform in this version.
+  if (robot.platform && options.synthesis.sensors != SensorSet{}) {
+    throw InputError("design.sensors = " + options.synthesis.sensors.ListName() +
+                     ": a rigid platform (robot version 2) feeds back the EE-end tensions alone in "
+                     "this version (use ee-tension)");
+  }
   const Clock::time_point start = Clock::now();
   detail::DesignState state(robot, trajectory, options, progress);
   ScheduleDesign& design = state.design;

@@ -4,14 +4,11 @@
 #include <cmath>
 
 #include "cdpm/design/closed_loop_criteria.h"
-#include "cdpm/design/fe_model.h"
-#include "cdpm/design/inverse_kinematics.h"
-#include "cdpm/design/linearization.h"
-#include "cdpm/design/nominal_point.h"
+#include "cdpm/design/nominal_model.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/design/scheduled_gains.h"
-#include "cdpm/design/static_equilibrium.h"
+#include "cdpm/design/trajectory_target.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "validation_check.h"
 
@@ -50,40 +47,32 @@ EvaluationPoints SamplesAndBetween(const GainSchedule& schedule, int between) {
 std::vector<PointResult> ScanVariant(const GainSchedule& schedule, const ScheduleContext& context,
                                      const Variant& variant, const std::vector<double>& points,
                                      int threads) {
-  const FeModel model(variant.robot);
+  const NominalModel model(variant.robot);  // a point mass's FE model or a platform's
   std::vector<PointResult> results(points.size());
   auto work = [&](std::size_t begin, std::size_t end) {
     ScheduleWorkspace workspace(schedule);
     ScheduleEvaluation evaluation(schedule);
-    Equilibrium previous;
+    NominalPoint previous;
     bool have_previous = false;
     for (std::size_t k = begin; k < end; ++k) {
       PointResult& r = results[k];
-      const TrajectoryPoint tp = context.trajectory.Evaluate(points[k]);
+      const NominalTarget target = TrajectoryTarget(context.trajectory, points[k], variant.robot);
       Evaluate(schedule, points[k], &workspace, &evaluation);
       try {
         const StructuralDamping damping{context.structural_alpha, context.structural_beta};
-        NominalPoint nominal;
-        if (variant.recompute_ik) {
-          // The design's nominal point (IK, tension limits, linearisation, assumed damping).
-          nominal = ComputeNominalPoint(model, tp.position, tp.acceleration, context.ik, damping,
-                                        "recomputed nominal configuration",
-                                        have_previous ? &previous : nullptr);
-        } else {
-          EquilibriumOptions eo;
-          eo.ee_force = -variant.robot.ee_mass * tp.acceleration;
-          nominal.equilibrium =
-              SolveEquilibrium(model, evaluation.lengths, eo, have_previous ? &previous.x : nullptr);
-          nominal.linear = Linearize(model, nominal.equilibrium);
-          ApplyStructuralDamping(damping, &nominal.linear);
-        }
+        const NominalPoint* warm = have_previous ? &previous : nullptr;
+        // recompute_ik: the design's nominal point (IK, tension limits, linearisation, assumed
+        // damping); else the equilibrium under the schedule's lengths.
+        NominalPoint nominal = variant.recompute_ik
+                                   ? model.Compute(target, context.ik, damping, "recomputed nominal configuration", warm)
+                                   : model.AtLengths(evaluation.lengths, target, damping, warm);
         const Equilibrium& eq = nominal.equilibrium;
         const LinearModel& linear = nominal.linear;
-        previous = eq;
         have_previous = true;
         r.length_error = (evaluation.lengths - eq.L).cwiseAbs().maxCoeff();
         r.figures = AnalyzeClosedLoop(linear, variant.actuator, GainsOf(evaluation),
                                       context.targets.participation_min);
+        previous = std::move(nominal);
         if (r.figures.num_ee_modes == 0) {  // ζ = 1, σ = inf would pass every target emptily
           r.error = "no EE mode: no closed-loop mode has an EE participation >= participation_min " +
                     FormatSignificant(context.targets.participation_min, 4);

@@ -166,13 +166,19 @@ void ModeLimitsOptions::Validate() const {
   if (!(max_effort > 0.0)) fail("max_effort", max_effort, "must be > 0");
 }
 
-ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equilibrium,
-                                   const LinearModel& linear, const ActuatorModel& actuator,
-                                   const Gains* gains, const ModeLimitsOptions& options) {
+namespace {
+
+// The measured rows of every sensor block: EE-end tensions (N × ndof), anchor-end tensions
+// (N × ndof; zero where the model has none) and the EE velocity (3 × ndof).
+struct SensorRows {
+  Eigen::MatrixXd ee, anchor, velocity;
+};
+
+ModeLimitsReport Analyze(const LinearModel& linear, const SensorRows& rows, const ActuatorModel& actuator,
+                         const Gains* gains, const ModeLimitsOptions& options) {
   options.Validate();
   actuator.Validate();
   const int N = linear.num_cables(), ndof = linear.num_dofs();
-  CDPM_DEMAND(model.num_dofs() == ndof && model.num_cables() == N);
   if (gains) gains->Validate(N, "gains");
 
   ModeLimitsReport report;
@@ -185,9 +191,9 @@ ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equi
     if (modes.frequencies_hz[j] > 0.0 && modes.frequencies_hz[j] < options.max_frequency_hz) below.push_back(j);
   }
   const double mean_d = linear.feedthrough.cwiseAbs().mean();
-  const SensorOutputs sensors = ComputeSensorOutputs(model, equilibrium, SensorSet{true, true, true});
-  const Eigen::MatrixXd C_ee = sensors.position.topRows(N), C_anchor = sensors.position.middleRows(N, N);
-  const Eigen::MatrixXd C_vel = sensors.velocity.bottomRows(3);
+  const Eigen::MatrixXd& C_ee = rows.ee;
+  const Eigen::MatrixXd& C_anchor = rows.anchor;
+  const Eigen::MatrixXd& C_vel = rows.velocity;
 
   // Per-mode figures that need no feedback.
   enum Block { kEeTension, kAnchorTension, kEeVelocity };
@@ -301,6 +307,30 @@ ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equi
     report.notes.push_back(std::to_string(report.lqr_failures) + " of " + std::to_string(report.lqr_solves) +
                            " Riccati solves had no stabilising solution; those weights are skipped");
   }
+  return report;
+}
+
+}  // namespace
+
+ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equilibrium,
+                                   const LinearModel& linear, const ActuatorModel& actuator,
+                                   const Gains* gains, const ModeLimitsOptions& options) {
+  const int N = linear.num_cables();
+  CDPM_DEMAND(model.num_dofs() == linear.num_dofs() && model.num_cables() == N);
+  const SensorOutputs sensors = ComputeSensorOutputs(model, equilibrium, SensorSet{true, true, true});
+  return Analyze(linear, {sensors.position.topRows(N), sensors.position.middleRows(N, N), sensors.velocity.bottomRows(3)},
+                 actuator, gains, options);
+}
+
+ModeLimitsReport AnalyzePlatformModeLimits(const LinearModel& linear, const ActuatorModel& actuator,
+                                           const Gains* gains, const ModeLimitsOptions& options) {
+  const int N = linear.num_cables(), ndof = linear.num_dofs();
+  CDPM_DEMAND(linear.ee_num_dofs == 6 && linear.ee_dof >= 0 && linear.ee_dof + 6 <= ndof);
+  SensorRows rows{linear.output, Eigen::MatrixXd::Zero(N, ndof), Eigen::MatrixXd::Zero(3, ndof)};
+  rows.velocity.middleCols(linear.ee_dof, 3).setIdentity();  // the velocity of G
+  ModeLimitsReport report = Analyze(linear, rows, actuator, gains, options);
+  report.notes.push_back("rigid platform: no anchor-end tension rows in its linearisation (their observability "
+                         "is shown as 0); the EE velocity is that of the centre of mass");
   return report;
 }
 

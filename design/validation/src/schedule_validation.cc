@@ -51,6 +51,21 @@ bool ValidationReport::passed() const {
 
 std::string ReadScheduleFile(const std::string& path) { return detail::ReadTextFile(path); }
 
+namespace {
+
+const char* RobotKind(const RobotDescription& robot) {
+  return robot.platform ? "a rigid platform (robot version 2)" : "a point-mass EE (robot version 1)";
+}
+
+}  // namespace
+
+void CheckSameKindOfRobot(const RobotDescription& schedule_robot, const RobotDescription& given,
+                          const std::string& where) {
+  if (schedule_robot.platform.has_value() == given.platform.has_value()) return;
+  throw InputError(where + ": the schedule was designed for " + RobotKind(schedule_robot) + ", the given robot \"" +
+                   given.name + "\" has " + RobotKind(given) + "; a schedule runs only on its own kind of robot");
+}
+
 ValidationCheck CheckScheduleFingerprint(const std::string& schedule_json,
                                          const RobotDescription* reference_robot) {
   const nlohmann::json root = detail::ParseJsonText(schedule_json, "schedule");
@@ -62,6 +77,7 @@ ValidationCheck CheckScheduleFingerprint(const std::string& schedule_json,
   std::string reference_name;
   RobotDescription reference = embedded;
   if (reference_robot != nullptr) {
+    CheckSameKindOfRobot(embedded, *reference_robot, "schedule.robot");
     reference = *reference_robot;
     reference_name = "the given robot";
   } else if (embedded.name == PaperRobot().name) {
@@ -112,7 +128,13 @@ ValidationReport ValidateSchedule(const GainSchedule& schedule, const Validation
   report.scan_time_s = lap();
   detail::CheckRobustness(schedule, points, options, threads, &report);
   report.robustness_time_s = lap();
-  if (options.simulate) detail::CheckSimulation(schedule, options, threads, &report);
+  if (options.simulate && schedule.data().robot.platform) {
+    // PLATFORM SIMULATION PENDING: the one place to replace by CheckSimulation once the rigid
+    // platform's Newton–Euler simulation is in design/simulation (issue 14 §4).
+    report.context.notes.push_back(std::string(kPlatformSimulationSkipped));
+  } else if (options.simulate) {
+    detail::CheckSimulation(schedule, options, threads, &report);
+  }
   report.simulation_time_s = lap();
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

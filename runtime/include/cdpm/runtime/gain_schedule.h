@@ -50,6 +50,10 @@ struct ScheduleSample {
   Eigen::Vector3d ee_position = Eigen::Vector3d::Zero();  // nominal EE position [m], world frame
   Eigen::VectorXd lengths;         // L: N nominal unstressed cable lengths [m], > 0
   Eigen::VectorXd tensions_ref;    // T_ref: N nominal EE-end tensions [N], >= 0
+  // A rigid platform's schedule (robot version 2) only, else empty: 3, the nominal orientation
+  // at s, the rotation vector of R (body → world) [rad], |φ| <= π. A record of the design's pose
+  // (with ee_position, the centre of mass G); the runtime does not interpolate it.
+  Eigen::VectorXd ee_orientation;
   Eigen::MatrixXd K_T;             // N × N; row i: cable i's command per newton of ΔT_j
                                    // ([m/s]/N for rate, m/N for length)
   Eigen::VectorXd K_L;             // N, the diagonal leak [1/s], >= 0 (rate); zeros (or empty) for length

@@ -4,11 +4,13 @@
 // EE position and acceleration to (Equilibrium, LinearModel) with the tension limits checked and
 // the structural damping assumed by the design.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/inverse_kinematics.h"
 #include "cdpm/design/linear_model.h"
+#include "cdpm/design/platform_statics.h"
 #include "cdpm/design/static_equilibrium.h"
 
 namespace cdpm {
@@ -30,10 +32,22 @@ void ApplyStructuralDamping(const StructuralDamping& damping, LinearModel* linea
 // [T_min, T_max] N") when an EE-end or anchor-end tension of `equilibrium` is outside the robot's
 // limits.
 void CheckTensionLimits(const FeModel& model, const Equilibrium& equilibrium, const std::string& label);
+// The same for any robot's EE-end and anchor-end tensions (N each).
+void CheckTensionLimits(const RobotDescription& robot, const Eigen::VectorXd& tension_ee_end,
+                        const Eigen::VectorXd& tension_anchor_end, const std::string& label);
 
 struct NominalPoint {
-  Equilibrium equilibrium;  // the IK's FE equilibrium, ee_force = −m·acceleration
-  LinearModel linear;       // Linearize at it, damping = `damping`
+  // The IK's FE equilibrium, ee_force = −m·acceleration. For a rigid platform (nominal_model.h):
+  // L, the tensions, ee_force, iterations and residual of `platform`, and x = [interior nodes; p].
+  Equilibrium equilibrium;
+  LinearModel linear;       // Linearize (LinearizePlatform) at it, damping = `damping`
+  std::optional<PlatformEquilibrium> platform;  // a rigid platform's equilibrium (its pose)
+
+  Eigen::Vector3d ee_position() const { return equilibrium.ee_position(); }  // [m]
+  // The platform's orientation, the rotation vector of R [rad]; zero for a point mass.
+  Eigen::Vector3d ee_rotation_vector() const {
+    return platform ? RotationVector(platform->state.rotation) : Eigen::Vector3d::Zero();
+  }
 };
 
 // IK at `position` [m] with the d'Alembert force of `acceleration` [m/s²], the tension-limit check,

@@ -99,6 +99,12 @@ ModeLimitsReport AnalyzeModeLimits(const FeModel& model, const Equilibrium& equi
                                    const LinearModel& linear, const ActuatorModel& actuator,
                                    const Gains* gains, const ModeLimitsOptions& options = {});
 
+// The same for a rigid platform's linearisation (LinearizePlatform, ee_num_dofs = 6): the EE-end
+// tension rows are linear.output, the EE velocity is G's, and there are no anchor-end tension rows
+// (that sensor block's observability is 0, with a note).
+ModeLimitsReport AnalyzePlatformModeLimits(const LinearModel& linear, const ActuatorModel& actuator,
+                                           const Gains* gains, const ModeLimitsOptions& options = {});
+
 // The table of docs/limits-command.md (one line per mode) and its JSON form.
 std::string ModeLimitsTable(const ModeLimitsReport& report);
 std::string ModeLimitsJson(const ModeLimitsReport& report);  // {"modes": [...], "sensor_sets": [...], ...}

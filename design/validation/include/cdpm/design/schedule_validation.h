@@ -9,6 +9,8 @@
 //  (c) robustness: EE mass ±20 %, winch lag 10 and 20 ms, twice the elements per cable;
 //  (d) a nonlinear simulation of the trajectory with the schedule against the same run without
 //      control: completed, no slack element, smaller EE error (max and mean, every axis).
+//      Not for a rigid platform in this build: (d) is skipped with kPlatformSimulationSkipped as a
+//      note, and (b) and (c) use the platform's IK and linearisation (nominal_model.h).
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +23,10 @@
 #include "cdpm/runtime/robot_description.h"
 
 namespace cdpm {
+
+// The note of a rigid platform's validation in place of (d).
+inline constexpr const char* kPlatformSimulationSkipped =
+    "simulation checks skipped: platform simulation not available in this build";
 
 // How a check's value must compare with its limit.
 enum class CheckRelation { kLess, kLessEqual, kGreaterEqual, kGreater, kEqual };
@@ -121,9 +127,16 @@ struct ValidationReport {
 // row). Reference: `reference_robot` when given; otherwise the embedded paper robot if the
 // schedule's robot is named like it (PaperRobot().name), else the schedule's own robot (then only
 // the integrity of the file is checked, and `detail` says so). Throws InputError when the text is
-// not JSON or lacks robot / robot_fingerprint.
+// not JSON or lacks robot / robot_fingerprint, and CheckSameKindOfRobot's error when the
+// reference robot is not of the schedule's kind.
 ValidationCheck CheckScheduleFingerprint(const std::string& schedule_json,
                                          const RobotDescription* reference_robot);
+
+// Throws InputError "<where>: the schedule was designed for a rigid platform (robot version 2),
+// the given robot "R" has a point-mass EE (robot version 1); ..." (or the other way round) when
+// one robot has a platform and the other has not: no gain of one kind means anything on the other.
+void CheckSameKindOfRobot(const RobotDescription& schedule_robot, const RobotDescription& given,
+                          const std::string& where);
 
 // The text of a schedule file; InputError naming the path when it cannot be read.
 std::string ReadScheduleFile(const std::string& path);
