@@ -93,8 +93,9 @@ TEST(ModesPlatform, BadFlagsAreOneLineErrors) {
 
 TEST(ModesPlatform, OtherCommandsRefuseAPlatform) {
   const std::string expected = "robot.platform: rigid platforms are supported by modes only in this version\n";
-  for (const std::string command : {"synthesize --out /tmp/cdpm-platform-refused.json", "simulate --out /tmp/cdpm-platform-refused",
-                                    "limits"}) {
+  // synthesize (along a trajectory), validate and limits take platforms (platform_synthesis_test,
+  // platform_commands_test); a workspace schedule does not.
+  for (const std::string command : {"simulate --out /tmp/cdpm-platform-refused"}) {
     const auto run = RunCdpmDesign(command + " --robot " + kPlatform);
     const std::string name = command.substr(0, command.find(' '));
     EXPECT_EQ(run.exit_code, 1) << command;
@@ -104,6 +105,11 @@ TEST(ModesPlatform, OtherCommandsRefuseAPlatform) {
     EXPECT_EQ(run.err.substr(run.err.size() - error.size()), error) << command;
     EXPECT_EQ(run.err.find("error"), run.err.size() - error.size() + name.size() + 14) << run.err;
   }
+  const auto run = RunCdpmDesign("synthesize --workspace --out /tmp/cdpm-platform-refused.json --robot " + kPlatform);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err, "cdpm-design synthesize: error: synthesize: --region/--workspace: workspace schedules are for "
+                     "point-mass robots (version 1) in this version; a rigid platform's schedule is designed along "
+                     "a trajectory (--trajectory)\n");
 }
 
 }  // namespace

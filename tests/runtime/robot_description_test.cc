@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cdpm/runtime/gain_schedule.h"
+#include "cdpm/runtime/workspace_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include <nlohmann/json.hpp>
 
@@ -148,16 +149,18 @@ TEST(RobotDescription, PlatformFileReadsAndWritesBack) {
   EXPECT_EQ(ParseRobotJson(text).platform->orientation, Eigen::Vector3d::Zero());
 }
 
-TEST(RobotDescription, AScheduleCannotEmbedAPlatformInThisVersion) {
-  nlohmann::json schedule =
-      nlohmann::json::parse(ReadFile(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json"));
+// A time schedule may embed a rigid platform (with its orientation per sample:
+// platform_schedule_test.cc); a workspace schedule may not in this version.
+TEST(RobotDescription, AWorkspaceScheduleCannotEmbedAPlatformInThisVersion) {
+  nlohmann::json schedule = nlohmann::json::parse(
+      ReadFile(std::string(CDPM_SOURCE_DIR) + "/tests/runtime/workspace/example-workspace.json"));
   schedule["robot"] = nlohmann::json::parse(ReadFile(kPlatformFile));
   try {
-    ParseGainSchedule(schedule.dump());
+    ParseWorkspaceSchedule(schedule.dump());
     FAIL() << "accepted";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
-                 "schedule.robot.platform: rigid platforms are supported by modes only in this version");
+                 "workspace_schedule.robot.platform: rigid platforms are supported by modes only in this version");
   }
 }
 
