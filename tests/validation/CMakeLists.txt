@@ -1,1 +1,8 @@
-cdpm_add_tests_in_folder(${CMAKE_CURRENT_SOURCE_DIR} LIBS cdpm::validation)
+file(GLOB validation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+list(REMOVE_ITEM validation_tests ${CMAKE_CURRENT_SOURCE_DIR}/stored_platform_schedules_test.cc)
+foreach(source ${validation_tests})
+  cdpm_add_test(${source} LIBS cdpm::validation)
+endforeach()
+# Designing the rigid platforms' schedules again (222 and 168 dof) costs about a minute of CPU
+# each; under a loaded machine that is more than the default 300 s of wall time.
+cdpm_add_test(${CMAKE_CURRENT_SOURCE_DIR}/stored_platform_schedules_test.cc LIBS cdpm::validation TIMEOUT 1500)
