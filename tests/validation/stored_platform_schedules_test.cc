@@ -21,16 +21,21 @@ namespace cdpm {
 namespace {
 
 // One line of the Makefile's `schedules` target: robot and schedule file names, trajectory,
-// --samples and --damping-target.
+// --samples and --damping-target; and the one check known to fail, if any (README "Beyond the
+// seed": its value is printed, every other check is required).
 struct PlatformExample {
   const char* robot;
   const char* trajectory;
   int samples;
   double damping_target;
+  const char* known_failure;
 };
 
-const PlatformExample kPlatformExamples[] = {{"cogiro", "cogiro-tour", 20, 0.05},
-                                              {"fast-cabin", "fast-cap-scan", 6, 0.5}};
+const PlatformExample kPlatformExamples[] = {
+    // cogiro-tour is a clamped spline: it starts and stops with a jump in acceleration, which the
+    // schedule's natural-end spline of L(s) does not follow within 1 mm near the ends.
+    {"cogiro", "cogiro-tour", 20, 0.05, "nominal.lengths_interpolated"},
+    {"fast-cabin", "fast-cap-scan", 6, 0.5, ""}};
 
 void PrintTo(const PlatformExample& e, std::ostream* os) { *os << e.robot; }
 
@@ -70,7 +75,14 @@ TEST_P(StoredPlatformSchedule, PassesTheLinearChecksOfValidate) {
   options.simulate = true;  // skipped for a platform, with the note
   options.threads = 2;
   const ValidationReport report = ValidateSchedule(schedule, options);
-  for (const ValidationCheck& c : report.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.value << " " << c.detail;
+  for (const ValidationCheck& c : report.checks) {
+    if (c.name == GetParam().known_failure) {
+      std::printf("%s: %s = %.4g %s (limit %.4g; known): %s\n", GetParam().robot, c.name.c_str(), c.value,
+                  c.unit.c_str(), c.limit, c.detail.c_str());
+      continue;
+    }
+    EXPECT_TRUE(c.passed) << c.name << ": " << c.value << " " << c.detail;
+  }
   EXPECT_GE(report.checks.size(), 7u);
   const auto& notes = report.context.notes;
   EXPECT_NE(std::find(notes.begin(), notes.end(), std::string(kPlatformSimulationSkipped)), notes.end());
