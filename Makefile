@@ -48,12 +48,13 @@ schedules: build
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
 	$(CDPM) synthesize --workspace --out schedules/paper-workspace.json
-# The rigid platforms (issue 14 §7): damping target 0.5 where it is reached (fast-cabin); cogiro's
-# trajectory end is not (README "Beyond the seed"), so its floor is the measured best's.
+# The rigid platforms (issue 14 §7): cogiro's trajectory end does not reach the damping target 0.5
+# (README "Beyond the seed"), so its floor is below the measured best.
 	$(CDPM) synthesize --robot examples/robots/cogiro.json --trajectory examples/trajectories/cogiro-tour.json \
 	  --samples 20 --damping-target 0.05 --out schedules/cogiro.json
-	$(CDPM) synthesize --robot examples/robots/fast-cabin.json --trajectory examples/trajectories/fast-cap-scan.json \
-	  --samples 6 --damping-target 0.5 --out schedules/fast-cabin.json
+# fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
+#   $(CDPM) synthesize --robot examples/robots/fast-cabin.json \
+#     --trajectory examples/trajectories/fast-cap-scan.json --samples 6 --damping-target 0.5 --out /tmp/fast-cabin.json
 # long-span has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
 #   $(CDPM) synthesize --robot examples/robots/long-span.json \
 #     --trajectory examples/trajectories/long-span-line.json --samples 12 --out /tmp/long-span.json

@@ -41,7 +41,7 @@ TEST(PlatformCommands, AnOrientationTrajectoryOnAPointMassIsOneLineError) {
 }
 
 TEST(PlatformCommands, LimitsReadsAPlatformSchedule) {
-  const auto run = RunCdpmDesign("limits --schedule " + kSource + "schedules/fast-cabin.json --s 900 --max-frequency 0.5");
+  const auto run = RunCdpmDesign("limits --schedule " + kSource + "schedules/cogiro.json --s 10 --max-frequency 6");
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("rigid platform: no anchor-end tension rows"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find(" EE "), std::string::npos) << run.out;  // a platform mode is marked

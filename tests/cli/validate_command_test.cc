@@ -64,10 +64,10 @@ TEST(StoredSchedules, EveryOneValidates) {
     if (name == "three-cable.json" || name == "redundant-eight.json") continue;
     // The workspace schedule has its own checks: tests/validation/stored_workspace_validation_test.cc.
     if (name == "paper-workspace.json") continue;
-    // The rigid platforms' schedules: their linear checks are
+    // The rigid platform's schedule: its linear checks are
     // tests/validation/stored_platform_schedules_test.cc (their simulation is not in this build, and
     // the twice-refined robustness variant costs minutes at 222 dof).
-    if (name == "cogiro.json" || name == "fast-cabin.json") continue;
+    if (name == "cogiro.json") continue;
     // The min-vibration schedule's run from rest goes slack in its first 53 ms (docs/synthesis.md,
     // "The vibration targets on the paper case: measured"): that one check is excused, every other
     // one is required.

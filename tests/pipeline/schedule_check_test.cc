@@ -54,7 +54,7 @@ TEST(ScheduleCheck, CatchesAnInstabilityBetweenSamplesThatTheMidpointMisses) {
   ASSERT_GT(evaluation.K_L.minCoeff(), 0.05);
   const TrajectoryPoint mid = circle.Evaluate(kMidTime);
   const NominalPoint mid_nominal = ComputeNominalPoint(
-      state.model, mid.position, mid.acceleration, options.ik,
+      state.model.point_mass(), mid.position, mid.acceleration, options.ik,
       StructuralDamping{state.design.structural_alpha, state.design.structural_beta}, "midpoint");
   ASSERT_TRUE(AnalyzeClosedLoop(mid_nominal.linear, options.actuator,
                                 Gains{evaluation.K_T, evaluation.K_L}, options.synthesis.participation_min)

@@ -3,6 +3,6 @@ list(REMOVE_ITEM validation_tests ${CMAKE_CURRENT_SOURCE_DIR}/stored_platform_sc
 foreach(source ${validation_tests})
   cdpm_add_test(${source} LIBS cdpm::validation)
 endforeach()
-# Designing the rigid platforms' schedules again (222 and 168 dof) costs about a minute of CPU
-# each; under a loaded machine that is more than the default 300 s of wall time.
+# Designing the rigid platform's schedule again (222 dof, 20 samples) costs about a minute of CPU;
+# under a loaded machine that is more than the default 300 s of wall time.
 cdpm_add_test(${CMAKE_CURRENT_SOURCE_DIR}/stored_platform_schedules_test.cc LIBS cdpm::validation TIMEOUT 1500)

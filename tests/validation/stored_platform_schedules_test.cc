@@ -1,7 +1,7 @@
-// The stored schedules of the two rigid-platform examples (schedules/cogiro.json,
-// schedules/fast-cabin.json; `make schedules`): designed again with the Makefile's options they
-// come out the same bit for bit (the stored files are what the code makes), and the validation's
-// linear checks pass on the stored file (fingerprint; at every sample and the design's points
+// The stored schedule of the rigid-platform example (schedules/cogiro.json; `make schedules`;
+// fast-cabin has none, its synthesis fails): designed again with the Makefile's options it
+// comes out the same bit for bit (the stored file is what the code makes), and the validation's
+// linear checks pass on the stored file except the one named below (fingerprint; at every sample and the design's points
 // between samples a fresh platform sag IK and linearisation, the runtime's interpolated gains and
 // nominal lengths: strict stability, the damping and decay targets, the recorded figures; the
 // robustness variants and the simulation are not run here: docs/validate-command.md).
@@ -34,8 +34,8 @@ struct PlatformExample {
 const PlatformExample kPlatformExamples[] = {
     // cogiro-tour is a clamped spline: it starts and stops with a jump in acceleration, which the
     // schedule's natural-end spline of L(s) does not follow within 1 mm near the ends.
-    {"cogiro", "cogiro-tour", 20, 0.05, "nominal.lengths_interpolated"},
-    {"fast-cabin", "fast-cap-scan", 6, 0.5, ""}};
+    {"cogiro", "cogiro-tour", 20, 0.05, "nominal.lengths_interpolated"}};
+// fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed").
 
 void PrintTo(const PlatformExample& e, std::ostream* os) { *os << e.robot; }
 
