@@ -223,7 +223,7 @@ TEST(GainSchedule, UnknownKeysAreRejectedEverywhere) {
       {"/design/gain_bund", "schedule.design: unknown key \"gain_bund\" (did you mean \"gain_bound\"?)"},
       {"/samples/1/KT", "schedule.samples[1]: unknown key \"KT\" (did you mean \"K_T\"?)"},
       {"/samples/3/condition_number",
-       "schedule.samples[3]: unknown key \"condition_number\" (known keys: s, ee_position, lengths, "
+       "schedule.samples[3]: unknown key \"condition_number\" (known keys: s, ee_position, ee_orientation, lengths, "
        "tensions_ref, K_T, K_L, K_A, anchor_tensions_ref, K_V, ee_velocity_ref, min_ee_damping, "
        "spectral_abscissa)"},
   };
