@@ -22,7 +22,7 @@ constexpr double kDuplicateAnchorDistance = 1e-6;  // [m]
 constexpr double kCoincidentAttachmentDistance = 1e-6;  // [m]
 constexpr double kInertiaSymmetryTolerance = 1e-12;     // relative to max |I_jk|
 constexpr double kStructureRankTolerance = 1e-9;        // sigma_min / sigma_max of scaled W
-constexpr const char* kPlatformsModesOnly = "rigid platforms are supported by modes only in this version";
+constexpr const char* kPlatformsNotHere = "rigid platforms are not supported here in this version (point-mass robots only)";
 
 std::string Num(double x) { return detail::ShortestDouble(x); }
 
@@ -319,7 +319,7 @@ RobotDescription detail::ParseRobotJsonValue(const json& document, const std::st
   if (version == 2 && root.Has("ee_mass")) {
     root["ee_mass"].Fail("a version-2 robot gives its mass as platform.mass");
   }
-  if (version == 2 && !allow_platform) root["platform"].Fail(kPlatformsModesOnly);
+  if (version == 2 && !allow_platform) root["platform"].Fail(kPlatformsNotHere);
 
   RobotDescription r;
   if (auto name = root.Optional("name")) r.name = name->String();

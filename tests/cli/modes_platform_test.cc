@@ -93,19 +93,15 @@ TEST(ModesPlatform, BadFlagsAreOneLineErrors) {
                           "workspace: ", 0), 0u) << run.err;
 }
 
-TEST(ModesPlatform, OtherCommandsRefuseAPlatform) {
-  const std::string expected = "robot.platform: rigid platforms are supported by modes only in this version\n";
-  // (simulate runs platforms: simulate_platform_test.cc.)
-  for (const std::string command : {"synthesize --out /tmp/cdpm-platform-refused.json", "limits"}) {
-    const auto run = RunCdpmDesign(command + " --robot " + kPlatform);
-    const std::string name = command.substr(0, command.find(' '));
-    EXPECT_EQ(run.exit_code, 1) << command;
-    // The last line of stderr (synthesize announces its run first).
-    const std::string error = "cdpm-design " + name + ": error: " + expected;
-    ASSERT_GE(run.err.size(), error.size()) << command << ": " << run.err;
-    EXPECT_EQ(run.err.substr(run.err.size() - error.size()), error) << command;
-    EXPECT_EQ(run.err.find("error"), run.err.size() - error.size() + name.size() + 14) << run.err;
-  }
+// simulate, synthesize (along a trajectory), validate and limits take platforms
+// (simulate_platform_test, platform_synthesis_test, platform_commands_test); a workspace schedule
+// does not.
+TEST(ModesPlatform, WorkspaceSynthesisRefusesAPlatform) {
+  const auto run = RunCdpmDesign("synthesize --workspace --out /tmp/cdpm-platform-refused.json --robot " + kPlatform);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err, "cdpm-design synthesize: error: synthesize: --region/--workspace: workspace schedules are for "
+                     "point-mass robots (version 1) in this version; a rigid platform's schedule is designed along "
+                     "a trajectory (--trajectory)\n");
 }
 
 }  // namespace

@@ -65,6 +65,10 @@ TEST(StoredSchedules, EveryOneValidates) {
     if (name == "three-cable.json") continue;
     // The workspace schedule has its own checks: tests/validation/stored_workspace_validation_test.cc.
     if (name == "paper-workspace.json") continue;
+    // The rigid platform's schedule: its linear checks are
+    // tests/validation/stored_platform_schedules_test.cc (the twice-refined robustness variant costs
+    // minutes at 222 dof).
+    if (name == "cogiro.json") continue;
     // Every check is required, the min-vibration schedule's slack included (its start transient's
     // tension weight keeps cables 3 and 4 taut: docs/synthesis.md, "Slack at the start").
     const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --json");

@@ -192,7 +192,7 @@ TEST(PlatformModel, RefusesAPointMassRobotAndFeModelRefusesAPlatform) {
     FeModel model(testing::PlatformLayout(0));
     FAIL() << "FeModel accepted a platform";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "robot.platform: rigid platforms are supported by modes only in this version");
+    EXPECT_STREQ(e.what(), "robot.platform: rigid platforms are not supported here in this version (point-mass robots only)");
   }
 }
 

@@ -12,7 +12,7 @@ FeModel::FeModel(RobotDescription robot) : robot_(std::move(robot)) {
   ValidateRobot(robot_);
   // The point-mass model only; a version-2 robot is PlatformModel's (platform_model.h).
   if (robot_.platform) {
-    throw InputError("robot.platform: rigid platforms are supported by modes only in this version");
+    throw InputError("robot.platform: rigid platforms are not supported here in this version (point-mass robots only)");
   }
   num_cables_ = robot_.num_cables();
   elements_per_cable_ = robot_.elements_per_cable;

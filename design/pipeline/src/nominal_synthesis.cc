@@ -4,14 +4,15 @@
 #include "cdpm/design/modal_analysis.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
+#include "cdpm/design/trajectory_target.h"
 #include "design_phases.h"
 
 namespace cdpm::detail {
 namespace {
 
-NominalPoint NominalAt(const DesignState& state, const TrajectoryPoint& point, const std::string& label) {
+NominalPoint NominalAt(const DesignState& state, double t, const std::string& label) {
   const ScheduleDesign& design = state.design;
-  return ComputeNominalPoint(state.model, point.position, point.acceleration, state.options.ik,
+  return state.model.Compute(TrajectoryTarget(state.trajectory, t, state.model.robot()), state.options.ik,
                              StructuralDamping{design.structural_alpha, design.structural_beta},
                              label);
 }
@@ -116,7 +117,7 @@ void ComputeNominals(DesignState* state, const std::map<double, NominalPoint>* k
       out = reused->second;
     } else {
       const std::string label = between ? BetweenLabel(plan, k) : SampleLabel(k, t);
-      out = NominalAt(*state, state->trajectory.Evaluate(t), label);
+      out = NominalAt(*state, t, label);
     }
     state->progress.Tick();
   });

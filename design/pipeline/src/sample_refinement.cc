@@ -40,10 +40,12 @@ std::vector<double> IntervalLengthErrors(const DesignState& state) {
   return errors;
 }
 
+// Point masses only: a rigid platform's nominal points carry no active set (nominal_point.h), so
+// its intervals never bracket a change.
 Eigen::VectorXi BoundsAt(const DesignState& state, double t) {
   const TrajectoryPoint point = state.trajectory.Evaluate(t);
-  return TensionBoundsKey(SolveInverseKinematicsCertified(state.model, point.position, point.acceleration,
-                                                          state.options.ik)
+  return TensionBoundsKey(SolveInverseKinematicsCertified(state.model.point_mass(), point.position,
+                                                          point.acceleration, state.options.ik)
                               .certificate);
 }
 

@@ -34,6 +34,7 @@ ScheduleData BuildScheduleData(const DesignState& state) {
                                            Eigen::MatrixXd::Zero(N, N), Eigen::MatrixXd::Zero(N, 3)};
     sample.s = plan.times[k];
     sample.ee_position = eq.ee_position();
+    if (state.model.is_platform()) sample.ee_orientation = state.nominal[k].ee_rotation_vector();
     sample.lengths = eq.L;
     sample.tensions_ref = eq.tension_ee_end;
     sample.K_T = gains.K_T;

@@ -1,11 +1,13 @@
 #include "simulation_check.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
+#include "cdpm/design/platform_model.h"
 #include "validation_check.h"
 
 namespace cdpm::detail {
@@ -31,15 +33,26 @@ void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& opti
                      ValidationReport* report) {
   const ScheduleData& data = schedule.data();
   const ScheduleContext& context = report->context;
-  const FeModel model(data.robot);
+  // A point mass's FE dynamics or a rigid platform's Newton–Euler dynamics (simulation.h).
+  std::optional<FeModel> point_mass;
+  std::optional<PlatformModel> platform;
+  if (data.robot.platform) {
+    platform.emplace(data.robot);
+  } else {
+    point_mass.emplace(data.robot);
+  }
   SimulationOptions so;
   so.duration = options.simulation_duration > 0 ? options.simulation_duration : data.s_max - data.s_min;
   so.ik = context.ik;
+  auto simulate = [&](const SimulationController& controller) {
+    return platform ? Simulate(*platform, context.trajectory, controller, so)
+                    : Simulate(*point_mass, context.trajectory, controller, so);
+  };
   ParallelFor(2, threads, [&](int run) {
     if (run == 0) {
-      report->scheduled = Simulate(model, context.trajectory, SimulationController{ControllerKind::kSchedule, &schedule}, so);
+      report->scheduled = simulate(SimulationController{ControllerKind::kSchedule, &schedule});
     } else {
-      report->uncontrolled = Simulate(model, context.trajectory, SimulationController{ControllerKind::kNone, nullptr}, so);
+      report->uncontrolled = simulate(SimulationController{ControllerKind::kNone, nullptr});
     }
   });
   const SimulationResult& a = report->scheduled;
@@ -66,6 +79,15 @@ void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& opti
         FormatSignificant(b.summary.ee_error_max_mm[i], 4) + "), mean |e| " +
         FormatSignificant(a.summary.ee_error_mean_mm[i], 4) + " mm (no control " +
         FormatSignificant(b.summary.ee_error_mean_mm[i], 4) + ")");
+  }
+  if (!platform) return;
+  for (int i = 0; i < 3; ++i) {
+    report->context.notes.push_back(
+        std::string("simulation from rest, orientation about ") + axes[i] + ": max |e| " +
+        FormatSignificant(a.summary.ee_orientation_error_max_mrad[i], 4) + " mrad (no control " +
+        FormatSignificant(b.summary.ee_orientation_error_max_mrad[i], 4) + "), RMS " +
+        FormatSignificant(a.summary.ee_orientation_error_rms_mrad[i], 4) + " mrad (no control " +
+        FormatSignificant(b.summary.ee_orientation_error_rms_mrad[i], 4) + ")");
   }
 }
 
