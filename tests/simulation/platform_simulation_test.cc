@@ -122,6 +122,7 @@ GainSchedule HeldPoseSchedule(const PlatformModel& model, const Eigen::Vector3d&
     ScheduleSample sample;
     sample.s = s;
     sample.ee_position = p;
+    sample.ee_orientation = RotationVector(R);  // a platform schedule records its pose
     sample.lengths = ik.equilibrium.L;
     sample.tensions_ref = ik.equilibrium.tension_ee_end;
     sample.K_T = -k * Eigen::MatrixXd::Identity(N, N);
