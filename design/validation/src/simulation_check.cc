@@ -72,22 +72,22 @@ void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& opti
                                "RMS of the EE error from t = " + FormatSignificant(from, 4) +
                                    " s; limit: the same run without control"));
   }
-  for (int i = 0; i < 3; ++i) {
-    report->context.notes.push_back(
-        std::string("simulation from rest, axis ") + axes[i] + ": max |e| " +
-        FormatSignificant(a.summary.ee_error_max_mm[i], 4) + " mm (no control " +
-        FormatSignificant(b.summary.ee_error_max_mm[i], 4) + "), mean |e| " +
-        FormatSignificant(a.summary.ee_error_mean_mm[i], 4) + " mm (no control " +
-        FormatSignificant(b.summary.ee_error_mean_mm[i], 4) + ")");
-  }
-  if (!platform) return;
-  for (int i = 0; i < 3; ++i) {
-    report->context.notes.push_back(
-        std::string("simulation from rest, orientation about ") + axes[i] + ": max |e| " +
-        FormatSignificant(a.summary.ee_orientation_error_max_mrad[i], 4) + " mrad (no control " +
-        FormatSignificant(b.summary.ee_orientation_error_max_mrad[i], 4) + "), RMS " +
-        FormatSignificant(a.summary.ee_orientation_error_rms_mrad[i], 4) + " mrad (no control " +
-        FormatSignificant(b.summary.ee_orientation_error_rms_mrad[i], 4) + ")");
+  // Per axis: what, then the largest and a second measure, with the schedule and without control.
+  auto note = [&](const std::string& what, const char* second, const char* unit, const Eigen::Vector3d& a_max,
+                  const Eigen::Vector3d& b_max, const Eigen::Vector3d& a_second, const Eigen::Vector3d& b_second) {
+    for (int i = 0; i < 3; ++i) {
+      report->context.notes.push_back(
+          "simulation from rest, " + what + axes[i] + ": max |e| " + FormatSignificant(a_max[i], 4) + " " + unit +
+          " (no control " + FormatSignificant(b_max[i], 4) + "), " + second + " " + FormatSignificant(a_second[i], 4) +
+          " " + unit + " (no control " + FormatSignificant(b_second[i], 4) + ")");
+    }
+  };
+  note("axis ", "mean |e|", "mm", a.summary.ee_error_max_mm, b.summary.ee_error_max_mm, a.summary.ee_error_mean_mm,
+       b.summary.ee_error_mean_mm);
+  if (platform) {
+    note("orientation about ", "RMS", "mrad", a.summary.ee_orientation_error_max_mrad,
+         b.summary.ee_orientation_error_max_mrad, a.summary.ee_orientation_error_rms_mrad,
+         b.summary.ee_orientation_error_rms_mrad);
   }
 }
 
