@@ -1,7 +1,6 @@
-// The gain synthesis driver: the optimiser runs (reduced, then full model), the result and the
-// baseline's decentralised gain scan, which shares the runs' spectrum and merit (one concept; the
-// setup, unit conversion and constraint check are synthesis_setup.h). ~500 lines: the scan is the
-// next seam if it grows.
+// The gain synthesis driver: the optimiser runs (reduced, then full model) and their result; the
+// setup, unit conversion and constraint check are synthesis_setup.h, the decentralised gain scan
+// (the baseline, and the optimiser's start) decentralized_scan.h.
 #include "cdpm/design/gain_synthesis.h"
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <optional>
 
 #include "cdpm/runtime/demand.h"
+#include "decentralized_scan.h"
 #include "energy_evaluator.h"
 #include "first_order_plant.h"
 #include "nlp.h"
@@ -245,122 +245,6 @@ SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
   return result;
 }
 
-// The baseline's 1-D search: K_T = g·I (plant units), K_L = leak·1 fixed. Merit: the goal's
-// figure where the constraints hold, minus the violation (shifted below any feasible merit).
-struct ScanOutcome {
-  double g = 0.0;
-  double merit = -std::numeric_limits<double>::infinity();
-  bool feasible = false;
-  int evaluations = 0;
-};
-
-// energy: min-vibration's J on the spectrum's plant (null for the other goals).
-ScanOutcome ScanGain(const Setup& setup, Spectrum* spectrum, EnergyEvaluator* energy,
-                     double leak) {
-  const SynthesisOptions& o = setup.options;
-  const int N = setup.model.num_cables();
-  const Eigen::VectorXd K_L = Eigen::VectorXd::Constant(
-      N, setup.actuator.kind == ActuatorKind::kRate ? leak : 0.0);
-  ScanOutcome best;
-  int evaluations = 0;
-  auto merit = [&](double g, bool* feasible) {
-    ++evaluations;
-    *feasible = false;
-    if (!spectrum->Decompose(Decentralized(setup.layout, g), K_L)) {
-      return -std::numeric_limits<double>::infinity();
-    }
-    double damping = 1.0, decay = 1e4;
-    for (const detail::SpectrumMode& mode : spectrum->modes()) {
-      if (mode.participation < o.participation_min) continue;
-      damping = std::min(damping, mode.damping);
-      decay = std::min(decay, mode.decay);
-    }
-    double violation = std::max(0.0, spectrum->spectral_abscissa() + o.stability_margin);
-    if (o.goal == SynthesisGoal::kMaxDamping || o.goal == SynthesisGoal::kMinVibration) {
-      violation += std::max(0.0, o.decay_min - decay);
-    }
-    if (o.goal != SynthesisGoal::kMaxDamping) {
-      violation += std::max(0.0, o.damping_target - damping);
-    }
-    *feasible = violation == 0.0;
-    double j = std::numeric_limits<double>::infinity();
-    if (o.goal == SynthesisGoal::kMinVibration && *feasible &&
-        !energy->Evaluate(Decentralized(setup.layout, g), K_L, &j, nullptr, nullptr)) {
-      j = std::numeric_limits<double>::infinity();
-    }
-    switch (o.goal) {
-      case SynthesisGoal::kMaxDamping: return *feasible ? damping : -1.0 - violation;
-      case SynthesisGoal::kMaxDecay: return *feasible ? decay : -1e4 - violation;
-      case SynthesisGoal::kMinEffort: return *feasible ? -std::abs(g) : -1e6 - violation;
-      // −log J: finite for any stable point, below it only the infeasible ones.
-      case SynthesisGoal::kMinVibration:
-        return *feasible ? (j > 0.0 ? -std::log(j) : 1e6) : -1e6 - violation;
-    }
-    return 0.0;
-  };
-  // Log-spaced grid over both signs, |g| in [1e-3, 1] · gain_bound.
-  constexpr int kGrid = 24;
-  auto grid = [&](int sign, int i) {
-    return sign * o.gain_bound * std::pow(10.0, -3.0 + 3.0 * i / (kGrid - 1));
-  };
-  int best_sign = -1, best_i = 0;
-  for (int sign : {-1, 1}) {
-    for (int i = 0; i < kGrid; ++i) {
-      bool feasible = false;
-      const double m = merit(grid(sign, i), &feasible);
-      if (m > best.merit) {
-        best = {grid(sign, i), m, feasible, 0};
-        best_sign = sign;
-        best_i = i;
-      }
-    }
-  }
-  // Refine in log|g| between the best point's neighbours.
-  double lo = std::log(std::abs(grid(best_sign, std::max(best_i - 1, 0))));
-  double hi = std::log(std::abs(grid(best_sign, std::min(best_i + 1, kGrid - 1))));
-  auto at = [&](double log_g, bool* feasible) { return merit(best_sign * std::exp(log_g), feasible); };
-  auto keep = [&](double log_g, double m, bool feasible) {
-    if (m > best.merit) best = {best_sign * std::exp(log_g), m, feasible, 0};
-  };
-  if (o.goal == SynthesisGoal::kMinEffort && best.feasible) {
-    // Bisection on the feasibility boundary: the smallest |g| that meets ζ_target.
-    hi = std::log(std::abs(best.g));
-    for (int it = 0; it < 40; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      bool feasible = false;
-      const double m = at(mid, &feasible);
-      if (feasible) {
-        keep(mid, m, feasible);
-        hi = mid;
-      } else {
-        lo = mid;
-      }
-    }
-  } else {
-    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
-    double a = hi - r * (hi - lo), b = lo + r * (hi - lo);
-    bool fa = false, fb = false;
-    double ma = at(a, &fa), mb = at(b, &fb);
-    for (int it = 0; it < 40; ++it) {
-      if (ma >= mb) {
-        keep(a, ma, fa);
-        hi = b; b = a; mb = ma; fb = fa;
-        a = hi - r * (hi - lo);
-        ma = at(a, &fa);
-      } else {
-        keep(b, mb, fb);
-        lo = a; a = b; ma = mb; fa = fb;
-        b = lo + r * (hi - lo);
-        mb = at(b, &fb);
-      }
-    }
-    keep(a, ma, fa);
-    keep(b, mb, fb);
-  }
-  best.evaluations = evaluations;
-  return best;
-}
-
 }  // namespace
 
 SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& actuator,
@@ -389,7 +273,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     k0 = FromPhysical(setup, *warm_start);
   } else {
     const double leak = std::clamp(2.0 * options.decay_min, options.leak_min, options.leak_max);
-    const double g = ScanGain(setup, &reduced, reduced_j, leak).g;
+    const double g = detail::ScanDecentralized(setup, &reduced, reduced_j, leak).g;
     k0 = setup.layout.Pack(Decentralized(setup.layout, g), Eigen::VectorXd::Constant(N, leak));
   }
   {  // clamp into the bounds
@@ -488,7 +372,7 @@ SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorMo
     full_energy.emplace(model, full.plant(), actuator, options.vibration,
                         options.nominal_length_rate);
   }
-  const ScanOutcome scan = ScanGain(setup, &full, full_energy ? &*full_energy : nullptr, leak);
+  const detail::ScanOutcome scan = detail::ScanDecentralized(setup, &full, full_energy ? &*full_energy : nullptr, leak);
   GoalRun run;
   run.k = Eigen::VectorXd::Constant(model.num_cables(), scan.g);
   run.iterations = scan.evaluations;
