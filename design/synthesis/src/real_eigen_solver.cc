@@ -66,7 +66,13 @@ __attribute__((target("avx2"))) Index ReflectColumns3Avx2(double* a, double* b, 
   }
   return i;
 }
-const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+// Read once at start-up; __builtin_cpu_init first, since this initialiser may run before
+// libgcc's own constructor that fills the CPU model.
+bool CpuHasAvx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+const bool kHasAvx2 = CpuHasAvx2();
 #endif
 
 // From the right to columns c..c+2 (c..c+1) of rows [r0, r1); per entry Eigen's
