@@ -38,20 +38,22 @@ demo: build
 	./cmake/demo.sh $(CDPM) $(DEMO_DIR)
 
 # Regenerates the schedules stored in schedules/ from the current code.
-# The example robots' schedules use the targets derived from each robot (docs/synthesis.md);
+# paper-circle.json is the default design (goal min-vibration), paper-circle-max-damping.json the
+# earlier default. The example robots' schedules use the targets derived from each robot
+# (docs/synthesis.md) and were designed with max-damping, pinned here since the default changed;
 # paper-workspace.json is the paper case's default workspace (docs/synthesize-command.md).
 schedules: build
 	$(CDPM) synthesize --out schedules/paper-circle.json
-	$(CDPM) synthesize --goal min-vibration --out schedules/paper-circle-min-vibration.json
-	$(CDPM) synthesize --robot examples/robots/three-cable.json \
+	$(CDPM) synthesize --goal max-damping --out schedules/paper-circle-max-damping.json
+	$(CDPM) synthesize --robot examples/robots/three-cable.json --goal max-damping \
 	  --trajectory examples/trajectories/three-cable-circle.json --samples 24 --out schedules/three-cable.json
-	$(CDPM) synthesize --robot examples/robots/redundant-eight.json \
+	$(CDPM) synthesize --robot examples/robots/redundant-eight.json --goal max-damping \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
-	$(CDPM) synthesize --workspace --out schedules/paper-workspace.json
+	$(CDPM) synthesize --workspace --goal max-damping --out schedules/paper-workspace.json
 # The rigid platforms (issue 14 §7): cogiro's trajectory end does not reach the damping target 0.5
 # (README "Beyond the seed"), so its floor is below the measured best.
 	$(CDPM) synthesize --robot examples/robots/cogiro.json --trajectory examples/trajectories/cogiro-tour.json \
-	  --samples 20 --damping-target 0.05 --out schedules/cogiro.json
+	  --goal max-damping --samples 20 --damping-target 0.05 --out schedules/cogiro.json
 # fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
 #   $(CDPM) synthesize --robot examples/robots/fast-cabin.json \
 #     --trajectory examples/trajectories/fast-cap-scan.json --samples 6 --damping-target 0.5 --out /tmp/fast-cabin.json

@@ -22,6 +22,7 @@
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/schedule_interpolator.h"
 #include "command.h"
+#include "default_goal.h"
 #include "option_limits.h"
 #include "schedule_context_flags.h"
 
@@ -57,32 +58,39 @@ void NominalAlong(const FeModel& model, const Trajectory& trajectory, IkMethod i
   }
 }
 
-// The min-vibration schedule of the scenarios (`path`; "none": no column), if it is this robot's,
-// designed along this circle and by the min-vibration goal; else none, and `note` says why.
-std::optional<GainSchedule> LoadMinVibrationSchedule(const std::string& path, const RobotDescription& robot,
-                                                     const Trajectory& trajectory, std::string* note) {
+// A goal's column of the scenarios: the stored schedule `path` of --`flag` ("none": no column), if it
+// is this robot's, designed along this circle and by `goal`; else none, and `note` says why.
+std::optional<GainSchedule> LoadGoalSchedule(const std::string& path, const std::string& flag, SynthesisGoal goal,
+                                             const RobotDescription& robot, const Trajectory& trajectory,
+                                             std::string* note) {
+  const std::string name = SynthesisGoalName(goal);
   if (path == "none") return std::nullopt;
   if (!std::filesystem::exists(path)) {
-    *note = "No min-vibration column: " + path + " does not exist.";
+    *note = "No " + name + " column: " + path + " does not exist.";
     return std::nullopt;
   }
   const std::string text = ReadScheduleFile(path);
   const ValidationCheck fingerprint = CheckScheduleFingerprint(text, &robot);
   if (!fingerprint.passed) {
-    *note = "No min-vibration column: " + path + " does not match the embedded robot (" + fingerprint.detail + ").";
+    *note = "No " + name + " column: " + path + " does not match the embedded robot (" + fingerprint.detail + ").";
     return std::nullopt;
   }
   GainSchedule schedule = ParseGainSchedule(text, path);
-  if (schedule.data().provenance.goal != SynthesisGoalName(SynthesisGoal::kMinVibration) ||
-      !schedule.data().design ||
+  if (schedule.data().provenance.goal != name || !schedule.data().design ||
       ReadScheduleContext(schedule).trajectory.ToJson() != trajectory.ToJson()) {
-    throw InputError("report: --min-vibration-schedule " + path +
-                     ": expected a min-vibration schedule designed along the paper circle (provenance.goal " +
-                     schedule.data().provenance.goal + ")");
+    throw InputError("report: --" + flag + " " + path + ": expected a " + name +
+                     " schedule designed along the paper circle (provenance.goal " + schedule.data().provenance.goal +
+                     ")");
   }
-  *note = "The min-vibration column: " + path + " (along the circle; held at the centre, its gains at s = " +
-          FormatSignificant(schedule.s_min(), 3) + " s frozen, as for max-damping).";
+  *note = "The " + name + " column: " + path + " (along the circle; held at the centre, its gains at s = " +
+          FormatSignificant(schedule.s_min(), 3) + " s frozen).";
   return schedule;
+}
+
+// The column's label: "min-vibration schedule (rate), the default design" for synthesize's default goal.
+std::string GoalLabel(SynthesisGoal goal, const GainSchedule& schedule) {
+  return std::string(SynthesisGoalName(goal)) + " schedule (" + ActuatorKindName(schedule.actuator()) + ")" +
+         (goal == kDefaultTrajectoryGoal ? ", the default design" : "");
 }
 
 int RunReport(const std::vector<std::string>& args) {
@@ -91,8 +99,9 @@ int RunReport(const std::vector<std::string>& args) {
       "Runs the seed's study on the embedded default (paper robot, circle): nominal lengths and\n"
       "tensions, simulations without control, with the seed's controller and with our schedule,\n"
       "the damping along the trajectory and the validation, and writes DIR/index.html (self-\n"
-      "contained, inline SVG) and DIR/summary.json. Our schedule is schedules/paper-circle.json\n"
-      "when its fingerprint matches the embedded robot, else it is synthesized with the defaults.");
+      "contained, inline SVG) and DIR/summary.json. Our schedule is schedules/paper-circle.json (the\n"
+      "default design, goal min-vibration) when its fingerprint matches the embedded robot, else it is\n"
+      "synthesized with the library's defaults. The scenario tables have a column for each goal's stored schedule.");
   parser.AddOption("out", "DIR", "output directory");
   parser.AddOption("schedule", "FILE", "our schedule",
                    std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
@@ -109,9 +118,12 @@ int RunReport(const std::vector<std::string>& args) {
   parser.AddOption("scenario-duration", "S",
                    "scenarios: cap every scenario run's window at S [s]; 0: the full durations (hammer and payload\n"
                    "10 s, gust 60 s, smooth start its trajectory's 13 s)", "0");
+  parser.AddOption("max-damping-schedule", "FILE",
+                   "the max-damping schedule of the scenario tables' max-damping column (none: no column)",
+                   std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json");
   parser.AddOption("min-vibration-schedule", "FILE",
                    "the min-vibration schedule of the scenario tables' min-vibration column (none: no column)",
-                   std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-min-vibration.json");
+                   std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
   parser.AddOption("smooth-start-samples", "K",
                    "samples of our schedule designed along the smooth-start circle", "40");
   if (!parser.Parse(args)) return 0;
@@ -178,7 +190,7 @@ int RunReport(const std::vector<std::string>& args) {
   std::vector<std::string> our_failures;
   // The smooth start (docs/trajectory-format.md, ramp_time): our stored schedule is designed
   // along the plain circle (s = t at its positions), so it cannot drive the ramped one; a schedule
-  // is designed along the ramped circle here, with the defaults.
+  // is designed along the ramped circle here, with the library's defaults (max-damping).
   const Trajectory smooth_start = Trajectory::RampedCircle(Eigen::Vector3d::Zero(), 1.0, 10.0, 0.0, 3.0,
                                                            "smooth-start circle, ramp 3 s");
   std::optional<GainSchedule> ours_smooth;
@@ -287,7 +299,7 @@ int RunReport(const std::vector<std::string>& args) {
   in.paper = {"seed's controller (length, massless IK)", "#D55E00", false, std::move(paper_run)};
   in.uncontrolled_ours = {std::string("no control (") + IkMethodName(report.context.ik) + " IK)", "#000000", false,
                           std::move(report.uncontrolled)};
-  in.ours = {std::string("our schedule (") + ActuatorKindName(ours->data().actuator) + ", " +
+  in.ours = {"our schedule (" + ours->data().provenance.goal + ", " + ActuatorKindName(ours->data().actuator) + ", " +
                  IkMethodName(report.context.ik) + " IK)",
              "#0072B2", false, std::move(report.scheduled)};
 
@@ -304,13 +316,10 @@ int RunReport(const std::vector<std::string>& args) {
     const GainSchedule paper_circle = ConstantGainSchedule(robot, trajectory, ik, ActuatorKind::kLength, 0.0, G, zero);
     const GainSchedule paper_smooth = ConstantGainSchedule(robot, smooth_start, ik, ActuatorKind::kLength, 0.0, G, zero);
     const GainSchedule paper_hold = ConstantGainSchedule(robot, hold, ik, ActuatorKind::kLength, 0.0, G, zero, 2);
-    // Held: our gains at the schedule's first sample (the circle's start), frozen, about the
-    // hold point's nominal configuration, as `simulate` holds with a schedule.
+    // Our gains at the schedule's first sample (the circle's start): the mode-limit chart's schedule.
     ScheduleWorkspace workspace(*ours);
     ScheduleEvaluation at(*ours);
     Evaluate(*ours, ours->s_min(), &workspace, &at);
-    const GainSchedule ours_hold = ConstantGainSchedule(robot, hold, ik, ours->actuator(), ours->data().winch_lag,
-                                                        at.K_T, at.K_L, 2);
     ScenarioStudyInputs scenario_in;
     scenario_in.model = &model;
     scenario_in.circle = trajectory;
@@ -320,48 +329,56 @@ int RunReport(const std::vector<std::string>& args) {
     scenario_in.start_gains = Gains{at.K_T, at.K_L};
     scenario_in.ik = ik;
     scenario_in.participation_min = report.context.targets.participation_min;
-    const std::string ours_label = std::string("max-damping schedule (") + ActuatorKindName(ours->actuator()) + ")";
     scenario_in.controllers.push_back({"none", "no control", "#000000", false, ControllerKind::kNone, ik,
                                        nullptr, nullptr, nullptr, ""});
     scenario_in.controllers.push_back({"paper", "seed's law (length, G = " + FormatSignificant(paper_gain, 3) + " m/N)",
                                        "#D55E00", false, ControllerKind::kPaper, ik, &paper_circle, &paper_smooth,
                                        &paper_hold, ""});
-    scenario_in.controllers.push_back(
-        {"max_damping", ours_label, "#0072B2", false, ControllerKind::kSchedule, ik, &*ours,
-         ours_smooth ? &*ours_smooth : nullptr, &ours_hold,
-         "the synthesis along the smooth-start circle failed: " + smooth_note});
-    // The min-vibration schedule: the stored one along the circle and its gains frozen at the hold
-    // point, as for max_damping; none along the smooth start (its 40-sample design is not run here).
-    std::optional<GainSchedule> vibration_hold;
-    std::string vibration_note;
-    const std::optional<GainSchedule> vibration =
-        LoadMinVibrationSchedule(parser.String("min-vibration-schedule"), robot, trajectory, &vibration_note);
-    if (vibration) {
-      ScheduleWorkspace vw(*vibration);
-      ScheduleEvaluation v_at(*vibration);
-      Evaluate(*vibration, vibration->s_min(), &vw, &v_at);
-      vibration_hold = ConstantGainSchedule(robot, hold, ik, vibration->actuator(), vibration->data().winch_lag,
-                                            v_at.K_T, v_at.K_L, 2);
-      scenario_in.controllers.push_back(
-          {"min_vibration", std::string("min-vibration schedule (") + ActuatorKindName(vibration->actuator()) + ")",
-           "#009E73", false, ControllerKind::kSchedule, ik, &*vibration, nullptr, &*vibration_hold,
-           "no min-vibration schedule along the smooth-start circle (the report does not design one)"});
-    }
     const double residual_from = 5.0;
     scenario_in.start_at_rest = {
         MotionRow("none", in.uncontrolled_ours.label, in.uncontrolled_ours.result, residual_from),
-        MotionRow("max_damping", in.ours.label, in.ours.result, residual_from),
         MotionRow("none_massless", in.uncontrolled_seed.label, in.uncontrolled_seed.result, residual_from),
         MotionRow("paper", in.paper.label, in.paper.result, residual_from)};
-    scenario_in.start_at_rest[0].reference = scenario_in.start_at_rest[1].reference = 0;
-    scenario_in.start_at_rest[2].reference = scenario_in.start_at_rest[3].reference = 2;
-    if (vibration) {  // the circle from rest with the min-vibration schedule, as the validation runs ours
+    scenario_in.start_at_rest[0].reference = 0;
+    scenario_in.start_at_rest[1].reference = scenario_in.start_at_rest[2].reference = 1;
+    // A column per goal: its stored schedule along the circle, its gains at the first sample frozen at
+    // the hold point, and the circle from rest as the validation runs ours. Only max-damping has a
+    // smooth-start schedule (designed above with the library's defaults); the report designs no other.
+    struct GoalColumn {
+      SynthesisGoal goal;
+      const char* flag;
+      const char* key;
+      const char* colour;
+      std::optional<GainSchedule> schedule, hold;
+    };
+    std::vector<GoalColumn> columns;
+    std::vector<std::string> column_notes;
+    columns.push_back({SynthesisGoal::kMaxDamping, "max-damping-schedule", "max_damping", "#0072B2", {}, {}});
+    columns.push_back({SynthesisGoal::kMinVibration, "min-vibration-schedule", "min_vibration", "#009E73", {}, {}});
+    for (GoalColumn& c : columns) {
+      std::string note;
+      c.schedule = LoadGoalSchedule(parser.String(c.flag), c.flag, c.goal, robot, trajectory, &note);
+      if (!note.empty()) column_notes.push_back(note);
+    }
+    for (GoalColumn& c : columns) {
+      if (!c.schedule) continue;
+      ScheduleWorkspace cw(*c.schedule);
+      ScheduleEvaluation c_at(*c.schedule);
+      Evaluate(*c.schedule, c.schedule->s_min(), &cw, &c_at);
+      c.hold = ConstantGainSchedule(robot, hold, ik, c.schedule->actuator(), c.schedule->data().winch_lag, c_at.K_T,
+                                    c_at.K_L, 2);
+      const bool damping = c.goal == SynthesisGoal::kMaxDamping;
+      scenario_in.controllers.push_back(
+          {c.key, GoalLabel(c.goal, *c.schedule), c.colour, false, ControllerKind::kSchedule, ik, &*c.schedule,
+           damping && ours_smooth ? &*ours_smooth : nullptr, &*c.hold,
+           damping ? "the synthesis along the smooth-start circle failed: " + smooth_note
+                   : "no " + std::string(SynthesisGoalName(c.goal)) +
+                         " schedule along the smooth-start circle (the report does not design one)"});
       SimulationOptions so;
-      so.duration = duration > 0 ? duration : vibration->data().s_max - vibration->data().s_min;
+      so.duration = duration > 0 ? duration : c.schedule->data().s_max - c.schedule->data().s_min;
       so.ik = ik;
-      const SimulationResult run = Simulate(model, trajectory, {ControllerKind::kSchedule, &*vibration}, so);
-      scenario_in.start_at_rest.push_back(
-          MotionRow("min_vibration", scenario_in.controllers.back().label, run, residual_from));
+      const SimulationResult run = Simulate(model, trajectory, {ControllerKind::kSchedule, &*c.schedule}, so);
+      scenario_in.start_at_rest.push_back(MotionRow(c.key, scenario_in.controllers.back().label, run, residual_from));
       scenario_in.start_at_rest.back().reference = 0;
     }
     ScenarioStudyOptions scenario_options;
@@ -372,15 +389,15 @@ int RunReport(const std::vector<std::string>& args) {
       scenario_options.smooth_start_duration = std::min(smooth_start.duration(), scenario_duration);
     }
     in.scenarios = RunScenarioStudy(scenario_in, scenario_options);
-    if (!vibration_note.empty()) in.scenarios.notes.push_back(vibration_note);
+    for (const std::string& note : column_notes) in.scenarios.notes.push_back(note);
     in.scenarios.notes.push_back(
         "Controllers: no control; the seed's law, the hand-set static tension feedback dL = -G dT of the "
-        "study above, here on the " + std::string(IkMethodName(ik)) + " IK like the no-control runs; our "
-        "max-damping schedule: along the circle the stored schedule, held at the centre its gains at s = " +
-        FormatSignificant(at.s_used, 3) + " s (designed at the circle's start, 1 m away) frozen about the "
-        "centre's nominal configuration (as `simulate` holds with a schedule), and on the smooth start a "
-        "schedule designed now along the ramped circle (" + std::to_string(smooth_samples) + " samples, the "
-        "defaults; the stored one follows the plain circle's s = t and would drive the EE along it from full "
+        "study above, here on the " + std::string(IkMethodName(ik)) + " IK like the no-control runs; each "
+        "goal's stored schedule (min-vibration: the default design): along the circle the stored schedule, held "
+        "at the centre its gains at s = " + FormatSignificant(at.s_used, 3) + " s (designed at the circle's start, "
+        "1 m away) frozen about the centre's nominal configuration (as `simulate` holds with a schedule); on the "
+        "smooth start the max-damping column has a schedule designed now along the ramped circle (" +
+        std::to_string(smooth_samples) + " samples, the library's defaults; the stored one follows the plain circle's s = t and would drive the EE along it from full "
         "speed)" + (ours_smooth ? "" : ": that synthesis failed, so the row is missing") + ".");
     if (!smooth_note.empty() && ours_smooth) {
       in.scenarios.notes.push_back("The smooth-start synthesis reported: " + smooth_note);

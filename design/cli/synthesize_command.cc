@@ -14,6 +14,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "default_goal.h"
 #include "enum_choices.h"
 #include "option_limits.h"
 #include "workspace_synthesize.h"
@@ -147,17 +148,6 @@ constexpr double kScheduleVibrationContinuity = 100.0;
 // reference tension (17.5 N of 145 N; 5e-4 keeps 5.8 N): docs/synthesis.md, "Slack at the start".
 constexpr double kScheduleVibrationTensionWeight = 6e-4;
 
-// The goal when --goal is not given (docs/synthesize-command.md, "The default goal"): along a
-// point-mass robot's trajectory min-vibration, which on the paper case beats max-damping on 14 of
-// the 15 figures of issue 10 §6 and passes every validate check; max-damping where min-vibration
-// has not been validated: workspace schedules, rigid platforms, and the baseline's 1-D scan.
-SynthesisGoal DefaultGoal(const ArgParser& parser, const RobotDescription& robot) {
-  if (WantsWorkspaceSchedule(parser) || robot.platform || parser.Flag("baseline")) {
-    return SynthesisGoal::kMaxDamping;
-  }
-  return SynthesisGoal::kMinVibration;
-}
-
 int RunSynthesize(const std::vector<std::string>& args) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const DesignOptions defaults;
@@ -183,7 +173,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   parser.AddOption("goal", "GOAL",
                    kGoalChoices.List() + "; default: min-vibration along a trajectory (it beats "
                    "max-damping on 14 of issue 10's 15 paper-case figures), max-damping for a workspace "
-                   "schedule, a rigid platform or --baseline (min-vibration not validated there)");
+                   "schedule, a rigid platform or --baseline (docs/synthesize-command.md, \"The default goal\")");
   parser.AddOption("structure", "S", "structure of K_T: " + kStructureChoices.List(),
                    GainStructureName(defaults.synthesis.structure));
   parser.AddOption("sensors", "LIST",
@@ -273,7 +263,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   options.actuator.kind = kActuatorChoices.Parse(parser, "actuator");
   options.actuator.winch_lag = parser.Number("winch-lag", 0.0, lim.max_winch_lag, "s");
   SynthesisOptions& synthesis = options.synthesis;
-  synthesis.goal = parser.Given("goal") ? kGoalChoices.Parse(parser, "goal") : DefaultGoal(parser, robot);
+  synthesis.goal = parser.Given("goal") ? kGoalChoices.Parse(parser, "goal") : DefaultGoal(WantsWorkspaceSchedule(parser), robot.platform.has_value(), parser.Flag("baseline"));
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
   synthesis.sensors = SensorSetFromList(parser.String("sensors"), "synthesize: --sensors");

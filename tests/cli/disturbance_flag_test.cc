@@ -119,7 +119,7 @@ TEST(DisturbanceFlag, ADisturbedRunReportsTheVibrationCaused) {
 TEST(DisturbanceFlag, HoldWithAScheduleFreezesItsGainsAtTheHoldPoint) {
   const std::string dir = FreshDirectory("held");
   const std::string hold = HoldFile(dir, 0.2);
-  const std::string schedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+  const std::string schedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json";
   const CommandRun run = RunCdpmDesign("simulate --trajectory " + hold + " --controller schedule --schedule " + schedule +
                                        " --schedule-at 2.5 --out " + dir + "/sim --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;

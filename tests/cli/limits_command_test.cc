@@ -14,7 +14,7 @@ namespace {
 using cdpm::testing::CommandRun;
 using cdpm::testing::RunCdpmDesign;
 
-const std::string kSchedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+const std::string kSchedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json";
 
 // The stored paper schedule at the circle's start: every mode below 10 Hz of the paper case (the 32
 // cable modes from 1.0 Hz and the three EE modes at 4.7, 7.2 and 9.5 Hz), the schedule's column

@@ -33,7 +33,7 @@ TEST(ReportCommand, WritesTheStudyPageAndSummary) {
   const std::string html = Slurp(dir + "/index.html");
   for (const char* part : {"Fig 7:", "Fig 8:", "Fig 9:", "Fig 10:", "Fig 11:", "Min EE damping",
                            "Validation of our schedule", "40 x 30 x 10 m", "36.90", "no control (sag IK)",
-                           "our schedule (rate, sag IK)", "seed&#39;s controller (length, massless IK)"}) {
+                           "our schedule (min-vibration, rate, sag IK)", "seed&#39;s controller (length, massless IK)"}) {
     EXPECT_NE(html.find(part), std::string::npos) << part;
   }
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir + "/summary.json"));

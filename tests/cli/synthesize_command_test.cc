@@ -44,7 +44,7 @@ TEST(SynthesizeCommand, WritesTheScheduleAndAJsonSummary) {
     EXPECT_LT(s.at("spectral_abscissa").get<double>(), 0.0);
   }
   EXPECT_EQ(summary.at("solver"), "nlopt");  // SynthesisOptions' default
-  EXPECT_EQ(summary.at("goal"), "max-damping");
+  EXPECT_EQ(summary.at("goal"), "min-vibration");  // the default along a trajectory
   EXPECT_GT(summary.at("wall_time_s").get<double>(), 0.0);
   EXPECT_NE(run.err.find("note: structural damping"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("min EE z"), std::string::npos) << "the table goes to stderr with --json";

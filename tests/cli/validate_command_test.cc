@@ -27,7 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kPaperSchedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+const std::string kPaperSchedule = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json";
 
 std::vector<std::string> StoredSchedules() {
   std::vector<std::string> files;

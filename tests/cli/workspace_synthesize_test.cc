@@ -36,6 +36,9 @@ TEST(WorkspaceSynthesizeCommand, TinyRegionEndToEnd) {
   EXPECT_NE(run.err.find("ETA"), std::string::npos) << run.err;
   const cdpm::WorkspaceSchedule schedule = cdpm::LoadWorkspaceSchedule(out);
   EXPECT_EQ(schedule.num_nodes(), 8);
+  // Without --goal a workspace schedule keeps max-damping (docs/synthesize-command.md, "The default goal").
+  ASSERT_TRUE(schedule.data().design.has_value());
+  EXPECT_EQ(schedule.data().design->goal, "max-damping");
   EXPECT_EQ(schedule.box_min(), Eigen::Vector3d(-1, -1, -0.5));
 
   const cdpm::testing::CommandRun eval =

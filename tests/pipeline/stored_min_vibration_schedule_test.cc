@@ -1,5 +1,5 @@
-// The stored min-vibration schedule of the paper circle (schedules/paper-circle-min-vibration.json,
-// `make schedules`): the current code regenerates it byte for byte from what its file records, and
+// The stored min-vibration schedule of the paper circle, the default design (schedules/paper-circle.json,
+// `synthesize` in `make schedules`): the current code regenerates it byte for byte from what its file records, and
 // its interpolated gains meet the floor between the samples, recomputed from scratch (fresh IK and
 // linearisation at every point, AnalyzeClosedLoop), not read from the design's own checks.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ namespace cdpm {
 namespace {
 
 const std::string kStored =
-    std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-min-vibration.json";
+    std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path);

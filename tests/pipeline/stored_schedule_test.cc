@@ -1,4 +1,5 @@
-// The stored paper-case schedule (schedules/paper-circle.json, `make schedules`) is still valid
+// The stored max-damping schedule of the paper case (schedules/paper-circle-max-damping.json,
+// `synthesize --goal max-damping` in `make schedules`) is still valid
 // for the current code: designed for the current paper robot, and its recorded figures still hold
 // when recomputed from scratch (fresh inverse kinematics and linearisation at every sample, and
 // the closed loop analysed by AnalyzeClosedLoop).
@@ -18,7 +19,7 @@
 namespace cdpm {
 namespace {
 
-const std::string kStored = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+const std::string kStored = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json";
 
 // What the stored schedule was designed for: its design record (the file is regenerated with
 // one; a stored file without it is itself a failure).
@@ -31,7 +32,7 @@ struct DesignedFor {
 
 DesignedFor ReadDesignedFor(const ScheduleData& data) {
   if (!data.design) {
-    ADD_FAILURE() << "schedules/paper-circle.json has no design record: regenerate it";
+    ADD_FAILURE() << "schedules/paper-circle-max-damping.json has no design record: regenerate it";
     return {PaperCircle()};
   }
   const ScheduleDesignRecord& record = *data.design;

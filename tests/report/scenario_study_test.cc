@@ -67,7 +67,7 @@ TEST(ScenarioStudy, SettlingTimeIsTheLastExcursionBeyondFivePercent) {
 class ScenarioStudyRun : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    schedule_ = new GainSchedule(LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json"));
+    schedule_ = new GainSchedule(LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json"));
     model_ = new FeModel(PaperRobot());
     ScenarioStudyInputs in;
     in.model = model_;
@@ -215,7 +215,7 @@ namespace {
 // the first sample as stored, every block's norm range over the samples; and on the page.
 TEST(ScenarioGains, TheExtraSensorsBlocksAreSummarisedAndShown) {
   ScheduleData data =
-      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json").data();
+      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json").data();
   data.sensors.anchor_tension = data.sensors.ee_velocity = true;
   const int N = static_cast<int>(data.samples.front().K_T.rows());
   for (size_t k = 0; k < data.samples.size(); ++k) {
@@ -237,7 +237,7 @@ TEST(ScenarioGains, TheExtraSensorsBlocksAreSummarisedAndShown) {
   EXPECT_NEAR(g.k_a[1], 1e-5 * K * std::sqrt(N), 1e-15);
   EXPECT_NEAR(g.k_v[1], 0.01 * K * std::sqrt(3.0 * N), 1e-12);
   const GainBlockSummary plain =
-      SummariseGains("plain", LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json"));
+      SummariseGains("plain", LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json"));
   EXPECT_TRUE(std::isnan(plain.k_a[0]) && std::isnan(plain.k_v[0]));
   EXPECT_EQ(plain.first_k_a.size(), 0);
 

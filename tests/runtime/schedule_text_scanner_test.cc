@@ -47,7 +47,8 @@ std::string ReplaceAll(std::string text, const std::string& from, const std::str
 
 TEST(ScheduleTextScanner, StoredSchedulesReadAsTheDomReadsThem) {
   for (const char* file : {"/examples/schedules/example-rate.json", "/examples/schedules/example-length.json",
-                           "/schedules/paper-circle.json", "/schedules/redundant-eight.json",
+                           "/schedules/paper-circle.json", "/schedules/paper-circle-max-damping.json",
+                           "/schedules/redundant-eight.json",
                            "/schedules/three-cable.json", "/tests/runtime/sensors/triangle-all-sensors.json"}) {
     const std::string text = ReadTextFile(kSource + file);
     const std::string fast = FastOutcome(text);

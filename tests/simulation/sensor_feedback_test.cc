@@ -38,7 +38,7 @@ SimulationResult RunCircle(const GainSchedule& schedule) {
 
 TEST(SensorFeedback, ZeroExtraBlocksRunExactlyAsTheTensionOnlySchedule) {
   const GainSchedule stored =
-      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
+      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json");
   const SimulationResult tension_only = RunCircle(stored);
   const SimulationResult extended = RunCircle(WithSensorBlocks(stored, 0.0, 0.0));
   ASSERT_EQ(tension_only.status, SimulationStatus::kCompleted) << tension_only.message;
@@ -50,7 +50,7 @@ TEST(SensorFeedback, ZeroExtraBlocksRunExactlyAsTheTensionOnlySchedule) {
 
 TEST(SensorFeedback, TheExtraMeasurementsReachTheLaw) {
   const GainSchedule stored =
-      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
+      LoadGainSchedule(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json");
   const SimulationResult base = RunCircle(stored);
   // The circle starts moving along y at rest in x: a small K_V on v_x, and separately a small
   // K_A, each change the commands (the anchor tensions differ from T_ref, and the EE velocity is

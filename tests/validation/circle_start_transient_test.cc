@@ -79,7 +79,7 @@ SimulationController Time(const GainSchedule& g) { return SimulationController{C
 
 TEST(CircleStartTransient, SwingFromTheStartNotTheGains) {
   const WorkspaceSchedule w = LoadWorkspaceSchedule(kDir + "paper-workspace.json");
-  const GainSchedule p = LoadGainSchedule(kDir + "paper-circle.json");
+  const GainSchedule p = LoadGainSchedule(kDir + "paper-circle-max-damping.json");
   const WorkspaceSchedule w0 = WithZeroGains(w.data());
   const FeModel model(w.data().robot);
   const Runner run{model};
