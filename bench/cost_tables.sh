@@ -1,7 +1,8 @@
 #!/bin/sh
 # Cost growth of the design and of the simulation, for sizing a run (README "Performance").
 #   bench/cost_tables.sh [BUILD_DIR] [SAMPLES] [WHAT]     (defaults: build, 8, "synthesis simulation")
-# Synthesis: `cdpm-design synthesize` with the defaults, SAMPLES samples, 2 threads, on
+# Synthesis: `cdpm-design synthesize --goal max-damping` (the default of the README's tables,
+# before min-vibration became the default) otherwise with the defaults, SAMPLES samples, 2 threads, on
 #   - the paper robot with n = 5, 10, 20, 40 elements per cable (N = 4), default circle;
 #   - examples/robots/redundant-eight.json (N = 8) and the paper robot (N = 4) with n = 5, 10 on
 #     the same circle with --ik massless (with the sag IK the eight-cable robot's lowest cable is
@@ -24,7 +25,7 @@ run() {  # robot-file label N n [ik]
   sed -e "s/\"elements_per_cable\": *[0-9]*/\"elements_per_cable\": $4/" \
       "$1" > "$tmp/robot.json"
   met=yes
-  /usr/bin/time -f '%e %U %S' -o "$tmp/time" "$design" synthesize --robot "$tmp/robot.json" \
+  /usr/bin/time -f '%e %U %S' -o "$tmp/time" "$design" synthesize --goal max-damping --robot "$tmp/robot.json" \
     --ik "${5:-sag}" --samples "$samples" --out "$tmp/s.json" > "$tmp/log" 2>&1 || met=no
   if ! grep -q 'wall time' "$tmp/log"; then echo "$2 n=$4: $(tail -1 "$tmp/log")"; return 0; fi
   wall=$(tail -1 "$tmp/time" | cut -d' ' -f1); user=$(tail -1 "$tmp/time" | cut -d' ' -f2)

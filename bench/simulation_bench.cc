@@ -4,7 +4,8 @@
 // Newton iterations per step, factor = Jacobian factorisations per step, setup_s = IK table,
 // initial equilibrium, pattern analysis (not in the loop).
 //
-// The schedule: schedules/paper-circle.json (`make schedules`) when present; otherwise a
+// The schedule: schedules/paper-circle-max-damping.json (`make schedules`; the README's figures
+// were measured with it) when present; otherwise a
 // fixed-gain rate schedule along the circle with the decentralised-scan gains at its centre
 // (same cost structure: interpolation, controller, winch state), stated on stderr.
 //
@@ -34,7 +35,7 @@ namespace {
 
 const GainSchedule& PaperSchedule() {
   static const std::unique_ptr<GainSchedule> schedule = [] {
-    const std::string path = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json";
+    const std::string path = std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle-max-damping.json";
     if (std::ifstream(path).good()) {
       std::fprintf(stderr, "simulation_bench: schedule %s\n", path.c_str());
       return std::make_unique<GainSchedule>(LoadGainSchedule(path));
