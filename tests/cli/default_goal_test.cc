@@ -31,20 +31,22 @@ std::string GoalOf(const std::string& schedule_text) {
   return nlohmann::json::parse(schedule_text).at("provenance").at("goal").get<std::string>();
 }
 
+// The stored file `name` has provenance goal `goal` and is what `synthesize ARGS --out F` writes.
+void ExpectRegenerated(const std::string& name, const std::string& args, const std::string& goal) {
+  const std::string stored = cdpm::testing::ReadWhole(kSource + "/schedules/" + name);
+  ASSERT_FALSE(stored.empty()) << "schedules/" << name << " is missing: `make schedules`";
+  EXPECT_EQ(GoalOf(stored), goal);
+  const std::string designed = Designed(args, kScratch + "." + goal + ".json");
+  EXPECT_TRUE(designed == stored) << "synthesize " << args << " designs another " << name
+                                  << " now: regenerate with `make schedules`";
+}
+
 TEST(DefaultGoal, PaperCircleWithoutGoalIsTheStoredMinVibrationSchedule) {
-  const std::string stored = cdpm::testing::ReadWhole(kSource + "/schedules/paper-circle.json");
-  ASSERT_FALSE(stored.empty()) << "schedules/paper-circle.json is missing: `make schedules`";
-  EXPECT_EQ(GoalOf(stored), "min-vibration");
-  const std::string designed = Designed("", kScratch + ".default.json");
-  EXPECT_TRUE(designed == stored) << "the default design changed: regenerate with `make schedules`";
+  ExpectRegenerated("paper-circle.json", "", "min-vibration");
 }
 
 TEST(DefaultGoal, MaxDampingGoalIsTheStoredMaxDampingSchedule) {
-  const std::string stored = cdpm::testing::ReadWhole(kSource + "/schedules/paper-circle-max-damping.json");
-  ASSERT_FALSE(stored.empty()) << "schedules/paper-circle-max-damping.json is missing: `make schedules`";
-  EXPECT_EQ(GoalOf(stored), "max-damping");
-  const std::string designed = Designed("--goal max-damping", kScratch + ".max-damping.json");
-  EXPECT_TRUE(designed == stored) << "the max-damping design changed: regenerate with `make schedules`";
+  ExpectRegenerated("paper-circle-max-damping.json", "--goal max-damping", "max-damping");
 }
 
 }  // namespace
