@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on the embedded default (paper robot, circle trajectory), then the
+# `make demo`: the main job on the embedded default (paper robot, circle trajectory, the default
+# goal min-vibration; the report compares it with max-damping), then the
 # stored workspace schedule driving a line across its region.
 # Each stage runs only when its command exists in this build, so the demo grows with the tool.
 # A failed synthesis (then the stored schedule is used) or validation does not stop the demo, but
@@ -15,7 +16,7 @@ if has modes; then
   "$cdpm" modes
 fi
 if has synthesize; then
-  echo "== synthesize the gain schedule along the circle"
+  echo "== synthesize the gain schedule along the circle (the default design, goal min-vibration)"
   if "$cdpm" synthesize --out "$out/paper-circle.json"; then
     schedule_args=(--schedule "$out/paper-circle.json")
   else
