@@ -14,6 +14,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
+#include "default_goal.h"
 #include "enum_choices.h"
 #include "option_limits.h"
 #include "workspace_synthesize.h"
@@ -169,8 +170,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
                        ActuatorKindName(ActuatorKind::kLength) + ": the seed's)",
                    ActuatorKindName(defaults.actuator.kind));
   parser.AddOption("winch-lag", "TAU", "first-order winch lag tau [s] (rate only)", "0");
-  parser.AddOption("goal", "GOAL", kGoalChoices.List(),
-                   SynthesisGoalName(defaults.synthesis.goal));
+  parser.AddOption("goal", "GOAL",
+                   kGoalChoices.List() + "; default: min-vibration along a trajectory (it beats "
+                   "max-damping on 14 of issue 10's 15 paper-case figures), max-damping for a workspace "
+                   "schedule, a rigid platform or --baseline (docs/synthesize-command.md, \"The default goal\")");
   parser.AddOption("structure", "S", "structure of K_T: " + kStructureChoices.List(),
                    GainStructureName(defaults.synthesis.structure));
   parser.AddOption("sensors", "LIST",
@@ -260,7 +263,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   options.actuator.kind = kActuatorChoices.Parse(parser, "actuator");
   options.actuator.winch_lag = parser.Number("winch-lag", 0.0, lim.max_winch_lag, "s");
   SynthesisOptions& synthesis = options.synthesis;
-  synthesis.goal = kGoalChoices.Parse(parser, "goal");
+  synthesis.goal = parser.Given("goal") ? kGoalChoices.Parse(parser, "goal") : DefaultGoal(WantsWorkspaceSchedule(parser), robot.platform.has_value(), parser.Flag("baseline"));
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
   synthesis.sensors = SensorSetFromList(parser.String("sensors"), "synthesize: --sensors");
