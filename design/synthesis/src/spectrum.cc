@@ -17,10 +17,22 @@ double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen:
   return EeParticipation(model, displacement);
 }
 
+int DisplacementColumns(const Eigen::MatrixXd& displacement) {
+  const int cols = static_cast<int>(displacement.cols());
+  // Eigen 3.4's column-major matrix-vector product sums the columns in order in one block below
+  // 128 columns, so trailing zero columns add exact zeros there: dropping them keeps every bit
+  // (tests/synthesis/spectrum_test.cc). At or above 128 columns it sums in blocks: keep them all.
+  if (cols >= 128) return cols;
+  int used = cols;
+  while (used > 0 && (displacement.col(used - 1).array() == 0.0).all()) --used;
+  return used;
+}
+
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
     : model_(model), plant_(std::move(plant)), actuator_(actuator) {
   rows_ = CommandRowsOf(plant_, actuator_);
   num_states_ = ClosedLoopStateCount(0, plant_.num_cables(), actuator_) + plant_.num_states();
+  displacement_cols_ = DisplacementColumns(plant_.displacement);
 }
 
 bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L) {
@@ -46,7 +58,7 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
     const double magnitude = std::abs(lambda(k));
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
     const Eigen::VectorXcd displacement =
-        plant_.displacement * vectors_.col(k).head(plant_.num_states());
+        plant_.displacement.leftCols(displacement_cols_) * vectors_.col(k).head(displacement_cols_);
     const double winch = actuator_.kind == ActuatorKind::kRate
                              ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
                                                                              plant_.num_cables()).norm()

@@ -39,6 +39,11 @@ struct EigenvalueSensitivity {
 double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
                          double winch_norm);
 
+// How many leading columns of a plant's displacement map P the mode shapes Δx = P x_p need: below
+// 128 columns, those up to the last nonzero one (a product over them equals P x_p bit for bit);
+// otherwise all of them.
+int DisplacementColumns(const Eigen::MatrixXd& displacement);
+
 class Spectrum final {
  public:
   // model: only its participation weights and ee_dof are read; it must outlive *this.
@@ -68,6 +73,9 @@ class Spectrum final {
   ActuatorModel actuator_;
   CommandRows rows_;
   int num_states_ = 0;
+  // The leading columns of plant_.displacement that are not all zero (a modal plant's velocity
+  // half is): the mode shapes are products over these alone.
+  int displacement_cols_ = 0;
   Eigen::MatrixXd a_cl_;
   Eigen::VectorXd balance_;  // A_cl = S A_b S⁻¹, S = diag(balance_)
   Eigen::MatrixXd K_T_;
