@@ -28,6 +28,21 @@ int DisplacementColumns(const Eigen::MatrixXd& displacement) {
   return used;
 }
 
+Eigen::MatrixXcd SolveTransposed(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b) {
+  // PartialPivLU::compute and _solve_impl_transposed, step for step, less the matrix's L1 norm
+  // (for rcond(), unused here: n² complex magnitudes, ≈ 1/3 of the factorisation's time at the
+  // reduced models' 60–90 states).
+  Eigen::MatrixXcd lu = a;
+  Eigen::Transpositions<Eigen::Dynamic, Eigen::Dynamic, int> transpositions(a.rows());
+  int num_transpositions = 0;
+  Eigen::internal::partial_lu_inplace(lu, transpositions, num_transpositions);
+  Eigen::MatrixXcd x = lu.triangularView<Eigen::Upper>().transpose().solve(b);
+  lu.triangularView<Eigen::UnitLower>().transpose().solveInPlace(x);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
+  p = transpositions;
+  return p.transpose() * x;
+}
+
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
     : model_(model), plant_(std::move(plant)), actuator_(actuator) {
   rows_ = CommandRowsOf(plant_, actuator_);
@@ -78,10 +93,9 @@ void Spectrum::Sensitivities(const std::vector<int>& which,
   out->resize(which.size());
   if (which.empty()) return;
   // Rows u_k of V⁻¹ for the requested columns k: solve Vᵀ y = e_k.
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(vectors_);
   Eigen::MatrixXcd unit = Eigen::MatrixXcd::Zero(vectors_.rows(), which.size());
   for (size_t i = 0; i < which.size(); ++i) unit(modes_[which[i]].column, i) = 1.0;
-  const Eigen::MatrixXcd left = lu.transpose().solve(unit);  // column i = u_kᵀ
+  const Eigen::MatrixXcd left = SolveTransposed(vectors_, unit);  // column i = u_kᵀ
 
   Eigen::MatrixXcd i_gd, i_dg;  // (I + G D)⁻¹ (N × N), (I + D G)⁻¹ (m × m) (length)
   if (actuator_.kind == ActuatorKind::kLength) {

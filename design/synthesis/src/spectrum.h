@@ -44,6 +44,10 @@ double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen:
 // otherwise all of them.
 int DisplacementColumns(const Eigen::MatrixXd& displacement);
 
+// The solution X of Aᵀ X = B for a square, invertible A: Eigen::PartialPivLU<MatrixXcd>(A)
+// .transpose().solve(B) bit for bit, without the L1 norm it computes for rcond().
+Eigen::MatrixXcd SolveTransposed(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b);
+
 class Spectrum final {
  public:
   // model: only its participation weights and ee_dof are read; it must outlive *this.

@@ -1,4 +1,4 @@
-// Spectrum forms the mode shapes Δx = P x_p over the leading nonzero columns of P alone
+// Two of Spectrum's kernels, which must keep its results bit for bit. It forms the mode shapes Δx = P x_p over the leading nonzero columns of P alone
 // (DisplacementColumns): the product must equal the full one bit for bit, at the shapes of the
 // reduced modal plants (222 dof, 27–39 kept modes: 54–78 columns, half of them zero) and around
 // the 128-column limit of Eigen's one-block product.
@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include "cdpm/design/same_bits.h"
@@ -28,7 +29,7 @@ Eigen::VectorXcd RandomComplex(int size, std::mt19937* rng) {
          std::complex<double>(0.0, 1.0) * RandomMatrix(size, 1, rng).cast<std::complex<double>>();
 }
 
-TEST(SpectrumDisplacementTest, TrailingZeroColumnsDroppedBitForBit) {
+TEST(SpectrumKernelsTest, TrailingZeroColumnsDroppedBitForBit) {
   std::mt19937 rng(14);
   for (const int rows : {30, 222, 453}) {
     for (const int kept : {1, 9, 27, 39, 63}) {
@@ -47,7 +48,7 @@ TEST(SpectrumDisplacementTest, TrailingZeroColumnsDroppedBitForBit) {
   }
 }
 
-TEST(SpectrumDisplacementTest, KeepsEveryColumnFrom128On) {
+TEST(SpectrumKernelsTest, KeepsEveryColumnFrom128On) {
   std::mt19937 rng(7);
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(50, 130);
   p.leftCols(40) = RandomMatrix(50, 40, &rng);
@@ -62,6 +63,23 @@ TEST(SpectrumDisplacementTest, KeepsEveryColumnFrom128On) {
   gap.col(3).setOnes();
   EXPECT_EQ(detail::DisplacementColumns(gap), 4);
   EXPECT_EQ(detail::DisplacementColumns(Eigen::MatrixXd::Zero(5, 6)), 0);
+}
+
+// The left eigenvectors of Spectrum::Sensitivities: its LU solve must be PartialPivLU's bit for
+// bit (random complex matrices of the reduced models' sizes and an eigenvector-like graded one),
+// and solve (checked independently: the residual).
+TEST(SpectrumKernelsTest, TransposedSolveIsPartialPivLusBitForBit) {
+  std::mt19937 rng(3);
+  for (const int n : {1, 2, 17, 62, 86, 131}) {
+    Eigen::MatrixXcd a(n, n);
+    for (int j = 0; j < n; ++j) a.col(j) = RandomComplex(n, &rng) * std::pow(10.0, (j % 7) - 3);
+    Eigen::MatrixXcd b = Eigen::MatrixXcd::Zero(n, std::min(n, 5));
+    for (int i = 0; i < b.cols(); ++i) b((7 * i) % n, i) = 1.0;
+    const Eigen::MatrixXcd expected = Eigen::PartialPivLU<Eigen::MatrixXcd>(a).transpose().solve(b);
+    const Eigen::MatrixXcd actual = detail::SolveTransposed(a, b);
+    EXPECT_TRUE(SameBits(expected, actual)) << "n = " << n;
+    EXPECT_LT((a.transpose() * actual - b).norm(), 1e-8 * a.norm() * actual.norm()) << "n = " << n;
+  }
 }
 
 }  // namespace
