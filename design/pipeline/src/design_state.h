@@ -10,6 +10,7 @@
 #include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/nominal_model.h"
 #include "cdpm/design/schedule_synthesis.h"
+#include "between_figures_cache.h"
 #include "design_criteria.h"
 #include "sample_plan.h"
 
@@ -70,6 +71,9 @@ struct DesignState {
     SynthesisResult result;
   };
   std::vector<SmoothingTrial> smoothing_trials;
+  // The figures at the points between samples for the gains met there so far (Check,
+  // IntervalPasses); emptied with the nominal points (ComputeNominals).
+  mutable BetweenFiguresCache between_figures;
   // Where the structural damping came from: "robot", "given", "assumed" or "none"
   // (ScheduleDesignRecord::structural_damping).
   std::string structural_damping;

@@ -106,6 +106,7 @@ void ComputeNominals(DesignState* state, const std::map<double, NominalPoint>* k
   const int count = plan.count, num_between = plan.num_between();
   state->nominal.assign(count, NominalPoint());
   state->between_nominal.assign(num_between, NominalPoint());
+  state->between_figures.Reset(num_between);  // its figures belong to the points replaced here
   state->progress.Start("nominal", count + num_between);
   ParallelFor(count + num_between, state->options.threads, [&](int task) {
     const bool between = task >= count;

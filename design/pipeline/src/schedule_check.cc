@@ -1,5 +1,7 @@
 // Phases 4–6 of DesignSchedule (design_phases.h): the schedule of the current gains, every figure
 // recomputed from scratch at and between the samples, and the verdict.
+#include <optional>
+
 #include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
@@ -80,9 +82,14 @@ ClosedLoopFigures BetweenFigures(const DesignState& state, const GainSchedule& s
   ScheduleWorkspace workspace(schedule);
   ScheduleEvaluation evaluation(schedule);
   Evaluate(schedule, state.plan.between_times[i], &workspace, &evaluation);
-  return AnalyzeClosedLoop(state.between_nominal[i].linear, state.options.actuator,
-                           GainsOf(evaluation),
-                           state.options.synthesis.participation_min);
+  const Gains gains = GainsOf(evaluation);
+  if (std::optional<ClosedLoopFigures> known = state.between_figures.Find(i, gains)) {
+    return *std::move(known);
+  }
+  ClosedLoopFigures figures = AnalyzeClosedLoop(state.between_nominal[i].linear, state.options.actuator,
+                                                gains, state.options.synthesis.participation_min);
+  state.between_figures.Add(i, gains, figures);
+  return figures;
 }
 
 bool IntervalPasses(const DesignState& state, const GainSchedule& schedule, int k) {
