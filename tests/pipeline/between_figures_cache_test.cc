@@ -12,7 +12,9 @@
 namespace cdpm {
 namespace {
 
-Gains LeakGains(int N, double leak) { return Gains{Eigen::MatrixXd::Zero(N, N), Eigen::VectorXd::Constant(N, leak)}; }
+Gains LeakGains(int N, double leak) {
+  return Gains{Eigen::MatrixXd::Zero(N, N), Eigen::VectorXd::Constant(N, leak)};
+}
 
 TEST(BetweenFiguresCache, FindsOnlyTheSamePointAndTheSameBits) {
   detail::BetweenFiguresCache cache;
@@ -57,8 +59,9 @@ struct Design {
     for (int k = 0; k < 4; ++k) {
       state.results[k].status = SynthesisStatus::kConverged;
       state.results[k].gains = LeakGains(N, leaks[k]);
-      state.results[k].figures = AnalyzeClosedLoop(state.Linear(k), state.options.actuator,
-                                                   state.results[k].gains, state.options.synthesis.participation_min);
+      state.results[k].figures =
+          AnalyzeClosedLoop(state.Linear(k), state.options.actuator, state.results[k].gains,
+                            state.options.synthesis.participation_min);
     }
     detail::FillSchedule(&state);
     detail::Check(&state);

@@ -1,5 +1,6 @@
-// Two of Spectrum's kernels, which must keep its results bit for bit. It forms the mode shapes Δx = P x_p over the leading nonzero columns of P alone
-// (DisplacementColumns): the product must equal the full one bit for bit, at the shapes of the
+// Two of Spectrum's kernels, which must keep its results bit for bit. It forms the mode shapes
+// Δx = P x_p over the leading nonzero columns of P alone (DisplacementColumns): the product must
+// equal the full one bit for bit, at the shapes of the
 // reduced modal plants (222 dof, 27–39 kept modes: 54–78 columns, half of them zero) and around
 // the 128-column limit of Eigen's one-block product.
 #include <random>

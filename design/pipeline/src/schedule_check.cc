@@ -1,6 +1,8 @@
 // Phases 4–6 of DesignSchedule (design_phases.h): the schedule of the current gains, every figure
 // recomputed from scratch at and between the samples, and the verdict.
+#include <algorithm>
 #include <optional>
+#include <vector>
 
 #include "cdpm/design/closed_loop_criteria.h"
 #include "cdpm/design/number_format.h"
@@ -92,14 +94,27 @@ ClosedLoopFigures BetweenFigures(const DesignState& state, const GainSchedule& s
   return figures;
 }
 
+// The repair calls it serially, candidate after candidate: its points are analysed one per
+// thread, in order, and it stops after the first group with a failing point (the answer of a
+// point-by-point scan; at most threads − 1 points more).
 bool IntervalPasses(const DesignState& state, const GainSchedule& schedule, int k) {
   const SamplePlan& plan = state.plan;
+  std::vector<int> points;
   for (int i = 0; i < plan.num_between(); ++i) {
-    if (plan.interval_of[i] != k) continue;
-    if (!PointShortfall(BetweenFigures(state, schedule, i), state.Targets(),
-                        state.options.synthesis.participation_min)
-             .empty()) {
-      return false;
+    if (plan.interval_of[i] == k) points.push_back(i);
+  }
+  const int group = std::max(1, state.options.threads);
+  std::vector<ClosedLoopFigures> figures(points.size());
+  for (std::size_t first = 0; first < points.size(); first += group) {
+    const int size = static_cast<int>(std::min<std::size_t>(group, points.size() - first));
+    ParallelFor(size, group, [&](int j) {
+      figures[first + j] = BetweenFigures(state, schedule, points[first + j]);
+    });
+    for (int j = 0; j < size; ++j) {
+      if (!PointShortfall(figures[first + j], state.Targets(), state.options.synthesis.participation_min)
+               .empty()) {
+        return false;
+      }
     }
   }
   return true;
