@@ -1,5 +1,6 @@
 // Phases 4–6 of DesignSchedule (design_phases.h): the schedule of the current gains, every figure
-// recomputed from scratch at and between the samples, and the verdict.
+// recomputed at and between the samples (or kept from the same point with the same gains, bit for
+// bit), and the verdict.
 #include <algorithm>
 #include <optional>
 #include <vector>
