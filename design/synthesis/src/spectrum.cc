@@ -17,10 +17,37 @@ double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen:
   return EeParticipation(model, displacement);
 }
 
+int DisplacementColumns(const Eigen::MatrixXd& displacement) {
+  const int cols = static_cast<int>(displacement.cols());
+  // Eigen 3.4's column-major matrix-vector product sums the columns in order in one block below
+  // 128 columns, so trailing zero columns add exact zeros there: dropping them keeps every bit
+  // (tests/synthesis/spectrum_test.cc). At or above 128 columns it sums in blocks: keep them all.
+  if (cols >= 128) return cols;
+  int used = cols;
+  while (used > 0 && (displacement.col(used - 1).array() == 0.0).all()) --used;
+  return used;
+}
+
+Eigen::MatrixXcd SolveTransposed(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b) {
+  // PartialPivLU::compute and _solve_impl_transposed, step for step, less the matrix's L1 norm
+  // (for rcond(), unused here: n² complex magnitudes, ≈ 1/3 of the factorisation's time at the
+  // reduced models' 60–90 states).
+  Eigen::MatrixXcd lu = a;
+  Eigen::Transpositions<Eigen::Dynamic, Eigen::Dynamic, int> transpositions(a.rows());
+  int num_transpositions = 0;
+  Eigen::internal::partial_lu_inplace(lu, transpositions, num_transpositions);
+  Eigen::MatrixXcd x = lu.triangularView<Eigen::Upper>().transpose().solve(b);
+  lu.triangularView<Eigen::UnitLower>().transpose().solveInPlace(x);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
+  p = transpositions;
+  return p.transpose() * x;
+}
+
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
     : model_(model), plant_(std::move(plant)), actuator_(actuator) {
   rows_ = CommandRowsOf(plant_, actuator_);
   num_states_ = ClosedLoopStateCount(0, plant_.num_cables(), actuator_) + plant_.num_states();
+  displacement_cols_ = DisplacementColumns(plant_.displacement);
 }
 
 bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L) {
@@ -46,7 +73,7 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
     const double magnitude = std::abs(lambda(k));
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
     const Eigen::VectorXcd displacement =
-        plant_.displacement * vectors_.col(k).head(plant_.num_states());
+        plant_.displacement.leftCols(displacement_cols_) * vectors_.col(k).head(displacement_cols_);
     const double winch = actuator_.kind == ActuatorKind::kRate
                              ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
                                                                              plant_.num_cables()).norm()
@@ -66,10 +93,9 @@ void Spectrum::Sensitivities(const std::vector<int>& which,
   out->resize(which.size());
   if (which.empty()) return;
   // Rows u_k of V⁻¹ for the requested columns k: solve Vᵀ y = e_k.
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(vectors_);
   Eigen::MatrixXcd unit = Eigen::MatrixXcd::Zero(vectors_.rows(), which.size());
   for (size_t i = 0; i < which.size(); ++i) unit(modes_[which[i]].column, i) = 1.0;
-  const Eigen::MatrixXcd left = lu.transpose().solve(unit);  // column i = u_kᵀ
+  const Eigen::MatrixXcd left = SolveTransposed(vectors_, unit);  // column i = u_kᵀ
 
   Eigen::MatrixXcd i_gd, i_dg;  // (I + G D)⁻¹ (N × N), (I + D G)⁻¹ (m × m) (length)
   if (actuator_.kind == ActuatorKind::kLength) {

@@ -39,6 +39,15 @@ struct EigenvalueSensitivity {
 double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
                          double winch_norm);
 
+// How many leading columns of a plant's displacement map P the mode shapes Δx = P x_p need: below
+// 128 columns, those up to the last nonzero one (a product over them equals P x_p bit for bit);
+// otherwise all of them.
+int DisplacementColumns(const Eigen::MatrixXd& displacement);
+
+// The solution X of Aᵀ X = B for a square, invertible A: Eigen::PartialPivLU<MatrixXcd>(A)
+// .transpose().solve(B) bit for bit, without the L1 norm it computes for rcond().
+Eigen::MatrixXcd SolveTransposed(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b);
+
 class Spectrum final {
  public:
   // model: only its participation weights and ee_dof are read; it must outlive *this.
@@ -68,6 +77,9 @@ class Spectrum final {
   ActuatorModel actuator_;
   CommandRows rows_;
   int num_states_ = 0;
+  // The leading columns of plant_.displacement that are not all zero (a modal plant's velocity
+  // half is): the mode shapes are products over these alone.
+  int displacement_cols_ = 0;
   Eigen::MatrixXd a_cl_;
   Eigen::VectorXd balance_;  // A_cl = S A_b S⁻¹, S = diag(balance_)
   Eigen::MatrixXd K_T_;
