@@ -1,6 +1,5 @@
 #include "cdpm/design/trajectory.h"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -9,31 +8,10 @@
 #include "cdpm/runtime/input_error.h"
 #include "json/json_field.h"
 #include "orientation_curve.h"
+#include "trajectory_curve.h"
 
 namespace cdpm {
 namespace detail {
-
-class TrajectoryCurve {
- public:
-  TrajectoryCurve(std::string name, double duration, bool periodic)
-      : name_(std::move(name)), duration_(duration), periodic_(periodic) {}
-  virtual ~TrajectoryCurve() = default;
-  // t within [0, duration] (the caller wraps or clamps).
-  virtual TrajectoryPoint EvaluateInside(double t) const = 0;
-  // The type-specific fields of the file ("type", "radius", ...).
-  virtual nlohmann::json Fields() const = 0;
-  // A non-periodic curve that EvaluateInside may continue after its duration (else it rests).
-  virtual bool continues_after_end() const { return false; }
-
-  const std::string& name() const { return name_; }
-  double duration() const { return duration_; }
-  bool periodic() const { return periodic_; }
-
- private:
-  std::string name_;
-  double duration_;
-  bool periodic_;
-};
 
 namespace {
 
@@ -65,8 +43,6 @@ void RequireDuration(double x, const std::string& where) {
   RequireInRange(x, kLim.min_duration, kLim.max_duration, "s", where);
 }
 
-json VectorJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
 class CircleCurve final : public TrajectoryCurve {
  public:
   // ramp_time = 0: the periodic circle; > 0: the smooth start of Trajectory::RampedCircle.
@@ -89,7 +65,7 @@ class CircleCurve final : public TrajectoryCurve {
   }
 
   json Fields() const override {
-    json fields = {{"type", "circle"}, {"center", VectorJson(center_)}, {"radius", radius_},
+    json fields = {{"type", "circle"}, {"center", Vector3Json(center_)}, {"radius", radius_},
                    {"period", period_}, {"phase", phase_}};
     if (ramp_time_ > 0.0) fields["ramp_time"] = ramp_time_;
     return fields;
@@ -136,7 +112,7 @@ class HoldCurve final : public TrajectoryCurve {
   }
 
   json Fields() const override {
-    return {{"type", "hold"}, {"position", VectorJson(position_)}, {"duration", duration()}};
+    return {{"type", "hold"}, {"position", Vector3Json(position_)}, {"duration", duration()}};
   }
 
  private:
@@ -166,153 +142,12 @@ class LineCurve final : public TrajectoryCurve {
   }
 
   json Fields() const override {
-    return {{"type", "line"}, {"start", VectorJson(start_)}, {"end", VectorJson(end_)},
+    return {{"type", "line"}, {"start", Vector3Json(start_)}, {"end", Vector3Json(end_)},
             {"duration", duration()}};
   }
 
  private:
   Eigen::Vector3d start_, end_;
-};
-
-// Cubic spline per coordinate through (t_k, p_k), from the knot second derivatives M_k (the
-// classical moment form, e.g. de Boor, "A Practical Guide to Splines", ch. IV).
-class SplineCurve final : public TrajectoryCurve {
- public:
-  SplineCurve(std::string name, std::vector<double> times, std::vector<Eigen::Vector3d> points,
-              SplineEnd end)
-      : TrajectoryCurve(std::move(name), times.back(), end == SplineEnd::kPeriodic),
-        times_(std::move(times)), points_(std::move(points)), end_(end) {
-    const int segments = static_cast<int>(times_.size()) - 1;
-    const Eigen::MatrixXd moments = SolveMoments();  // (segments + 1) × 3
-    coefficients_.resize(segments);
-    for (int i = 0; i < segments; ++i) {
-      const double h = times_[i + 1] - times_[i];
-      const Eigen::Vector3d m0 = moments.row(i).transpose(), m1 = moments.row(i + 1).transpose();
-      Eigen::Matrix<double, 3, 4>& c = coefficients_[i];
-      c.col(0) = points_[i];
-      c.col(1) = (points_[i + 1] - points_[i]) / h - h * (2.0 * m0 + m1) / 6.0;
-      c.col(2) = 0.5 * m0;
-      c.col(3) = (m1 - m0) / (6.0 * h);
-    }
-  }
-
-  TrajectoryPoint EvaluateInside(double t) const override {
-    const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-    const int last = static_cast<int>(coefficients_.size()) - 1;
-    const int i = std::clamp(static_cast<int>(it - times_.begin()) - 1, 0, last);
-    const double u = t - times_[i];
-    const Eigen::Matrix<double, 3, 4>& c = coefficients_[i];
-    TrajectoryPoint point;
-    point.position = c.col(0) + u * (c.col(1) + u * (c.col(2) + u * c.col(3)));
-    point.velocity = c.col(1) + u * (2.0 * c.col(2) + 3.0 * u * c.col(3));
-    point.acceleration = 2.0 * c.col(2) + 6.0 * u * c.col(3);
-    return point;
-  }
-
-  json Fields() const override {
-    json waypoints = json::array();
-    for (std::size_t k = 0; k < times_.size(); ++k) {
-      waypoints.push_back({{"t", times_[k]}, {"p", VectorJson(points_[k])}});
-    }
-    return {{"type", "waypoints"}, {"end_condition", SplineEndName(end_)},
-            {"waypoints", std::move(waypoints)}};
-  }
-
- private:
-  // Continuity of ṗ at the knots: h_{k−1} M_{k−1} + 2 (h_{k−1} + h_k) M_k + h_k M_{k+1}
-  //   = 6 [(p_{k+1} − p_k)/h_k − (p_k − p_{k−1})/h_{k−1}], closed by the end condition.
-  Eigen::MatrixXd SolveMoments() const {
-    const int m = static_cast<int>(times_.size()) - 1;  // segments
-    const bool periodic = end_ == SplineEnd::kPeriodic;
-    const int unknowns = periodic ? m : m + 1;  // periodic: M_m = M_0
-    auto h = [&](int k) { return times_[k + 1] - times_[k]; };
-    auto slope = [&](int k) -> Eigen::RowVector3d { return (points_[k + 1] - points_[k]).transpose() / h(k); };
-    // The bands (sub, diag, sup); periodic rows wrap, their corner entries are h_{m−1}.
-    std::vector<double> sub(unknowns, 0.0), diag(unknowns, 0.0), sup(unknowns, 0.0);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
-    for (int k = 1; k < m; ++k) {
-      sub[k] = h(k - 1);
-      diag[k] = 2.0 * (h(k - 1) + h(k));
-      sup[k] = h(k);
-      rhs.row(k) = 6.0 * (slope(k) - slope(k - 1));
-    }
-    if (periodic) {  // the knot t_0 ≡ t_m, between segments m−1 and 0
-      diag[0] = 2.0 * (h(m - 1) + h(0));
-      sup[0] = h(0);
-      rhs.row(0) = 6.0 * (slope(0) - slope(m - 1));
-    } else if (end_ == SplineEnd::kNatural) {
-      diag[0] = 1.0;
-      diag[m] = 1.0;
-    } else {  // clamped, zero end velocities: ṗ(t_0) = slope_0 − h_0 (2 M_0 + M_1)/6 = 0, ...
-      diag[0] = 2.0 * h(0);
-      sup[0] = h(0);
-      rhs.row(0) = 6.0 * slope(0);
-      sub[m] = h(m - 1);
-      diag[m] = 2.0 * h(m - 1);
-      rhs.row(m) = -6.0 * slope(m - 1);
-    }
-    Eigen::Matrix2d a;  // periodic, m = 2: rows 0 and 1 of the wrapped system, entries summed
-    if (periodic && m == 2) a << diag[0], h(1) + h(0), h(0) + h(1), diag[1];
-    // O(n) in time and memory (thousands of waypoints): the system is tridiagonal, cyclic when
-    // periodic, and diagonally dominant for increasing times, so elimination needs no pivoting.
-    Eigen::MatrixXd moments(m + 1, 3);
-    if (periodic && m == 2) {
-      // Both neighbours of a knot are the other unknown: a dense 2 × 2 system.
-      moments.topRows(2) = a.inverse() * rhs;
-    } else if (periodic) {
-      moments.topRows(m) = SolveCyclicTridiagonal(sub, diag, sup, h(m - 1), rhs);
-    } else {
-      moments = SolveTridiagonal(sub, diag, sup, rhs);
-    }
-    if (periodic) moments.row(m) = moments.row(0);
-    return moments;
-  }
-
-  // Thomas algorithm for sub[k] x[k−1] + diag[k] x[k] + sup[k] x[k+1] = rhs[k] (sub[0], sup[n−1]
-  // unused), three right-hand sides at once.
-  static Eigen::MatrixXd SolveTridiagonal(const std::vector<double>& sub, const std::vector<double>& diag,
-                                          const std::vector<double>& sup, Eigen::MatrixXd rhs) {
-    const int n = static_cast<int>(diag.size());
-    std::vector<double> c(n);
-    double pivot = diag[0];
-    c[0] = n > 1 ? sup[0] / pivot : 0.0;
-    rhs.row(0) /= pivot;
-    for (int k = 1; k < n; ++k) {
-      pivot = diag[k] - sub[k] * c[k - 1];
-      c[k] = k + 1 < n ? sup[k] / pivot : 0.0;
-      rhs.row(k) = (rhs.row(k) - sub[k] * rhs.row(k - 1)) / pivot;
-    }
-    for (int k = n - 2; k >= 0; --k) rhs.row(k) -= c[k] * rhs.row(k + 1);
-    return rhs;
-  }
-
-  // The same with the corner entries A(0, n−1) = A(n−1, 0) = corner (Sherman–Morrison, as in
-  // Press et al., "Numerical Recipes", §2.7), n >= 3.
-  static Eigen::MatrixXd SolveCyclicTridiagonal(const std::vector<double>& sub, std::vector<double> diag,
-                                                const std::vector<double>& sup, double corner,
-                                                const Eigen::MatrixXd& rhs) {
-    const int n = static_cast<int>(diag.size());
-    const double gamma = -diag[0];
-    diag[0] -= gamma;
-    diag[n - 1] -= corner * corner / gamma;
-    const Eigen::MatrixXd x = SolveTridiagonal(sub, diag, sup, rhs);
-    Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, 1);
-    u(0, 0) = gamma;
-    u(n - 1, 0) = corner;
-    const Eigen::MatrixXd z = SolveTridiagonal(sub, diag, sup, u);
-    const double denominator = 1.0 + z(0, 0) + corner * z(n - 1, 0) / gamma;
-    Eigen::MatrixXd result = x;
-    for (int j = 0; j < 3; ++j) {
-      const double factor = (x(0, j) + corner * x(n - 1, j) / gamma) / denominator;
-      result.col(j) -= factor * z.col(0);
-    }
-    return result;
-  }
-
-  std::vector<double> times_;
-  std::vector<Eigen::Vector3d> points_;
-  SplineEnd end_;
-  std::vector<Eigen::Matrix<double, 3, 4>> coefficients_;  // columns: u⁰ … u³, u = t − t_k
 };
 
 }  // namespace
@@ -398,8 +233,7 @@ Trajectory Trajectory::Waypoints(std::vector<double> times, std::vector<Eigen::V
     detail::Fail(path + "[" + std::to_string(points.size() - 1) + "].p",
                  "a periodic spline must end at its first waypoint");
   }
-  return Trajectory(std::make_shared<detail::SplineCurve>(std::move(name), std::move(times),
-                                                          std::move(points), end));
+  return Trajectory(detail::MakeSplineCurve(std::move(name), std::move(times), std::move(points), end));
 }
 
 double Trajectory::duration() const { return curve_->duration(); }
@@ -439,6 +273,7 @@ const char* SplineEndName(SplineEnd end) {
     case SplineEnd::kClamped: return "clamped";
     case SplineEnd::kNatural: return "natural";
     case SplineEnd::kPeriodic: return "periodic";
+    case SplineEnd::kRest: return "rest";
   }
   return "?";
 }

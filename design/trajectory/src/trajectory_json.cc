@@ -48,7 +48,8 @@ void ReadWaypoints(const JsonField& list, const char* value_key, std::vector<dou
 }
 
 SplineEnd EndCondition(const JsonField& field) {
-  const std::string s = field.OneOf({"clamped", "natural", "periodic"});
+  const std::string s = field.OneOf({"clamped", "natural", "periodic", "rest"});
+  if (s == "rest") return SplineEnd::kRest;
   return s == "natural" ? SplineEnd::kNatural : s == "periodic" ? SplineEnd::kPeriodic : SplineEnd::kClamped;
 }
 

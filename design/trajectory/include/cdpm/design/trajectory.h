@@ -31,6 +31,10 @@ enum class SplineEnd {
   kClamped,   // zero velocity at the first and last waypoint (the default)
   kNatural,   // zero acceleration at the first and last waypoint
   kPeriodic,  // the last waypoint repeats the first; p, ṗ, p̈ continuous across the wrap
+  // Zero velocity and zero acceleration at the first and last waypoint: the first and last
+  // segments are quartics (one quintic, 10τ³ − 15τ⁴ + 6τ⁵, for two waypoints), so the curve is C²
+  // across the rest before and after, where a clamped spline's acceleration jumps.
+  kRest,
 };
 
 // The limits of every trajectory (docs/trajectory-format.md, "Limits"): the factories and the
@@ -79,7 +83,8 @@ class Trajectory final {
   static Trajectory Line(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double duration,
                          std::string name = "line", const std::string& where = "trajectory");
   // A cubic spline (C2) through `points` at strictly increasing `times` starting at 0, per
-  // coordinate. kPeriodic needs points.back() == points.front() and at least 3 points.
+  // coordinate (kRest: quartic end segments). kPeriodic needs points.back() == points.front() and
+  // at least 3 points.
   static Trajectory Waypoints(std::vector<double> times, std::vector<Eigen::Vector3d> points,
                               SplineEnd end = SplineEnd::kClamped, std::string name = "waypoints",
                               const std::string& where = "trajectory");
