@@ -14,10 +14,15 @@
 #include "cdpm/design/platform_linearization.h"
 #include "cdpm/design/platform_sag_ik.h"
 #include "cdpm/design/platform_statics.h"
+#include "cdpm/design/schedule_validation.h"
+#include "cdpm/design/trajectory_target.h"
 #include "cdpm/runtime/input_error.h"
 #include "cdpm/runtime/robot_description.h"
+#include "cdpm/runtime/schedule_interpolator.h"
 #include "command.h"
+#include "enum_choices.h"
 #include "option_limits.h"
+#include "schedule_context_flags.h"
 
 namespace cdpm::cli {
 namespace {
@@ -55,20 +60,108 @@ void PrintTable(const FeModel& model, const Eigen::Vector3d& p, IkMethod method,
 
 std::vector<double> ToVector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-// A version-2 robot (docs/model.md §9): massless or sag IK for the pose, FE equilibrium, modes.
-int RunPlatformModes(const ArgParser& parser, const RobotDescription& robot, const Eigen::Vector3d& p,
-                     IkMethod method) {
-  const Eigen::Vector3d orientation =
-      parser.Has("orientation") ? Eigen::Vector3d(parser.Numbers("orientation", 3, M_PI))
-                                : robot.platform->orientation;
-  if (!(orientation.norm() <= M_PI)) {
-    throw InputError("modes: --orientation: expected a rotation vector of angle <= pi rad, got angle " +
-                     std::to_string(orientation.norm()));
+// Where the modes are computed: the robot, the IK method and the desired motion (position, and a
+// platform's orientation with the inertial terms), from the flags or from a schedule at --s.
+struct ModesPoint {
+  RobotDescription robot;
+  IkMethod method = IkMethod::kMassless;
+  NominalTarget target;
+  Eigen::Vector3d orientation = Eigen::Vector3d::Zero();  // a platform's: the rotation vector of target.rotation
+  nlohmann::json schedule;  // with --schedule: {"file", "s", "trajectory", "notes"}; else null
+};
+
+// --schedule F --s S (docs/modes-command.md): the schedule's robot at its trajectory's pose at s
+// with the d'Alembert and inertial terms, the IK method of its design record (or --ik).
+ModesPoint PointFromSchedule(const ArgParser& parser) {
+  for (const char* flag : {"robot", "at", "orientation", "mass", "elements"}) {
+    if (parser.Given(flag)) {
+      throw InputError(std::string("modes: --") + flag + " is for a point without a schedule; the schedule "
+                       "carries its robot and its trajectory gives the pose at --s");
+    }
   }
-  const Eigen::Matrix3d R = RotationFromVector(orientation);
+  const std::string path = parser.String("schedule");
+  const std::string text = ReadScheduleFile(path);
+  const ValidationCheck fingerprint = CheckScheduleFingerprint(text, nullptr);
+  if (!fingerprint.passed) throw InputError("modes: " + path + ": " + fingerprint.detail);
+  const GainSchedule schedule = ParseGainSchedule(text, path);
+  const RunContext context = ContextFromSchedule(parser, &schedule);
+  const double s = parser.Number("s", -kOptionLimits.max_scheduling_value, kOptionLimits.max_scheduling_value, "s");
+  ScheduleWorkspace workspace(schedule);
+  ScheduleEvaluation evaluation(schedule);
+  Evaluate(schedule, s, &workspace, &evaluation, kScheduleEePosition);
+  if (evaluation.clamped) throw InputError("modes: --s " + parser.String("s") + " is outside the schedule's range");
+  ModesPoint point;
+  point.robot = schedule.data().robot;
+  point.method = context.ik;
+  point.target = TrajectoryTarget(context.trajectory, evaluation.s_used, point.robot);
+  point.orientation = RotationVector(point.target.rotation);
+  point.schedule = {{"file", path}, {"s", evaluation.s_used}, {"trajectory", DescribeTrajectory(context.trajectory)},
+                    {"notes", context.notes}};
+  return point;
+}
+
+// Without --schedule: the robot file (or the paper case) at --at (a platform at --orientation), at rest.
+ModesPoint PointFromFlags(const ArgParser& parser) {
+  if (parser.Given("s") || parser.Given("trajectory")) {
+    throw InputError(std::string("modes: --") + (parser.Given("s") ? "s" : "trajectory") + " needs --schedule");
+  }
+  ModesPoint point;
+  point.robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot")) : PaperRobot();
+  if (parser.Has("mass")) {
+    point.robot.mass_model = parser.Choice("mass", {"lumped", "consistent"}) == "lumped" ? MassModel::kLumped
+                                                                                         : MassModel::kConsistent;
+  }
+  if (parser.Has("elements")) {
+    point.robot.elements_per_cable = parser.Integer("elements", 1, kOptionLimits.max_elements);
+  }
+  point.target.position = parser.Numbers("at", 3, kOptionLimits.max_position);
+  if (parser.Has("ik")) point.method = kIkChoices.Parse(parser, "ik");
+  if (!point.robot.platform) {
+    if (parser.Has("orientation")) {
+      throw InputError("modes: --orientation: the robot has a point-mass EE (robot file version 1), "
+                       "no orientation");
+    }
+    return point;
+  }
+  point.orientation = parser.Has("orientation") ? Eigen::Vector3d(parser.Numbers("orientation", 3, M_PI))
+                                                : point.robot.platform->orientation;
+  if (!(point.orientation.norm() <= M_PI)) {
+    throw InputError("modes: --orientation: expected a rotation vector of angle <= pi rad, got angle " +
+                     std::to_string(point.orientation.norm()));
+  }
+  point.target.rotation = RotationFromVector(point.orientation);
+  return point;
+}
+
+// The schedule's line of the table: where along it, from which context.
+void PrintSchedulePoint(const ModesPoint& point) {
+  if (point.schedule.is_null()) return;
+  const NominalTarget& t = point.target;
+  std::printf("schedule %s at s = %.6g s (trajectory %s): a = (%.4g, %.4g, %.4g) m/s^2",
+              point.schedule["file"].get<std::string>().c_str(), point.schedule["s"].get<double>(),
+              point.schedule["trajectory"].get<std::string>().c_str(), t.acceleration.x(), t.acceleration.y(),
+              t.acceleration.z());
+  if (point.robot.platform) {
+    std::printf(", omega = (%.4g, %.4g, %.4g) rad/s, alpha = (%.4g, %.4g, %.4g) rad/s^2", t.angular_velocity.x(),
+                t.angular_velocity.y(), t.angular_velocity.z(), t.angular_acceleration.x(),
+                t.angular_acceleration.y(), t.angular_acceleration.z());
+  }
+  std::printf("\n");
+  for (const auto& note : point.schedule["notes"]) std::printf("note: %s\n", note.get<std::string>().c_str());
+}
+
+// A version-2 robot (docs/model.md §9): massless or sag IK for the pose, FE equilibrium, modes.
+int RunPlatformModes(const ArgParser& parser, const ModesPoint& point) {
+  const RobotDescription& robot = point.robot;
+  const Eigen::Vector3d& p = point.target.position;
+  const Eigen::Vector3d& orientation = point.orientation;
+  const IkMethod method = point.method;
+  const Eigen::Matrix3d& R = point.target.rotation;
+  const PlatformMotion motion{point.target.acceleration, point.target.angular_velocity,
+                              point.target.angular_acceleration};
   const PlatformModel model(robot);
-  const PlatformIkResult ik =
-      method == IkMethod::kSag ? SolvePlatformSagIk(model, p, R) : SolvePlatformMasslessIk(model, p, R);
+  const PlatformIkResult ik = method == IkMethod::kSag ? SolvePlatformSagIk(model, p, R, motion)
+                                                       : SolvePlatformMasslessIk(model, p, R, motion);
   const PlatformEquilibrium& eq = ik.equilibrium;
   const PlatformIkCertificate& cert = ik.certificate;
   const Modes modes = ComputeModes(LinearizePlatform(model, eq));
@@ -100,6 +193,7 @@ int RunPlatformModes(const ArgParser& parser, const RobotDescription& robot, con
         {"frequencies_hz", ToVector(modes.frequencies_hz)},
         {"ee_participation", ToVector(modes.ee_participation)},
         {"ee_participation_rotational", ToVector(modes.ee_participation_rotational)}};
+    if (!point.schedule.is_null()) out["schedule"] = point.schedule;
     if (method == IkMethod::kSag) {
       out["ik_certificate"].update({{"lower_bounds", ToVector(cert.lower_bounds)},
                                     {"raised_lower_bounds", cert.raised_lower_bounds},
@@ -110,6 +204,7 @@ int RunPlatformModes(const ArgParser& parser, const RobotDescription& robot, con
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
+  PrintSchedulePoint(point);
   std::printf("robot %s (%s): N = %d cables, n = %d elements, %s mass, rigid platform "
               "m = %.6g kg, ndof = %d\n",
               robot.name.empty() ? "(unnamed)" : robot.name.c_str(), RobotFingerprint(robot).c_str(),
@@ -149,29 +244,25 @@ int RunModes(const std::vector<std::string>& args) {
   parser.AddOption("orientation", "RX,RY,RZ",
                    "rigid platform only: its orientation, a rotation vector [rad]; default: the "
                    "robot's nominal");
-  parser.AddOption("ik", "METHOD", "massless (the seed's) | sag (EE exactly at the point)", "massless");
+  parser.AddOption("ik", "METHOD",
+                   "massless (the seed's) | sag (EE exactly at the point); default: massless, with\n"
+                   "--schedule the schedule's design.ik");
   parser.AddOption("mass", "MODEL", "lumped | consistent; default: the robot's mass_model");
   parser.AddOption("elements", "n", "elements per cable; default: the robot's elements_per_cable");
+  parser.AddOption("schedule", "FILE",
+                   "a gain schedule: its robot at its trajectory's pose at --s, with the inertial terms");
+  parser.AddOption("s", "S", "with --schedule: the scheduling value [s]", "0");
+  parser.AddOption("trajectory", "FILE", "with --schedule: the trajectory (default the schedule's design.trajectory)");
   parser.AddFlag("json", "print one JSON object instead of the table");
   if (!parser.Parse(args)) return 0;
 
-  RobotDescription robot = parser.Has("robot") ? LoadRobotFile(parser.String("robot")) : PaperRobot();
-  if (parser.Has("mass")) {
-    robot.mass_model = parser.Choice("mass", {"lumped", "consistent"}) == "lumped" ? MassModel::kLumped
-                                                                                   : MassModel::kConsistent;
-  }
-  if (parser.Has("elements")) robot.elements_per_cable = parser.Integer("elements", 1, kOptionLimits.max_elements);
-  const Eigen::Vector3d p = parser.Numbers("at", 3, kOptionLimits.max_position);
-  const IkMethod method =
-      parser.Choice("ik", {"massless", "sag"}) == "massless" ? IkMethod::kMassless : IkMethod::kSag;
-
-  if (robot.platform) return RunPlatformModes(parser, robot, p, method);
-  if (parser.Has("orientation")) {
-    throw InputError("modes: --orientation: the robot has a point-mass EE (robot file version 1), "
-                     "no orientation");
-  }
+  const ModesPoint point = parser.Has("schedule") ? PointFromSchedule(parser) : PointFromFlags(parser);
+  if (point.robot.platform) return RunPlatformModes(parser, point);
+  const RobotDescription& robot = point.robot;
+  const Eigen::Vector3d& p = point.target.position;
+  const IkMethod method = point.method;
   const FeModel model(robot);  // validates (e.g. --elements with a weightless cable)
-  const IkResult ik = SolveInverseKinematicsCertified(model, p, Eigen::Vector3d::Zero(), method);
+  const IkResult ik = SolveInverseKinematicsCertified(model, p, point.target.acceleration, method);
   const Equilibrium& eq = ik.equilibrium;
   const IkCertificate& cert = ik.certificate;
   const Modes modes = ComputeModes(Linearize(model, eq));
@@ -188,7 +279,7 @@ int RunModes(const std::vector<std::string>& args) {
   }
 
   if (parser.Flag("json")) {
-    const nlohmann::json out = {
+    nlohmann::json out = {
         {"robot", robot.name},
         {"fingerprint", RobotFingerprint(robot)},
         {"at", {p.x(), p.y(), p.z()}},
@@ -221,8 +312,10 @@ int RunModes(const std::vector<std::string>& args) {
           {"continuation_steps", cert.continuation_steps}}},
         {"frequencies_hz", ToVector(modes.frequencies_hz)},
         {"ee_participation", ToVector(modes.ee_participation)}};
+    if (!point.schedule.is_null()) out["schedule"] = point.schedule;
     std::printf("%s\n", out.dump(2).c_str());
   } else {
+    PrintSchedulePoint(point);
     PrintTable(model, p, method, eq, cert, modes);
   }
   return 0;
