@@ -103,7 +103,8 @@ int RunReport(const std::vector<std::string>& args) {
   parser.AddOption("examples", "FILES",
                    "comma-separated schedules of example robots, a section each (validated as `validate` "
                    "does, with --duration); none: no such section",
-                   stored + "three-cable.json," + stored + "redundant-eight.json," + stored + "long-span.json");
+                   stored + "three-cable.json," + stored + "redundant-eight.json," + stored + "long-span.json," + stored +
+                       "cogiro.json");
   parser.AddFlag("paper-synthesis",
                  "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
   parser.AddOption("scenario-duration", "S",
@@ -266,7 +267,10 @@ int RunReport(const std::vector<std::string>& args) {
     ValidationOptions validation;
     validation.simulation_duration = duration;
     validation.threads = 0;
-    in.robots.push_back(StudyStoredSchedule(path, validation));
+    // A rigid platform's robustness variants cost minutes (222 dof, 5 variants): `validate` runs them.
+    ValidationOptions platform = validation;
+    platform.robustness = false;
+    in.robots.push_back(StudyStoredSchedule(path, validation, platform));
   }
   if (!in.robots.empty()) in.timings_s.push_back({"example robots: validation", Since(examples_start)});
   for (const auto& f : our_failures) in.notes.push_back("Our synthesis reported: " + f);

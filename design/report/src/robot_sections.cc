@@ -6,6 +6,7 @@
 
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/svg_plot.h"
+#include "platform_section.h"
 
 namespace cdpm::detail {
 namespace {
@@ -69,7 +70,10 @@ void RenderRobotSections(const std::vector<RobotStudy>& robots, int plot_width, 
     doc->Paragraph("Schedule " + r.schedule_source + ": " + r.description + ". Targets: pi_min = " +
                    Figure(r.participation_min, 4) + ", sigma_min = " + Figure(r.decay_min, 4) +
                    " 1/s, zeta >= " + Figure(r.damping_target, 4) + ". Validation: " +
-                   (Passed(r) ? "every check passes." : "FAILED (table below)."));
+                   (Passed(r) ? "every check passes." : "FAILED (table below).") +
+                   (r.robustness ? "" : " The robustness variants are not run in this report for a rigid platform "
+                                        "(`cdpm-design validate --schedule " + r.schedule_source + "` runs them)."));
+    if (r.platform) RenderPlatformSection(*r.platform, r.robot_name, r.participation_min, doc);
     doc->Figure(RenderSvgLinePlot(ScanPlot(r, "Min EE damping along the trajectory", "min EE zeta", "",
                                            r.scan.min_ee_damping, r.damping_target, plot_width)),
                 r.robot_name + ": min zeta over the EE modes at every sample and between samples");
@@ -104,7 +108,7 @@ nlohmann::json RobotSectionsJson(const std::vector<RobotStudy>& robots) {
     const Eigen::Vector3d with = ResidualWithSchedule(r), without = ResidualWithoutControl(r);
     nlohmann::json reduction = nlohmann::json::array();
     for (int i = 0; i < 3; ++i) reduction.push_back(number(Reduction(without[i], with[i])));
-    out.push_back({{"robot", r.robot_name},
+    nlohmann::json entry = {{"robot", r.robot_name},
                    {"schedule", r.schedule_source},
                    {"error", r.error.empty() ? nlohmann::json() : nlohmann::json(r.error)},
                    {"participation_min", r.participation_min},
@@ -114,7 +118,9 @@ nlohmann::json RobotSectionsJson(const std::vector<RobotStudy>& robots) {
                    {"residual_rms_mm_no_control", {number(without[0]), number(without[1]), number(without[2])}},
                    {"residual_rms_mm_schedule", {number(with[0]), number(with[1]), number(with[2])}},
                    {"residual_reduction_percent", reduction},
-                   {"validation", {{"passed", Passed(r)}, {"failed", failed}}}});
+                   {"validation", {{"passed", Passed(r)}, {"failed", failed}, {"robustness_run", r.robustness}}}};
+    if (r.platform) entry["platform"] = PlatformSectionJson(*r.platform);
+    out.push_back(std::move(entry));
   }
   return out;
 }

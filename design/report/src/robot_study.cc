@@ -24,7 +24,7 @@ Eigen::Vector3d ResidualFigure(const RobotStudy& study, bool with_schedule) {
 
 std::string Describe(const ScheduleData& data, const ScheduleContext& context) {
   const RobotDescription& r = data.robot;
-  std::string text = std::to_string(r.num_cables()) + " cables, m = " + FormatSignificant(r.ee_mass, 4) +
+  std::string text = std::to_string(r.num_cables()) + (r.platform ? " cables, rigid platform m = " : " cables, m = ") + FormatSignificant(r.ee_mass, 4) +
                      " kg, n = " + std::to_string(r.elements_per_cable) + " elements per cable, tension limits [" +
                      FormatSignificant(r.tension_min, 4) + ", " + FormatSignificant(r.tension_max, 4) +
                      "] N; trajectory " + context.trajectory.name() + " (" +
@@ -39,7 +39,8 @@ std::string Describe(const ScheduleData& data, const ScheduleContext& context) {
 Eigen::Vector3d ResidualWithSchedule(const RobotStudy& study) { return ResidualFigure(study, true); }
 Eigen::Vector3d ResidualWithoutControl(const RobotStudy& study) { return ResidualFigure(study, false); }
 
-RobotStudy StudyStoredSchedule(const std::string& path, const ValidationOptions& options) {
+RobotStudy StudyStoredSchedule(const std::string& path, const ValidationOptions& options,
+                               const std::optional<ValidationOptions>& platform_options) {
   RobotStudy study;
   study.schedule_source = path;
   if (!std::filesystem::exists(path)) {
@@ -52,7 +53,11 @@ RobotStudy StudyStoredSchedule(const std::string& path, const ValidationOptions&
     const ValidationCheck fingerprint = CheckScheduleFingerprint(text, nullptr);
     const GainSchedule schedule = ParseGainSchedule(text, path);
     study.robot_name = schedule.data().robot.name;
-    ValidationReport report = ValidateSchedule(schedule, options);
+    const bool platform = schedule.data().robot.platform.has_value();
+    const ValidationOptions& used = platform && platform_options ? *platform_options : options;
+    ValidationReport report = ValidateSchedule(schedule, used);
+    study.robustness = used.robustness;
+    if (platform) study.platform = StudyPlatformSchedule(schedule, report);
     study.description = Describe(schedule.data(), report.context);
     study.participation_min = report.context.targets.participation_min;
     study.decay_min = report.context.targets.min_ee_decay;

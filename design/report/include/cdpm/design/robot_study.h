@@ -1,11 +1,13 @@
 #pragma once
 // The report's section for an example robot beyond the seed (docs/report-command.md): its stored
 // schedule validated as `cdpm-design validate` does, and the figures the section shows.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "cdpm/design/platform_study.h"
 #include "cdpm/design/schedule_validation.h"
 
 namespace cdpm {
@@ -19,6 +21,8 @@ struct RobotStudy {
   double damping_target = 0.0;     // ζ limit of the validation [-]
   ScheduleScan scan;                        // ζ, σ at and between samples
   std::vector<ValidationCheck> validation;  // every check of the validation
+  bool robustness = true;                   // the robustness variants were run
+  std::optional<PlatformStudy> platform;    // a rigid platform's figures (robot version 2)
   std::string error;  // why there are no figures (the file could not be read or validated)
 };
 
@@ -29,8 +33,10 @@ Eigen::Vector3d ResidualWithSchedule(const RobotStudy& study);
 Eigen::Vector3d ResidualWithoutControl(const RobotStudy& study);
 
 // Reads the schedule at `path` (its own robot: only its integrity is checked), validates it with
-// `options` (closed loop at and between samples, robustness, simulation). Never throws for the
-// schedule's own faults: an unreadable or invalid file gives a study whose `error` says why.
-RobotStudy StudyStoredSchedule(const std::string& path, const ValidationOptions& options);
+// `options` (closed loop at and between samples, robustness, simulation), a rigid platform's with
+// `platform_options` (default: `options`) and its PlatformStudy. Never throws for the schedule's
+// own faults: an unreadable or invalid file gives a study whose `error` says why.
+RobotStudy StudyStoredSchedule(const std::string& path, const ValidationOptions& options,
+                               const std::optional<ValidationOptions>& platform_options = std::nullopt);
 
 }  // namespace cdpm
