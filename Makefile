@@ -48,10 +48,13 @@ schedules: build
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
 	$(CDPM) synthesize --workspace --out schedules/paper-workspace.json
-# The rigid platforms (issue 14 §7): cogiro's trajectory end does not reach the damping target 0.5
-# (README "Beyond the seed"), so its floor is below the measured best.
+# The rigid platforms (issue 14 §7): cogiro's tour starts and stops at rest with zero acceleration
+# ("rest" ends, docs/trajectory-format.md) and reaches the damping target 0.5 at every sample and
+# between (measured best 0.646); 31 samples (every 2/3 s) put the tour's waypoints (t = 0, 6, 12,
+# 20 s, where its jerk steps) on the sample grid and keep the interpolated lengths within 0.3 mm.
+# The goal is pinned: the default goal of trajectory schedules may change.
 	$(CDPM) synthesize --robot examples/robots/cogiro.json --trajectory examples/trajectories/cogiro-tour.json \
-	  --samples 20 --damping-target 0.05 --out schedules/cogiro.json
+	  --samples 31 --damping-target 0.5 --goal max-damping --out schedules/cogiro.json
 # fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
 #   $(CDPM) synthesize --robot examples/robots/fast-cabin.json \
 #     --trajectory examples/trajectories/fast-cap-scan.json --samples 6 --damping-target 0.5 --out /tmp/fast-cabin.json

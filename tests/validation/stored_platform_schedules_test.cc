@@ -1,11 +1,12 @@
 // The stored schedule of the rigid-platform example (schedules/cogiro.json; `make schedules`;
-// fast-cabin has none, its synthesis fails): designed again with the Makefile's options it
-// comes out the same bit for bit (the stored file is what the code makes), and the validation's
-// linear checks pass on the stored file except the one named below (fingerprint; at every sample and the design's points
-// between samples a fresh platform sag IK and linearisation, the runtime's interpolated gains and
-// nominal lengths: strict stability, the damping and decay targets, the recorded figures; the
-// robustness variants are not run here: docs/validate-command.md; the platform's simulation with
-// and without the schedule is).
+// fast-cabin has none, its synthesis fails): designed again with the Makefile's options it comes
+// out the same bit for bit (the stored file is what the code makes), and it passes every check of
+// the validation over the tour and 20 s at rest (fingerprint; at every sample and the design's
+// points between samples a fresh platform sag IK and linearisation, the runtime's interpolated
+// gains and nominal lengths: strict stability, the damping and decay targets, the recorded
+// figures; the platform's simulation with and without the schedule). The robustness variants are
+// not run here (docs/validate-command.md; on cogiro they fail where the platform's equilibrium
+// solver does not converge: README "Beyond the seed").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,25 +24,20 @@ namespace cdpm {
 namespace {
 
 // One line of the Makefile's `schedules` target: robot and schedule file names, trajectory,
-// --samples and --damping-target; and the checks known to fail, if any (README "Beyond the
-// seed": its value is printed, every other check is required).
+// --samples, --damping-target and --goal (pinned there).
 struct PlatformExample {
   const char* robot;
   const char* trajectory;
   int samples;
   double damping_target;
-  std::vector<std::string> known_failures;
+  SynthesisGoal goal;
 };
 
 const PlatformExample kPlatformExamples[] = {
-    // cogiro-tour is a clamped spline: it starts and stops with a jump in acceleration, which the
-    // schedule's natural-end spline of L(s) does not follow within 1 mm near the ends (29.5 mm at
-    // s = 0.42 s). The scheduled run commands those lengths, so its EE error is tens of mm where the
-    // uncontrolled run (the IK's own lengths) stays under 1 mm: the residual checks fail too.
-    // Refining the samples there (sample_refinement.cc) gives a design unstable between samples.
-    {"cogiro", "cogiro-tour", 20, 0.05,
-     {"nominal.lengths_interpolated", "simulation.residual_vibration_rms_x", "simulation.residual_vibration_rms_y",
-      "simulation.residual_vibration_rms_z"}}};
+    // cogiro-tour starts and stops at rest with zero acceleration ("rest" ends): with the clamped
+    // ends it had, the schedule's natural-end spline of L(s) missed the IK by 29.4 mm at s = 0.42 s
+    // and the scheduled run followed those lengths (docs/trajectory-format.md, "Rest ends").
+    {"cogiro", "cogiro-tour", 31, 0.5, SynthesisGoal::kMaxDamping}};
 // fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed").
 
 void PrintTo(const PlatformExample& e, std::ostream* os) { *os << e.robot; }
@@ -58,6 +54,7 @@ TEST_P(StoredPlatformSchedule, IsWhatTheCodeMakes) {
   options.samples = e.samples;
   options.threads = 2;
   options.synthesis.damping_target = e.damping_target;
+  options.synthesis.goal = e.goal;
   options.derive_participation_min = options.derive_decay_min = true;  // as the command does
   options.date = stored.data().provenance.date;
   const ScheduleDesign design =
@@ -69,7 +66,7 @@ TEST_P(StoredPlatformSchedule, IsWhatTheCodeMakes) {
       << "regenerate with `make schedules`";
 }
 
-TEST_P(StoredPlatformSchedule, PassesValidateButTheKnownChecks) {
+TEST_P(StoredPlatformSchedule, PassesEveryCheckOfValidate) {
   const std::string path = StoredPath(GetParam());
   const std::string text = ReadScheduleFile(path);
   const RobotDescription robot = LoadRobotFile(Source(std::string("examples/robots/") + GetParam().robot + ".json"));
@@ -81,15 +78,16 @@ TEST_P(StoredPlatformSchedule, PassesValidateButTheKnownChecks) {
   options.robustness = false;
   options.simulate = true;  // the platform's Newton–Euler simulation, with and without the schedule
   options.threads = 2;
+  // The tour and 20 s at rest after it (`validate --duration 40`): the residual checks compare the
+  // second half of the run. Over the tour alone (the default, 20 s) that half is still moving and
+  // both runs' errors are tens of micrometres (no control 0.016 / 0.011 / 0.017 mm RMS, with the
+  // schedule 0.017 / 0.035 / 0.058 mm: the interpolated lengths' 0.05 mm and the quasi-static
+  // tension reference, not vibration), so those three checks fail there (README "Beyond the seed").
+  options.simulation_duration = 40.0;
   const ValidationReport report = ValidateSchedule(schedule, options);
   for (const ValidationCheck& c : report.checks) {
-    const std::vector<std::string>& known = GetParam().known_failures;
-    if (std::find(known.begin(), known.end(), c.name) != known.end()) {
-      std::printf("%s: %s = %.4g %s (limit %.4g; known): %s\n", GetParam().robot, c.name.c_str(), c.value,
-                  c.unit.c_str(), c.limit, c.detail.c_str());
-      continue;
-    }
-    EXPECT_TRUE(c.passed) << c.name << ": " << c.value << " " << c.detail;
+    EXPECT_TRUE(c.passed) << c.name << ": " << c.value << " " << c.unit << " (limit " << c.limit << ") " << c.detail;
+    std::printf("%s: %s = %.4g %s (limit %.4g)\n", GetParam().robot, c.name.c_str(), c.value, c.unit.c_str(), c.limit);
   }
   std::vector<std::string> names;
   for (const ValidationCheck& c : report.checks) names.push_back(c.name);
@@ -100,13 +98,9 @@ TEST_P(StoredPlatformSchedule, PassesValidateButTheKnownChecks) {
   for (const std::string& note : report.context.notes) std::printf("%s: note: %s\n", GetParam().robot, note.c_str());
   double least = 1.0;
   for (const ScheduleSample& sample : schedule.data().samples) least = std::min(least, sample.min_ee_damping);
-  // Issue 14 §7: every sample's platform modes zeta >= 0.5, where the design reaches it (its damping
-  // target says so); cogiro's trajectory end does not (README "Beyond the seed"): printed.
-  if (GetParam().damping_target >= 0.5) {
-    EXPECT_GE(least, 0.5) << "issue 14 §7: every sample's platform modes zeta >= 0.5";
-  } else {
-    std::printf("%s: least min EE zeta over the samples %.4f\n", GetParam().robot, least);
-  }
+  // Issue 14 §7: every sample's platform modes zeta >= 0.5.
+  EXPECT_GE(least, 0.5) << "issue 14 §7: every sample's platform modes zeta >= 0.5";
+  EXPECT_GE(GetParam().damping_target, 0.5) << "the validation's damping check holds the target between samples";
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, StoredPlatformSchedule, ::testing::ValuesIn(kPlatformExamples),

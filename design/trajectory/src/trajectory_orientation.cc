@@ -10,6 +10,7 @@
 #include "cdpm/runtime/robot_description.h"
 #include "json/json_field.h"
 #include "orientation_curve.h"
+#include "trajectory_curve.h"
 
 namespace cdpm {
 namespace {
@@ -63,8 +64,6 @@ void RequireRotationVector(const Eigen::Vector3d& phi, const std::string& where)
   }
 }
 
-nlohmann::json VectorJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-
 }  // namespace
 
 Eigen::Matrix3d LeftJacobianSo3(const Eigen::Vector3d& phi, const Eigen::Vector3d& phi_dot,
@@ -101,10 +100,10 @@ OrientationPoint OrientationCurve::Evaluate(double t) const {
 }
 
 nlohmann::json OrientationCurve::Fields() const {
-  if (!spline_) return {{"rotation_vector", VectorJson(constant_)}};
+  if (!spline_) return {{"rotation_vector", Vector3Json(constant_)}};
   nlohmann::json waypoints = nlohmann::json::array();
   for (std::size_t k = 0; k < times_.size(); ++k) {
-    waypoints.push_back({{"t", times_[k]}, {"rotation_vector", VectorJson(points_[k])}});
+    waypoints.push_back({{"t", times_[k]}, {"rotation_vector", Vector3Json(points_[k])}});
   }
   return {{"end_condition", SplineEndName(end_)}, {"waypoints", std::move(waypoints)}};
 }
