@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cdpm/design/heap_reuse.h"
 #include "command.h"
 
 namespace cdpm::cli {
@@ -31,6 +32,7 @@ int PrintHelp() {
 
 int main(int argc, char** argv) {
   using cdpm::cli::Commands;
+  cdpm::KeepFreedHeapMemoryForReuse();  // before any worker thread exists
   if (argc < 2) {
     cdpm::cli::PrintHelp();
     return 2;
