@@ -137,10 +137,8 @@ bool RealEigenSolver::Schur(const Eigen::MatrixXd& a, bool compute_u) {
     if (compute_u) u_.setIdentity(size, size);
     return true;
   }
-  hessenberg_.compute(a / scale);
-  work_.resize(size);
-  if (compute_u) hessenberg_.matrixQ().evalTo(u_, work_);
-  t_ = hessenberg_.matrixH();
+  t_ = a / scale;
+  hessenberg_.Compute(&t_, compute_u ? &u_ : nullptr);  // Eigen's H and Q, bit for bit
 
   const Index max_iterations = 40 * size;  // Eigen's m_maxIterationsPerRow × rows
   Index iu = size - 1;

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "hessenberg_reduction.h"
+
 namespace cdpm::detail {
 
 class RealEigenSolver final {
@@ -32,7 +34,7 @@ class RealEigenSolver final {
                        Eigen::Index& im, Eigen::Vector3d& first) const;
   void BackSubstitute();
 
-  Eigen::HessenbergDecomposition<Eigen::MatrixXd> hessenberg_;
+  HessenbergReduction hessenberg_;
   Eigen::MatrixXd t_;  // the real Schur form (then the eigenvectors of T, back-substituted)
   Eigen::MatrixXd u_;  // the Schur vectors (then the eigenvectors, unnormalised)
   Eigen::VectorXd work_;
