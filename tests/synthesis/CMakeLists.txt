@@ -7,4 +7,5 @@ target_include_directories(sensor_set_test PRIVATE ${PROJECT_SOURCE_DIR}/design/
 target_link_libraries(sensor_recovery_test PRIVATE cdpm::trajectory)
 target_include_directories(real_eigen_solver_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(hessenberg_reduction_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
+target_include_directories(spectrum_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(lazy_derivatives_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)

@@ -39,6 +39,11 @@ struct EigenvalueSensitivity {
 double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen::VectorXcd>& displacement,
                          double winch_norm);
 
+// *out = P v (P real, v: P.cols() complex entries) with the values of Eigen's `P * v` for finite
+// v, bit for bit, without a complex product per entry. work: resized to 4 P.rows().
+void ProductWithComplex(const Eigen::MatrixXd& P, const std::complex<double>* v,
+                        Eigen::VectorXcd* out, Eigen::VectorXd* work);
+
 class Spectrum final {
  public:
   // model: only its participation weights and ee_dof are read; it must outlive *this.
@@ -75,6 +80,8 @@ class Spectrum final {
   bool decomposed_ = false;  // K_T_, K_L_ are those of the current results
   RealEigenSolver solver_;
   Eigen::MatrixXcd vectors_;
+  Eigen::VectorXcd displacement_;  // one mode's Δx, kept between modes and calls
+  Eigen::VectorXd work_;
   std::vector<SpectrumMode> modes_;
   double spectral_abscissa_ = 0.0;
   int decompositions_ = 0;
