@@ -15,11 +15,19 @@ namespace {
 
 using Eigen::Index;
 
+// An AVX2 copy of a kernel where the CPU has AVX2, chosen at load time (the build stays baseline
+// x86-64). FMA is not enabled by it: each lane does the same IEEE operations as scalar code.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define CDPM_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define CDPM_AVX2_CLONE
+#endif
+
 // Eigen's applyHouseholderOnTheLeft of I − τ [1; e] [1; e]ᵀ on rows [r0, r0 + rows) and columns
 // [c0, c1) of the column-major m (e: rows − 1 entries; te: room for as many). Per column:
 // t = Σ e_j x_j as Eigen's row-major gemv sums it (even and odd terms in two lanes, the lanes
 // added, then the odd count's last term), t += x_0, x_0 −= τ t, x_j −= t (τ e_j).
-void ReflectLeft(Eigen::MatrixXd* m, Index r0, Index rows, Index c0, Index c1, const double* e,
+CDPM_AVX2_CLONE void ReflectLeft(Eigen::MatrixXd* m, Index r0, Index rows, Index c0, Index c1, const double* e,
                  double tau, double* te) {
   const Index ld = m->rows();
   if (rows == 1) {
@@ -51,7 +59,7 @@ void ReflectLeft(Eigen::MatrixXd* m, Index r0, Index rows, Index c0, Index c1, c
 // [c0, c0 + cols) (e: cols − 1 entries). Per row: t = Σ x_j e_j summed in order as Eigen's
 // column-major gemv does (in blocks of 16 or 4 columns from 128 columns on, each block's sum
 // added to the total), t += x_0, x_0 −= τ t, x_j −= e_j (τ t). work: room for 2 rows entries.
-void ReflectRight(Eigen::MatrixXd* m, Index rows, Index c0, Index cols, const double* e,
+CDPM_AVX2_CLONE void ReflectRight(Eigen::MatrixXd* m, Index rows, Index c0, Index cols, const double* e,
                   double tau, double* work) {
   const Index ld = m->rows();
   double* x0 = m->data() + c0 * ld;
