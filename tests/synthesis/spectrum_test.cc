@@ -16,7 +16,6 @@ TEST(SpectrumTest, ProductWithComplexMatchesEigenBitForBit) {
   std::mt19937 rng(20261222);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Eigen::VectorXcd out;
-  Eigen::VectorXd work;
   // Sizes across Eigen's paths: the paper's modal plant (51 x 26) and full plant (51 x 102),
   // odd row counts, column blocks from 128 columns on (16, or 4 for a row stride >= 4000).
   for (auto [rows, cols] : {std::pair{51, 26}, {51, 102}, {1, 1}, {7, 3}, {51, 127}, {51, 128},
@@ -27,7 +26,7 @@ TEST(SpectrumTest, ProductWithComplexMatchesEigenBitForBit) {
         cols, [&] { return std::complex<double>(uniform(rng), uniform(rng)); });
     v(0) = std::complex<double>(v(0).real(), 0.0);  // a real entry, as a real mode has
     const Eigen::VectorXcd expected = P * v;
-    detail::ProductWithComplex(P, v.data(), &out, &work);
+    detail::ProductWithComplex(P, v.data(), &out);
     ASSERT_EQ(out.size(), expected.size());
     for (Eigen::Index i = 0; i < rows; ++i) {
       ASSERT_EQ(std::memcmp(&expected(i), &out(i), sizeof(out(i))), 0)

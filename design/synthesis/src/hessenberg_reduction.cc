@@ -10,18 +10,12 @@
 
 #include <Eigen/Householder>
 
+#include "avx2_clone.h"
+
 namespace cdpm::detail {
 namespace {
 
 using Eigen::Index;
-
-// An AVX2 copy of a kernel where the CPU has AVX2, chosen at load time (the build stays baseline
-// x86-64). FMA is not enabled by it: each lane does the same IEEE operations as scalar code.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define CDPM_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
-#else
-#define CDPM_AVX2_CLONE
-#endif
 
 // Eigen's applyHouseholderOnTheLeft of I − τ [1; e] [1; e]ᵀ on rows [r0, r0 + rows) and columns
 // [c0, c1) of the column-major m (e: rows − 1 entries; te: room for as many). Per column:

@@ -7,6 +7,7 @@
 #include "cdpm/design/ee_participation.h"
 #include "cdpm/design/same_bits.h"
 #include "cdpm/runtime/demand.h"
+#include "avx2_clone.h"
 #include "matrix_balancing.h"
 
 namespace cdpm::detail {
@@ -20,35 +21,41 @@ double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen:
 // Eigen's real-by-complex gemv sums each of the real and imaginary parts in column order (from
 // 128 columns on, in blocks of 16 or 4 columns whose sums are added up), then adds the sum to a
 // zeroed result; its final product by α = 1 + 0i changes no finite value. Done here in real
-// arithmetic, in one pass per column over contiguous rows.
-void ProductWithComplex(const Eigen::MatrixXd& P, const std::complex<double>* v,
-                        Eigen::VectorXcd* out, Eigen::VectorXd* work) {
+// arithmetic, four rows at a time (one lane each, the sums in registers).
+CDPM_AVX2_CLONE void ProductWithComplex(const Eigen::MatrixXd& P, const std::complex<double>* v,
+                                        Eigen::VectorXcd* out) {
   const Eigen::Index rows = P.rows(), cols = P.cols();
   const Eigen::Index block = cols < 128 ? cols : (rows * Eigen::Index(sizeof(double)) < 32000 ? 16 : 4);
-  work->resize(4 * rows);
-  double* total_re = work->data();
-  double* total_im = total_re + rows;
-  double* part_re = total_im + rows;
-  double* part_im = part_re + rows;
-  std::fill(total_re, total_re + 2 * rows, 0.0);
-  for (Eigen::Index j2 = 0; j2 < cols; j2 += block) {
-    const Eigen::Index jend = std::min(j2 + block, cols);
-    std::fill(part_re, part_re + 2 * rows, 0.0);
-    for (Eigen::Index j = j2; j < jend; ++j) {
-      const double* p = P.data() + j * rows;
-      const double re = v[j].real(), im = v[j].imag();
-      for (Eigen::Index r = 0; r < rows; ++r) {
-        part_re[r] = p[r] * re + part_re[r];
-        part_im[r] = p[r] * im + part_im[r];
+  out->resize(rows);
+  constexpr int kRows = 4;  // rows summed together, each in its own lane
+  for (Eigen::Index r0 = 0; r0 < rows; r0 += kRows) {
+    const int nr = static_cast<int>(std::min<Eigen::Index>(kRows, rows - r0));
+    double total_re[kRows] = {0.0, 0.0, 0.0, 0.0}, total_im[kRows] = {0.0, 0.0, 0.0, 0.0};
+    for (Eigen::Index j2 = 0; j2 < cols; j2 += block) {
+      const Eigen::Index jend = std::min(j2 + block, cols);
+      double part_re[kRows] = {0.0, 0.0, 0.0, 0.0}, part_im[kRows] = {0.0, 0.0, 0.0, 0.0};
+      for (Eigen::Index j = j2; j < jend; ++j) {
+        const double* p = P.data() + j * rows + r0;
+        const double re = v[j].real(), im = v[j].imag();
+        if (nr == kRows) {
+          for (int k = 0; k < kRows; ++k) {
+            part_re[k] = p[k] * re + part_re[k];
+            part_im[k] = p[k] * im + part_im[k];
+          }
+        } else {
+          for (int k = 0; k < nr; ++k) {
+            part_re[k] = p[k] * re + part_re[k];
+            part_im[k] = p[k] * im + part_im[k];
+          }
+        }
+      }
+      for (int k = 0; k < kRows; ++k) {
+        total_re[k] = part_re[k] + total_re[k];
+        total_im[k] = part_im[k] + total_im[k];
       }
     }
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      total_re[r] = part_re[r] + total_re[r];
-      total_im[r] = part_im[r] + total_im[r];
-    }
+    for (int k = 0; k < nr; ++k) (*out)(r0 + k) = std::complex<double>(total_re[k], total_im[k]);
   }
-  out->resize(rows);
-  for (Eigen::Index r = 0; r < rows; ++r) (*out)(r) = std::complex<double>(total_re[r], total_im[r]);
 }
 
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
@@ -79,7 +86,7 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
     mode.decay = -lambda(k).real();
     const double magnitude = std::abs(lambda(k));
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
-    ProductWithComplex(plant_.displacement, vectors_.col(k).data(), &displacement_, &work_);
+    ProductWithComplex(plant_.displacement, vectors_.col(k).data(), &displacement_);
     const double winch = actuator_.kind == ActuatorKind::kRate
                              ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
                                                                              plant_.num_cables()).norm()

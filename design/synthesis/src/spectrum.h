@@ -40,9 +40,9 @@ double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen:
                          double winch_norm);
 
 // *out = P v (P real, v: P.cols() complex entries) with the values of Eigen's `P * v` for finite
-// v, bit for bit, without a complex product per entry. work: resized to 4 P.rows().
+// v, bit for bit, without a complex product per entry.
 void ProductWithComplex(const Eigen::MatrixXd& P, const std::complex<double>* v,
-                        Eigen::VectorXcd* out, Eigen::VectorXd* work);
+                        Eigen::VectorXcd* out);
 
 class Spectrum final {
  public:
@@ -81,7 +81,6 @@ class Spectrum final {
   RealEigenSolver solver_;
   Eigen::MatrixXcd vectors_;
   Eigen::VectorXcd displacement_;  // one mode's Δx, kept between modes and calls
-  Eigen::VectorXd work_;
   std::vector<SpectrumMode> modes_;
   double spectral_abscissa_ = 0.0;
   int decompositions_ = 0;
