@@ -8,6 +8,10 @@
 
 #include <algorithm>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <Eigen/Householder>
 
 #include "avx2_clone.h"
@@ -35,13 +39,21 @@ CDPM_AVX2_CLONE void ReflectLeft(Eigen::MatrixXd* m, Index r0, Index rows, Index
   for (Index c = c0; c < c1; ++c) {
     double* x0 = m->data() + r0 + c * ld;
     double* x = x0 + 1;
-    double lane0 = 0.0, lane1 = 0.0;
     Index j = 0;
+#ifdef __SSE2__
+    __m128d lanes = _mm_setzero_pd();
+    for (; j + 2 <= ne; j += 2) {
+      lanes = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(x + j), _mm_loadu_pd(e + j)), lanes);
+    }
+    double dot = _mm_cvtsd_f64(_mm_add_sd(lanes, _mm_unpackhi_pd(lanes, lanes)));
+#else
+    double lane0 = 0.0, lane1 = 0.0;
     for (; j + 2 <= ne; j += 2) {
       lane0 = x[j] * e[j] + lane0;
       lane1 = x[j + 1] * e[j + 1] + lane1;
     }
     double dot = lane0 + lane1;
+#endif
     for (; j < ne; ++j) dot += x[j] * e[j];
     const double t = (0.0 + dot) + *x0;  // the product into a zeroed tmp, then tmp += row(0)
     *x0 -= tau * t;
