@@ -4,10 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "cdpm/design/ee_participation.h"
 #include "cdpm/design/same_bits.h"
 #include "cdpm/runtime/demand.h"
-#include "avx2_clone.h"
 #include "matrix_balancing.h"
 
 namespace cdpm::detail {
@@ -21,40 +24,57 @@ double ModeParticipation(const LinearModel& model, const Eigen::Ref<const Eigen:
 // Eigen's real-by-complex gemv sums each of the real and imaginary parts in column order (from
 // 128 columns on, in blocks of 16 or 4 columns whose sums are added up), then adds the sum to a
 // zeroed result; its final product by α = 1 + 0i changes no finite value. Done here in real
-// arithmetic, four rows at a time (one lane each, the sums in registers).
-CDPM_AVX2_CLONE void ProductWithComplex(const Eigen::MatrixXd& P, const std::complex<double>* v,
-                                        Eigen::VectorXcd* out) {
+// arithmetic.
+void ProductWithComplex(const Eigen::MatrixXd& P, const std::complex<double>* v,
+                        Eigen::VectorXcd* out) {
   const Eigen::Index rows = P.rows(), cols = P.cols();
   const Eigen::Index block = cols < 128 ? cols : (rows * Eigen::Index(sizeof(double)) < 32000 ? 16 : 4);
   out->resize(rows);
-  constexpr int kRows = 4;  // rows summed together, each in its own lane
-  for (Eigen::Index r0 = 0; r0 < rows; r0 += kRows) {
-    const int nr = static_cast<int>(std::min<Eigen::Index>(kRows, rows - r0));
-    double total_re[kRows] = {0.0, 0.0, 0.0, 0.0}, total_im[kRows] = {0.0, 0.0, 0.0, 0.0};
+  double* result = reinterpret_cast<double*>(out->data());  // re, im interleaved
+  Eigen::Index r = 0;
+#ifdef __SSE2__
+  // Two rows per register, four rows at a time: the sums stay in registers.
+  for (; r + 4 <= rows; r += 4) {
+    __m128d total_re0 = _mm_setzero_pd(), total_re1 = _mm_setzero_pd();
+    __m128d total_im0 = _mm_setzero_pd(), total_im1 = _mm_setzero_pd();
     for (Eigen::Index j2 = 0; j2 < cols; j2 += block) {
       const Eigen::Index jend = std::min(j2 + block, cols);
-      double part_re[kRows] = {0.0, 0.0, 0.0, 0.0}, part_im[kRows] = {0.0, 0.0, 0.0, 0.0};
+      __m128d re0 = _mm_setzero_pd(), re1 = _mm_setzero_pd();
+      __m128d im0 = _mm_setzero_pd(), im1 = _mm_setzero_pd();
       for (Eigen::Index j = j2; j < jend; ++j) {
-        const double* p = P.data() + j * rows + r0;
-        const double re = v[j].real(), im = v[j].imag();
-        if (nr == kRows) {
-          for (int k = 0; k < kRows; ++k) {
-            part_re[k] = p[k] * re + part_re[k];
-            part_im[k] = p[k] * im + part_im[k];
-          }
-        } else {
-          for (int k = 0; k < nr; ++k) {
-            part_re[k] = p[k] * re + part_re[k];
-            part_im[k] = p[k] * im + part_im[k];
-          }
-        }
+        const double* p = P.data() + j * rows + r;
+        const __m128d vre = _mm_set1_pd(v[j].real()), vim = _mm_set1_pd(v[j].imag());
+        const __m128d p0 = _mm_loadu_pd(p), p1 = _mm_loadu_pd(p + 2);
+        re0 = _mm_add_pd(_mm_mul_pd(p0, vre), re0);
+        re1 = _mm_add_pd(_mm_mul_pd(p1, vre), re1);
+        im0 = _mm_add_pd(_mm_mul_pd(p0, vim), im0);
+        im1 = _mm_add_pd(_mm_mul_pd(p1, vim), im1);
       }
-      for (int k = 0; k < kRows; ++k) {
-        total_re[k] = part_re[k] + total_re[k];
-        total_im[k] = part_im[k] + total_im[k];
-      }
+      total_re0 = _mm_add_pd(re0, total_re0);
+      total_re1 = _mm_add_pd(re1, total_re1);
+      total_im0 = _mm_add_pd(im0, total_im0);
+      total_im1 = _mm_add_pd(im1, total_im1);
     }
-    for (int k = 0; k < nr; ++k) (*out)(r0 + k) = std::complex<double>(total_re[k], total_im[k]);
+    _mm_storeu_pd(result + 2 * r, _mm_unpacklo_pd(total_re0, total_im0));
+    _mm_storeu_pd(result + 2 * r + 2, _mm_unpackhi_pd(total_re0, total_im0));
+    _mm_storeu_pd(result + 2 * r + 4, _mm_unpacklo_pd(total_re1, total_im1));
+    _mm_storeu_pd(result + 2 * r + 6, _mm_unpackhi_pd(total_re1, total_im1));
+  }
+#endif
+  for (; r < rows; ++r) {
+    double total_re = 0.0, total_im = 0.0;
+    for (Eigen::Index j2 = 0; j2 < cols; j2 += block) {
+      const Eigen::Index jend = std::min(j2 + block, cols);
+      double re = 0.0, im = 0.0;
+      for (Eigen::Index j = j2; j < jend; ++j) {
+        const double p = P(r, j);
+        re = p * v[j].real() + re;
+        im = p * v[j].imag() + im;
+      }
+      total_re = re + total_re;
+      total_im = im + total_im;
+    }
+    (*out)(r) = std::complex<double>(total_re, total_im);
   }
 }
 
