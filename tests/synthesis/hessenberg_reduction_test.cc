@@ -4,33 +4,16 @@
 #include "hessenberg_reduction.h"
 
 #include <cmath>
-#include <cstring>
 #include <random>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "cdpm/design/closed_loop.h"
-#include "synthesis/synthesis_test_models.h"
+#include "synthesis/bit_identical.h"
 
 namespace cdpm {
 namespace {
-
-::testing::AssertionResult BitIdentical(const Eigen::MatrixXd& expected, const Eigen::MatrixXd& actual) {
-  if (expected.rows() != actual.rows() || expected.cols() != actual.cols()) {
-    return ::testing::AssertionFailure() << "sizes differ";
-  }
-  for (Eigen::Index i = 0; i < expected.size(); ++i) {
-    if (std::memcmp(expected.data() + i, actual.data() + i, sizeof(double)) != 0) {
-      return ::testing::AssertionFailure()
-             << "entry (" << i % expected.rows() << ", " << i / expected.rows() << "): expected "
-             << expected.data()[i] << ", actual " << actual.data()[i] << ", difference "
-             << expected.data()[i] - actual.data()[i];
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
 
 void ExpectEigensTwin(const Eigen::MatrixXd& a, const std::string& what) {
   SCOPED_TRACE(what);
@@ -40,11 +23,11 @@ void ExpectEigensTwin(const Eigen::MatrixXd& a, const std::string& what) {
   detail::HessenbergReduction reduction;
   Eigen::MatrixXd h = a, q;
   reduction.Compute(&h, &q);
-  EXPECT_TRUE(BitIdentical(eigen_h, h));
-  EXPECT_TRUE(BitIdentical(eigen_q, q));
+  EXPECT_TRUE(testing::BitIdentical(eigen_h, h));
+  EXPECT_TRUE(testing::BitIdentical(eigen_q, q));
   Eigen::MatrixXd h_only = a;
   reduction.Compute(&h_only, nullptr);  // reused, and without Q
-  EXPECT_TRUE(BitIdentical(eigen_h, h_only));
+  EXPECT_TRUE(testing::BitIdentical(eigen_h, h_only));
   // Independently of Eigen: Hessenberg, Q orthogonal, A = Q H Qᵀ to round-off of ‖A‖.
   for (Eigen::Index j = 0; j < h.cols(); ++j) {
     for (Eigen::Index i = j + 2; i < h.rows(); ++i) ASSERT_EQ(h(i, j), 0.0) << i << ", " << j;
@@ -79,13 +62,7 @@ TEST(HessenbergReductionTest, RandomMatricesMatchEigenBitForBit) {
 
 // The matrices the design decomposes: the paper case's closed loop (rate actuator, 106 states).
 TEST(HessenbergReductionTest, PaperClosedLoopMatchesEigenBitForBit) {
-  const LinearModel model = testing::PaperLinearModel(Eigen::Vector3d(1.0, 0.0, 0.0));
-  for (double g : {1e-4, 2e-3}) {
-    Gains gains;
-    gains.K_T = -g * Eigen::MatrixXd::Identity(4, 4);
-    gains.K_L = Eigen::VectorXd::Constant(4, 7.0);
-    ExpectEigensTwin(ClosedLoopMatrix(model, ActuatorModel{}, gains), "g = " + std::to_string(g));
-  }
+  for (const auto& [name, a] : testing::PaperClosedLoopMatrices()) ExpectEigensTwin(a, name);
 }
 
 }  // namespace

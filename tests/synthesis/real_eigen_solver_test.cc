@@ -2,33 +2,16 @@
 // stored schedules depend on it), and they must be eigenpairs (checked independently: residual).
 #include "real_eigen_solver.h"
 
-#include <cstring>
 #include <random>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "cdpm/design/closed_loop.h"
-#include "synthesis/synthesis_test_models.h"
+#include "synthesis/bit_identical.h"
 
 namespace cdpm {
 namespace {
-
-template <typename M>
-::testing::AssertionResult BitIdentical(const M& expected, const M& actual) {
-  if (expected.rows() != actual.rows() || expected.cols() != actual.cols()) {
-    return ::testing::AssertionFailure() << "sizes differ";
-  }
-  for (Eigen::Index i = 0; i < expected.size(); ++i) {
-    if (std::memcmp(expected.data() + i, actual.data() + i, sizeof(*expected.data())) != 0) {
-      return ::testing::AssertionFailure() << "entry " << i << ": expected " << expected.data()[i]
-                                           << ", actual " << actual.data()[i] << ", difference "
-                                           << expected.data()[i] - actual.data()[i];
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
 
 void ExpectEigensTwin(const Eigen::MatrixXd& a, const std::string& what) {
   SCOPED_TRACE(what);
@@ -36,9 +19,9 @@ void ExpectEigensTwin(const Eigen::MatrixXd& a, const std::string& what) {
   ASSERT_EQ(eigen.info(), Eigen::Success);
   detail::RealEigenSolver solver;
   ASSERT_TRUE(solver.Compute(a, /*compute_vectors=*/true));
-  EXPECT_TRUE(BitIdentical<Eigen::VectorXcd>(eigen.eigenvalues(), solver.eigenvalues()));
+  EXPECT_TRUE(testing::BitIdentical<Eigen::VectorXcd>(eigen.eigenvalues(), solver.eigenvalues()));
   const Eigen::MatrixXcd vectors = solver.eigenvectors();
-  EXPECT_TRUE(BitIdentical<Eigen::MatrixXcd>(eigen.eigenvectors(), vectors));
+  EXPECT_TRUE(testing::BitIdentical<Eigen::MatrixXcd>(eigen.eigenvectors(), vectors));
   // Independently of Eigen: A v = λ v, to round-off of ‖A‖.
   const Eigen::MatrixXcd residual =
       a.cast<std::complex<double>>() * vectors - vectors * solver.eigenvalues().asDiagonal();
@@ -47,7 +30,7 @@ void ExpectEigensTwin(const Eigen::MatrixXd& a, const std::string& what) {
   const Eigen::EigenSolver<Eigen::MatrixXd> values_only(a, /*computeEigenvectors=*/false);
   detail::RealEigenSolver solver_values;
   ASSERT_TRUE(solver_values.Compute(a, /*compute_vectors=*/false));
-  EXPECT_TRUE(BitIdentical<Eigen::VectorXcd>(values_only.eigenvalues(), solver_values.eigenvalues()));
+  EXPECT_TRUE(testing::BitIdentical<Eigen::VectorXcd>(values_only.eigenvalues(), solver_values.eigenvalues()));
 }
 
 TEST(RealEigenSolverTest, RandomMatricesMatchEigenBitForBit) {
@@ -74,13 +57,7 @@ TEST(RealEigenSolverTest, RandomMatricesMatchEigenBitForBit) {
 
 // The matrices the design decomposes: the paper case's closed loop (rate actuator, 106 states).
 TEST(RealEigenSolverTest, PaperClosedLoopMatchesEigenBitForBit) {
-  const LinearModel model = testing::PaperLinearModel(Eigen::Vector3d(1.0, 0.0, 0.0));
-  for (double g : {1e-4, 2e-3}) {
-    Gains gains;
-    gains.K_T = -g * Eigen::MatrixXd::Identity(4, 4);
-    gains.K_L = Eigen::VectorXd::Constant(4, 7.0);
-    ExpectEigensTwin(ClosedLoopMatrix(model, ActuatorModel{}, gains), "g = " + std::to_string(g));
-  }
+  for (const auto& [name, a] : testing::PaperClosedLoopMatrices()) ExpectEigensTwin(a, name);
 }
 
 }  // namespace
