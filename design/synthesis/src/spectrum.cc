@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "cdpm/design/ee_participation.h"
 #include "cdpm/design/same_bits.h"
 #include "cdpm/runtime/demand.h"
@@ -21,7 +25,7 @@ int DisplacementColumns(const Eigen::MatrixXd& displacement) {
   const int cols = static_cast<int>(displacement.cols());
   // Eigen 3.4's column-major matrix-vector product sums the columns in order in one block below
   // 128 columns, so trailing zero columns add exact zeros there: dropping them keeps every bit
-  // (tests/synthesis/spectrum_test.cc). At or above 128 columns it sums in blocks: keep them all.
+  // (tests/synthesis/spectrum_kernels_test.cc). At or above 128 columns it sums in blocks: keep them all.
   if (cols >= 128) return cols;
   int used = cols;
   while (used > 0 && (displacement.col(used - 1).array() == 0.0).all()) --used;
@@ -41,6 +45,64 @@ Eigen::MatrixXcd SolveTransposed(const Eigen::MatrixXcd& a, const Eigen::MatrixX
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
   p = transpositions;
   return p.transpose() * x;
+}
+
+// Eigen's real-by-complex gemv sums each of the real and imaginary parts in column order (from
+// 128 columns on, in blocks of 16 or 4 columns whose sums are added up), then adds the sum to a
+// zeroed result; its final product by α = 1 + 0i changes no finite value. Done here in real
+// arithmetic.
+void ProductWithComplex(const Eigen::MatrixXd& P, Eigen::Index cols,
+                        const std::complex<double>* v, Eigen::VectorXcd* out) {
+  const Eigen::Index rows = P.rows();
+  const Eigen::Index block =
+      cols < 128 ? cols : (rows * Eigen::Index(sizeof(double)) < 32000 ? 16 : 4);
+  out->resize(rows);
+  double* result = reinterpret_cast<double*>(out->data());  // re, im interleaved
+  Eigen::Index r = 0;
+#ifdef __SSE2__
+  // Two rows per register, four rows at a time: the sums stay in registers.
+  for (; r + 4 <= rows; r += 4) {
+    __m128d total_re0 = _mm_setzero_pd(), total_re1 = _mm_setzero_pd();
+    __m128d total_im0 = _mm_setzero_pd(), total_im1 = _mm_setzero_pd();
+    for (Eigen::Index j2 = 0; j2 < cols; j2 += block) {
+      const Eigen::Index jend = std::min(j2 + block, cols);
+      __m128d re0 = _mm_setzero_pd(), re1 = _mm_setzero_pd();
+      __m128d im0 = _mm_setzero_pd(), im1 = _mm_setzero_pd();
+      for (Eigen::Index j = j2; j < jend; ++j) {
+        const double* p = P.data() + j * rows + r;
+        const __m128d vre = _mm_set1_pd(v[j].real()), vim = _mm_set1_pd(v[j].imag());
+        const __m128d p0 = _mm_loadu_pd(p), p1 = _mm_loadu_pd(p + 2);
+        re0 = _mm_add_pd(_mm_mul_pd(p0, vre), re0);
+        re1 = _mm_add_pd(_mm_mul_pd(p1, vre), re1);
+        im0 = _mm_add_pd(_mm_mul_pd(p0, vim), im0);
+        im1 = _mm_add_pd(_mm_mul_pd(p1, vim), im1);
+      }
+      total_re0 = _mm_add_pd(re0, total_re0);
+      total_re1 = _mm_add_pd(re1, total_re1);
+      total_im0 = _mm_add_pd(im0, total_im0);
+      total_im1 = _mm_add_pd(im1, total_im1);
+    }
+    _mm_storeu_pd(result + 2 * r, _mm_unpacklo_pd(total_re0, total_im0));
+    _mm_storeu_pd(result + 2 * r + 2, _mm_unpackhi_pd(total_re0, total_im0));
+    _mm_storeu_pd(result + 2 * r + 4, _mm_unpacklo_pd(total_re1, total_im1));
+    _mm_storeu_pd(result + 2 * r + 6, _mm_unpackhi_pd(total_re1, total_im1));
+  }
+#endif
+  for (; r < rows; ++r) {
+    double total_re = 0.0, total_im = 0.0;
+    for (Eigen::Index j2 = 0; j2 < cols; j2 += block) {
+      const Eigen::Index jend = std::min(j2 + block, cols);
+      double re = 0.0, im = 0.0;
+      for (Eigen::Index j = j2; j < jend; ++j) {
+        const double p = P(r, j);
+        re = p * v[j].real() + re;
+        im = p * v[j].imag() + im;
+      }
+      total_re = re + total_re;
+      total_im = im + total_im;
+    }
+    (*out)(r) = std::complex<double>(total_re, total_im);
+  }
 }
 
 Spectrum::Spectrum(const LinearModel& model, FirstOrderPlant plant, const ActuatorModel& actuator)
@@ -72,13 +134,13 @@ bool Spectrum::Decompose(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L)
     mode.decay = -lambda(k).real();
     const double magnitude = std::abs(lambda(k));
     mode.damping = magnitude > 0.0 ? mode.decay / magnitude : 0.0;
-    const Eigen::VectorXcd displacement =
-        plant_.displacement.leftCols(displacement_cols_) * vectors_.col(k).head(displacement_cols_);
+    ProductWithComplex(plant_.displacement, displacement_cols_, vectors_.col(k).data(),
+                       &displacement_);
     const double winch = actuator_.kind == ActuatorKind::kRate
                              ? plant_.length_unit * vectors_.col(k).segment(rows_.length_state,
                                                                              plant_.num_cables()).norm()
                              : 0.0;
-    mode.participation = ModeParticipation(model_, displacement, winch);
+    mode.participation = ModeParticipation(model_, displacement_, winch);
     mode.column = k;
     modes_.push_back(mode);
   }

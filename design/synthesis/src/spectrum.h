@@ -48,6 +48,11 @@ int DisplacementColumns(const Eigen::MatrixXd& displacement);
 // .transpose().solve(B) bit for bit, without the L1 norm it computes for rcond().
 Eigen::MatrixXcd SolveTransposed(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b);
 
+// *out = P.leftCols(cols) v (P real, v: cols complex entries) with the values of Eigen's product
+// for finite v, bit for bit, without a complex product per entry.
+void ProductWithComplex(const Eigen::MatrixXd& P, Eigen::Index cols,
+                        const std::complex<double>* v, Eigen::VectorXcd* out);
+
 class Spectrum final {
  public:
   // model: only its participation weights and ee_dof are read; it must outlive *this.
@@ -87,6 +92,7 @@ class Spectrum final {
   bool decomposed_ = false;  // K_T_, K_L_ are those of the current results
   RealEigenSolver solver_;
   Eigen::MatrixXcd vectors_;
+  Eigen::VectorXcd displacement_;  // one mode's Δx, kept between modes and calls
   std::vector<SpectrumMode> modes_;
   double spectral_abscissa_ = 0.0;
   int decompositions_ = 0;
