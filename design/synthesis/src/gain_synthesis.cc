@@ -245,6 +245,55 @@ SynthesisResult Finish(const Setup& setup, const GoalRun& run, int evaluations,
   return result;
 }
 
+// A result that is not a clean optimum (infeasible, failed, or converged but violating the
+// constraints on the full model) is never returned less stable than the points the synthesis
+// was given: its start (warm start or decentralised scan) and the same leak with zero tension
+// feedback. Of the result and these, the one meeting the constraints wins, else the smallest
+// spectral abscissa (ties keep the optimiser's point); the message says what was kept and why.
+SynthesisResult KeepMostStable(const Setup& setup, SynthesisResult result, const Eigen::VectorXd& k0,
+                               const char* start_name) {
+  const auto clean = [&](const SynthesisResult& r) {
+    return r.status == SynthesisStatus::kConverged && Violation(setup.options, r.figures).empty();
+  };
+  if (clean(result)) return result;
+  Eigen::MatrixXd K_T;
+  Eigen::VectorXd K_L;
+  setup.layout.Unpack(k0, &K_T, &K_L);
+  struct Candidate {
+    const char* name;
+    Eigen::VectorXd k;
+  };
+  const Candidate candidates[] = {
+      {start_name, k0},
+      {"zero feedback (leak only)", setup.layout.Pack(Eigen::MatrixXd::Zero(K_T.rows(), K_T.cols()), K_L)}};
+  const auto meets = [&](const ClosedLoopFigures& f) {
+    return f.stable && Violation(setup.options, f).empty();
+  };
+  std::optional<SynthesisResult> kept;
+  for (const Candidate& candidate : candidates) {
+    GoalRun run;
+    run.k = candidate.k;
+    run.outcome.code = NlpCode::kInfeasible;
+    SynthesisResult trial = Finish(setup, run, result.evaluations, candidate.name);
+    const ClosedLoopFigures& best = kept ? kept->figures : result.figures;
+    const bool better = meets(trial.figures)
+                            ? !meets(best)
+                            : !meets(best) && trial.figures.spectral_abscissa < best.spectral_abscissa;
+    if (better) kept = std::move(trial);
+  }
+  if (!kept) return result;
+  char text[240];
+  std::snprintf(text, sizeof(text),
+                "kept a start point: the optimiser's point (%s) has spectral abscissa %.4g 1/s%s; ",
+                ToString(result.status), result.figures.spectral_abscissa,
+                meets(kept->figures) ? ", the start meets the constraints" : ", the start is more stable");
+  kept->status = meets(kept->figures) ? SynthesisStatus::kMaxIterations : SynthesisStatus::kInfeasible;
+  kept->native_code = result.native_code;
+  kept->iterations = result.iterations;
+  kept->message = text + kept->message + " (optimiser: " + result.message + ")";
+  return *kept;
+}
+
 }  // namespace
 
 SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& actuator,
@@ -351,7 +400,8 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");
   }
-  return result;
+  return KeepMostStable(setup, std::move(result), k0,
+                        warm_start != nullptr ? "warm start" : "decentralised start");
 }
 
 SynthesisResult ScanDecentralizedGain(const LinearModel& model, const ActuatorModel& actuator,
