@@ -188,6 +188,11 @@ int RunSynthesize(const std::vector<std::string>& args) {
                    "max-decay, min-effort, min-vibration: damping floor on EE modes (default " +
                        FormatSignificant(defaults.synthesis.damping_target, 6) +
                        "; min-vibration: " + FormatSignificant(kMinVibrationDampingFloor, 6) + ")");
+  parser.AddOption("reach-margin", "M",
+                   "where a sample misses decay-min or damping-target, lower that target to M x "
+                   "what tension feedback reaches there (docs/synthesis.md, \"Targets the winches "
+                   "can reach\"; 0: never)",
+                   FormatSignificant(kReachMargin, 6));
   parser.AddOption("participation-min", "PI",
                    "EE participation of an EE mode; default: derived from the robot, min(0.2, half "
                    "the least largest open-loop EE participation over the samples)");
@@ -288,6 +293,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   synthesis.vibration.impulse_z = impulse(2);
   synthesis.vibration.start = parser.Number("start-weight", 0.0, lim.max_gain_bound);
   synthesis.vibration_continuity = parser.Number("continuity", 0.0, lim.max_gain_bound);
+  options.reach_margin = parser.Number("reach-margin", 0.0, 1.0);
   options.derive_participation_min = !parser.Has("participation-min");
   if (!options.derive_participation_min) {
     synthesis.participation_min = parser.Number("participation-min", 0.0, 1.0);
@@ -313,7 +319,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   // Every option is checked before the first line of output, naming the flag.
   ValidateNamingFlags(
       "synthesize", [&] { options.Validate(); },
-      {{"actuator.winch_lag", "winch-lag"}, {"design.samples", "samples"}, {"design.threads", "threads"},
+      {{"actuator.winch_lag", "winch-lag"}, {"design.samples", "samples"}, {"design.reach_margin", "reach-margin"}, {"design.threads", "threads"},
        {"design.structural_beta", "beta"}, {"design.baseline_leak", "baseline-leak"},
        {"synthesis.participation_min", "participation-min"}, {"synthesis.decay_min", "decay-min"},
        {"synthesis.damping_target", "damping-target"}, {"synthesis.gain_bound", "gain-bound"},

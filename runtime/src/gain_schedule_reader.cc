@@ -155,6 +155,22 @@ ScheduleDesignRecord ParseDesignRecord(const JsonField& f) {
     }
     r.vibration = w;
   }
+  if (const std::optional<JsonField> caps = f.Optional("reach_caps")) {
+    for (std::size_t i = 0; i < caps->ArraySize(1); ++i) {
+      const JsonField c = (*caps)[i];
+      c.RequireObject();
+      ScheduleTargetCap cap;
+      cap.target = c["target"].String();
+      cap.requested = c["requested"].NonNegativeNumber();
+      cap.reached = c["reached"].NonNegativeNumber();
+      cap.margin = c["margin"].PositiveNumber();
+      cap.s = c["s"].Number();
+      cap.mode_frequency_hz = c["mode_frequency_hz"].NonNegativeNumber();
+      cap.mode_participation = c["mode_participation"].NonNegativeNumber();
+      cap.samples_missed = c["samples_missed"].Integer(1);
+      r.reach_caps.push_back(cap);
+    }
+  }
   return r;
 }
 

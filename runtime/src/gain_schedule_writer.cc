@@ -72,6 +72,20 @@ OrderedJson DesignJson(const ScheduleDesignRecord& r) {
       out["vibration"]["repair_damping_margin_max"] = *w.repair_damping_margin_max;
     }
   }
+  if (!r.reach_caps.empty()) {  // written only when a target was capped (older files unchanged)
+    OrderedJson caps = OrderedJson::array();
+    for (const ScheduleTargetCap& c : r.reach_caps) {
+      caps.push_back({{"target", c.target},
+                      {"requested", c.requested},
+                      {"reached", c.reached},
+                      {"margin", c.margin},
+                      {"s", c.s},
+                      {"mode_frequency_hz", c.mode_frequency_hz},
+                      {"mode_participation", c.mode_participation},
+                      {"samples_missed", c.samples_missed}});
+    }
+    out["reach_caps"] = caps;
+  }
   return out;
 }
 

@@ -68,6 +68,19 @@ void ValidateDesignRecord(const std::string& path, ScheduleDesignRecord* record)
     Fail(path + ".gain_bound", "expected a positive number, got " + Num(record->gain_bound));
   }
   RequireOneOf(path + ".structural_damping", record->structural_damping, kStructuralDamping);
+  for (std::size_t i = 0; i < record->reach_caps.size(); ++i) {
+    const ScheduleTargetCap& c = record->reach_caps[i];
+    const std::string at = path + ".reach_caps[" + std::to_string(i) + "]";
+    if (c.target != "decay_min" && c.target != "damping_target") {
+      Fail(at + ".target", "expected \"decay_min\" or \"damping_target\", got \"" + c.target + "\"");
+    }
+    if (!(c.margin > 0 && c.margin <= 1)) Fail(at + ".margin", "expected a number in (0, 1], got " + Num(c.margin));
+    const double capped = c.target == "decay_min" ? record->decay_min : record->damping_target;
+    if (!(capped < c.requested)) {
+      Fail(at + ".requested", "expected more than the record's " + c.target + " " + Num(capped) +
+                                  " (a cap lowers a target), got " + Num(c.requested));
+    }
+  }
   if (record->vibration) {
     const ScheduleVibrationWeights& w = *record->vibration;
     const std::string v = path + ".vibration";

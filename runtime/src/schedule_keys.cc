@@ -37,7 +37,14 @@ const std::vector<std::string>& ScheduleDesignKeys() {
   static const std::vector<std::string> keys = {"trajectory",     "ik",          "goal",
                                                 "structure",      "samples",     "damping_target",
                                                 "decay_min",      "participation_min", "gain_bound",
-                                                "structural_damping", "vibration"};
+                                                "structural_damping", "vibration", "reach_caps"};
+  return keys;
+}
+
+const std::vector<std::string>& ScheduleReachCapKeys() {
+  static const std::vector<std::string> keys = {"target", "requested", "reached", "margin", "s",
+                                                "mode_frequency_hz", "mode_participation",
+                                                "samples_missed"};
   return keys;
 }
 
@@ -95,6 +102,13 @@ void RejectUnknownScheduleKeys(const nlohmann::json& document, const std::string
   CheckMember(document, where, "design", ScheduleDesignKeys());
   if (const auto design = document.find("design"); design != document.end() && design->is_object()) {
     CheckMember(*design, where + ".design", "vibration", ScheduleVibrationKeys());
+    if (const auto caps = design->find("reach_caps"); caps != design->end() && caps->is_array()) {
+      for (std::size_t i = 0; i < caps->size(); ++i) {
+        if (!(*caps)[i].is_object()) continue;
+        RejectKeysNotIn(JsonField((*caps)[i], where + ".design.reach_caps[" + std::to_string(i) + "]"),
+                        ScheduleReachCapKeys());
+      }
+    }
   }
   if (const auto samples = document.find("samples"); samples != document.end() && samples->is_array()) {
     for (std::size_t k = 0; k < samples->size(); ++k) {

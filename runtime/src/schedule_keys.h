@@ -16,6 +16,7 @@ const std::vector<std::string>& ScheduleSchedulingKeys();
 const std::vector<std::string>& ScheduleProvenanceKeys();
 const std::vector<std::string>& ScheduleStructuralDampingKeys();  // provenance.structural_damping
 const std::vector<std::string>& ScheduleDesignKeys();             // the design record
+const std::vector<std::string>& ScheduleReachCapKeys();           // design.reach_caps[i]
 const std::vector<std::string>& ScheduleVibrationKeys();          // design.vibration
 const std::vector<std::string>& ScheduleSampleKeys();             // samples[k]
 // The workspace schedule's root and nodes[k] (its reader checks those two).

@@ -27,6 +27,10 @@ void ChooseTargets(DesignState* state);
 // (nominal_synthesis.cc).
 void RunBaseline(DesignState* state);
 void RunChains(DesignState* state);
+// 2a. Where a sample missed σ_min or ζ_target, the targets capped at what tension feedback
+// reaches there (DesignOptions::reach_margin), stated in notes and the design record; true when a
+// target was lowered (RunChains then solves every sample again) (reachable_targets.cc).
+bool CapTargetsAtReach(DesignState* state);
 // 3. One smoothing pass over the colours; false when no sample was rough (schedule_smoothing.cc).
 bool SmoothingPass(DesignState* state);
 // 4. The schedule and the sample table of the current gains (schedule_check.cc).

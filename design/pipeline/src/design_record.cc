@@ -69,6 +69,7 @@ void FillProvenance(DesignState* state) {
   design.schedule.design = MakeDesignRecord(state->trajectory, options.ik, options.samples,
                                             prov.goal, synthesis.structure, synthesis,
                                             state->structural_damping);
+  design.schedule.design->reach_caps = state->reach_caps;
   if (design.schedule.design->vibration) {
     double repair_margin = 0.0;
     for (double m : state->repair_margin) repair_margin = std::max(repair_margin, m);

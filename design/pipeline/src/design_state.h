@@ -73,6 +73,8 @@ struct DesignState {
   // Where the structural damping came from: "robot", "given", "assumed" or "none"
   // (ScheduleDesignRecord::structural_damping).
   std::string structural_damping;
+  // The targets CapTargetsAtReach lowered (ScheduleDesignRecord::reach_caps).
+  std::vector<ScheduleTargetCap> reach_caps;
   ScheduleDesign design;
 
   const LinearModel& Linear(int k) const { return nominal[k].linear; }

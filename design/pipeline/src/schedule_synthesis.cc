@@ -48,6 +48,9 @@ void DesignOptions::Validate() const {
   if (structural_beta && !(std::isfinite(*structural_beta) && *structural_beta >= 0.0)) {
     FailOption("structural_beta", *structural_beta, "must be a finite number >= 0");
   }
+  if (!(std::isfinite(reach_margin) && reach_margin >= 0.0 && reach_margin <= 1.0)) {
+    FailOption("reach_margin", reach_margin, "must be in [0, 1]");
+  }
   if (!(smoothing_threshold > 0.0)) FailOption("smoothing_threshold", smoothing_threshold, "must be > 0");
   if (!(smoothing_max_loss >= 0.0 && smoothing_max_loss < 1.0)) {
     FailOption("smoothing_max_loss", smoothing_max_loss, "must be in [0, 1)");
@@ -92,6 +95,7 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   });
   Timed(&design.wall_time_s.synthesis, [&] {
     options.baseline ? detail::RunBaseline(&state) : detail::RunChains(&state);
+    if (!options.baseline && detail::CapTargetsAtReach(&state)) detail::RunChains(&state);
   });
   Timed(&design.wall_time_s.smoothing, [&] {
     const bool smooth = !options.baseline && state.plan.count >= 3;

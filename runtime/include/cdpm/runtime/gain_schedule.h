@@ -100,6 +100,19 @@ struct ScheduleVibrationWeights {
   std::optional<double> repair_damping_margin_max;
 };
 
+// A design target lowered to what tension feedback reached (docs/schedule-format.md, "reach";
+// docs/synthesis.md, "Targets the winches can reach"): the record's value is margin × reached.
+struct ScheduleTargetCap {
+  std::string target;             // "decay_min" | "damping_target"
+  double requested = 0.0;         // the target before the cap (1/s for decay_min)
+  double reached = 0.0;           // the least value reached over the samples that missed it
+  double margin = 0.0;            // in (0, 1]
+  double s = 0.0;                 // the sample where that least value was reached [s]
+  double mode_frequency_hz = 0.0; // its weakest EE mode there [Hz]
+  double mode_participation = 0.0;  // that mode's EE participation [-]
+  int samples_missed = 0;         // samples whose synthesis missed the requested target, >= 1
+};
+
 struct ScheduleDesignRecord {
   // The trajectory the samples lie on, as the trajectory file's JSON object (docs/trajectory-
   // format.md) in compact text; the runtime keeps it verbatim and the design tools parse it.
@@ -117,6 +130,8 @@ struct ScheduleDesignRecord {
   std::string structural_damping;
   // The min-vibration goal's weights; absent for the other goals (and in older files).
   std::optional<ScheduleVibrationWeights> vibration;
+  // The targets capped at the winches' reach; empty when none was (and in older files).
+  std::vector<ScheduleTargetCap> reach_caps;
 };
 
 struct ScheduleData {

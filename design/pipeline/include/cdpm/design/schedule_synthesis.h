@@ -37,6 +37,11 @@ constexpr double kAssumedStructuralBeta = 1e-5;
 // requested samples.
 constexpr int kMaxSampleFactor = 4;
 
+// The fraction of the reached decay and damping the capped targets ask (DesignOptions::reach_margin):
+// half, to leave room for the two floors held together and for the gains interpolated between
+// samples.
+constexpr double kReachMargin = 0.5;
+
 struct DesignOptions {
   int samples = 40;                       // K >= 2; a periodic trajectory is sampled at k·T/K
                                           // (the end is not repeated), others at k·T/(K−1)
@@ -49,6 +54,13 @@ struct DesignOptions {
   // sets them unless --participation-min / --decay-min are given.
   bool derive_participation_min = false;
   bool derive_decay_min = false;
+  // Targets capped at the winches' reach (docs/synthesis.md, "Targets the winches can reach"):
+  // > 0: where a sample's synthesis misses σ_min or ζ_target, what tension feedback can give its
+  // EE modes there is measured (a max-decay and a max-damping synthesis at the sample) and the
+  // target is lowered to this fraction of the least reached value, then the samples are solved
+  // again; stated in notes and in the design record. 0: never (the targets are used as set).
+  // `cdpm-design synthesize` uses kReachMargin unless --reach-margin is given.
+  double reach_margin = 0.0;
   // Rayleigh β of C_d = α M + β K [s]. Unset: the robot's α and β, except that when both are
   // zero and the actuator is rate, β = kAssumedStructuralBeta (stated in notes and provenance).
   std::optional<double> structural_beta;
