@@ -55,10 +55,12 @@ schedules: build
 # fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
 #   $(CDPM) synthesize --robot examples/robots/fast-cabin.json \
 #     --trajectory examples/trajectories/fast-cap-scan.json --samples 6 --damping-target 0.5 --out /tmp/fast-cabin.json
-# long-span has no stored schedule: its synthesis fails (README "Beyond the seed": floors the swing
-# mode cannot reach, and unstable gains between samples where it enters the EE set); to measure it:
-#   $(CDPM) synthesize --robot examples/robots/long-span.json \
-#     --trajectory examples/trajectories/long-span-line.json --samples 12 --out /tmp/long-span.json
+# long-span: its 0.14-0.19 Hz cable swing is barely controllable from the winches, so the targets
+# are capped at a quarter of what tension feedback reaches (docs/synthesis.md, "Targets the winches
+# can reach"); diagonal K_T: the full K_T reaches more at the samples but its interpolated gains are
+# unstable between them (README "Beyond the seed"). The goal is pinned (the default may change).
+	$(CDPM) synthesize --robot examples/robots/long-span.json --trajectory examples/trajectories/long-span-line.json \
+	  --samples 12 --goal max-damping --structure diagonal --reach-margin 0.25 --out schedules/long-span.json
 
 # ASan + UBSan build in its own folder (-O1 -g, Eigen's own asserts on), running the whole test
 # suite; the first UBSan report stops the test (halt_on_error). Suppressions, each with its reason:
