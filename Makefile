@@ -60,7 +60,7 @@ schedules: build
 # can reach"); diagonal K_T: the full K_T reaches more at the samples but its interpolated gains are
 # unstable between them (README "Beyond the seed"). The goal is pinned (the default may change).
 	$(CDPM) synthesize --robot examples/robots/long-span.json --trajectory examples/trajectories/long-span-line.json \
-	  --samples 12 --goal max-damping --structure diagonal --reach-margin 0.25 --out schedules/long-span.json
+	  --samples 24 --goal max-damping --structure diagonal --reach-margin 0.25 --out schedules/long-span.json
 
 # ASan + UBSan build in its own folder (-O1 -g, Eigen's own asserts on), running the whole test
 # suite; the first UBSan report stops the test (halt_on_error). Suppressions, each with its reason:

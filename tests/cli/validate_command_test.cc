@@ -69,6 +69,8 @@ TEST(StoredSchedules, EveryOneValidates) {
     // tests/validation/stored_platform_schedules_test.cc (the twice-refined robustness variant costs
     // minutes at 222 dof).
     if (name == "cogiro.json") continue;
+    // long-span fails six checks it cannot pass: tests/cli/long_span_validation_test.cc names them.
+    if (name == "long-span.json") continue;
     // Every check is required, the min-vibration schedule's slack included (its start transient's
     // tension weight keeps cables 3 and 4 taut: docs/synthesis.md, "Slack at the start").
     const CommandResult r = RunCdpmDesign("validate --schedule " + file + " --json");

@@ -27,7 +27,7 @@ std::string Source(const std::string& relative) { return std::string(CDPM_SOURCE
 // As the Makefile's line.
 DesignOptions MakefileOptions(const std::string& date) {
   DesignOptions options;
-  options.samples = 12;
+  options.samples = 24;  // 12 miss validate's 1 mm on the interpolated lengths (8.5 mm)
   options.threads = 2;
   options.derive_participation_min = options.derive_decay_min = true;  // as the command does
   options.synthesis.goal = SynthesisGoal::kMaxDamping;
