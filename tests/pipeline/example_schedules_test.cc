@@ -36,8 +36,8 @@ struct Example {
   int stored_samples;      // in the file: those and the ones inserted at the kinks of L(s)
 };
 
-// long-span has no stored schedule: its synthesis fails at most samples (the slow cable-swing
-// modes that move the EE are not damped by EE-end tension feedback; README "Beyond the seed").
+// long-span's schedule meets targets capped at the winches' reach, far below the ζ 0.5
+// (the slow cable swing is barely damped by EE-end tension feedback): long_span_schedule_test.cc.
 const Example kExamples[] = {{"three-cable", "three-cable-circle", 24, 24},
                              {"redundant-eight", "redundant-eight-bounds", 16, 42}};
 
