@@ -58,7 +58,9 @@ TEST(SynthesizeCommand, WritesTheScheduleAndAJsonSummary) {
 
 TEST(SynthesizeCommand, FailingSamplesExitNonZeroAndWriteNothing) {
   const std::string out = kScratch + ".failed.json";
-  const CommandRun run = Synthesize("--out " + out + kQuick + " --goal min-effort --gain-bound 0.001 --max-iterations 30");
+  // --reach-margin 0: the targets as set (the default would cap them at what the tiny gains reach).
+  const CommandRun run = Synthesize("--out " + out + kQuick +
+                                    " --goal min-effort --gain-bound 0.001 --max-iterations 30 --reach-margin 0");
   EXPECT_EQ(run.exit_code, 1);
   // The backend names the outcome (Ipopt: infeasible, NLopt SLSQP: failed); the line names the
   // sample and the unmet target.
