@@ -194,8 +194,9 @@ int RunSynthesize(const std::vector<std::string>& args) {
   parser.AddOption("reach-margin", "M",
                    "where a sample misses decay-min or damping-target, lower that target to M x "
                    "what tension feedback reaches there (docs/synthesis.md, \"Targets the winches "
-                   "can reach\"; 0: never)",
-                   FormatSignificant(kReachMargin, 6));
+                   "can reach\"; suggested " + FormatSignificant(kReachMargin, 6) +
+                       "; 0: never, a target out of reach fails the design)",
+                   "0");
   parser.AddOption("participation-min", "PI",
                    "EE participation of an EE mode; default: derived from the robot, min(0.2, half "
                    "the least largest open-loop EE participation over the samples)");
@@ -382,6 +383,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
     std::fprintf(stderr,
                  "cdpm-design synthesize: error: %zu sample(s) or interval(s) fail; %s not written\n",
                  design.failures.size(), out_path.c_str());
+    if (options.reach_margin == 0.0)
+      std::fprintf(stderr, "synthesize: if a target is beyond what the winches can reach, "
+                           "--reach-margin %g lowers it to a share of what they do reach "
+                           "(docs/synthesis.md)\n", kReachMargin);
     return 1;
   }
   SaveGainSchedule(GainSchedule::FromData(design.schedule), out_path);

@@ -32,7 +32,9 @@ TEST(LongSpanValidation, PassesEveryCheckButTheNamedOnes) {
     const std::string name = c.at("name");
     std::printf("%s %s: %.4g (limit %.4g)\n", c.at("passed").get<bool>() ? "pass" : "FAIL", name.c_str(),
                 c.at("value").get<double>(), c.at("limit").get<double>());
-    if (cannot.count(name) == 0) EXPECT_TRUE(c.at("passed").get<bool>()) << c.dump();
+    if (cannot.count(name) == 0) {
+      EXPECT_TRUE(c.at("passed").get<bool>()) << c.dump();
+    }
   }
 }
 

@@ -58,16 +58,23 @@ TEST(SynthesizeCommand, WritesTheScheduleAndAJsonSummary) {
 
 TEST(SynthesizeCommand, FailingSamplesExitNonZeroAndWriteNothing) {
   const std::string out = kScratch + ".failed.json";
-  // --reach-margin 0: the targets as set (the default would cap them at what the tiny gains reach).
-  const CommandRun run = Synthesize("--out " + out + kQuick +
-                                    " --goal min-effort --gain-bound 0.001 --max-iterations 30 --reach-margin 0");
+  // The targets as set: without --reach-margin none is lowered, and the error suggests the option.
+  const std::string unreachable = " --goal min-effort --gain-bound 0.001 --max-iterations 30";
+  const CommandRun run = Synthesize("--out " + out + kQuick + unreachable);
   EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("--reach-margin 0.5 lowers it"), std::string::npos) << run.err;
   // The backend names the outcome (Ipopt: infeasible, NLopt SLSQP: failed); the line names the
   // sample and the unmet target.
   EXPECT_NE(run.err.find("failed: sample 0 (t = 0 s): synthesis "), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("< damping_target 0.7"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("not written"), std::string::npos) << run.err;
   EXPECT_FALSE(Exists(out));
+  // Asked for, the cap lowers the targets to half of what the tiny gains reach, says so, and the
+  // design then meets them (docs/synthesis.md, "Targets the winches can reach").
+  const CommandRun capped = Synthesize("--out " + out + kQuick + unreachable + " --reach-margin 0.5");
+  EXPECT_EQ(capped.exit_code, 0) << capped.err;
+  EXPECT_NE(capped.err.find("capped at the winches' reach"), std::string::npos) << capped.err;
+  std::remove(out.c_str());
 }
 
 TEST(SynthesizeCommand, LeakBoundsReachTheSynthesis) {

@@ -37,8 +37,8 @@ constexpr double kAssumedStructuralBeta = 1e-5;
 // requested samples.
 constexpr int kMaxSampleFactor = 4;
 
-// The fraction of the reached decay and damping the capped targets ask (DesignOptions::reach_margin):
-// half, to leave room for the two floors held together and for the gains interpolated between
+// The suggested fraction of the reached decay and damping the capped targets ask
+// (DesignOptions::reach_margin, `--reach-margin`): half, to leave room for the two floors held together and for the gains interpolated between
 // samples.
 constexpr double kReachMargin = 0.5;
 
@@ -59,7 +59,8 @@ struct DesignOptions {
   // EE modes there is measured (a max-decay and a max-damping synthesis at the sample) and the
   // target is lowered to this fraction of the least reached value, then the samples are solved
   // again; stated in notes and in the design record. 0: never (the targets are used as set).
-  // `cdpm-design synthesize` uses kReachMargin unless --reach-margin is given.
+  // `cdpm-design synthesize --reach-margin M` sets it (default 0: a target is never lowered
+  // without being asked; kReachMargin is the suggested value).
   double reach_margin = 0.0;
   // Rayleigh β of C_d = α M + β K [s]. Unset: the robot's α and β, except that when both are
   // zero and the actuator is rate, β = kAssumedStructuralBeta (stated in notes and provenance).
