@@ -269,7 +269,10 @@ int RunSynthesize(const std::vector<std::string>& args) {
   options.actuator.kind = kActuatorChoices.Parse(parser, "actuator");
   options.actuator.winch_lag = parser.Number("winch-lag", 0.0, lim.max_winch_lag, "s");
   SynthesisOptions& synthesis = options.synthesis;
-  synthesis.goal = parser.Given("goal") ? kGoalChoices.Parse(parser, "goal") : DefaultGoal(WantsWorkspaceSchedule(parser), robot.platform.has_value(), parser.Flag("baseline"));
+  synthesis.goal = parser.Given("goal")
+                       ? kGoalChoices.Parse(parser, "goal")
+                       : DefaultGoal(WantsWorkspaceSchedule(parser), robot.platform.has_value(),
+                                     parser.Flag("baseline"));
   synthesis.structure = kStructureChoices.Parse(parser, "structure");
   synthesis.solver = kSolverChoices.Parse(parser, "solver");
   synthesis.sensors = SensorSetFromList(parser.String("sensors"), "synthesize: --sensors");
