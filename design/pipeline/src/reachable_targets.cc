@@ -76,12 +76,12 @@ bool CapTargetsAtReach(DesignState* state) {
     (for_decay ? decay : damping)[task / 2] = run.value >= own.value ? run : own;
   });
   bool lowered = false;
-  auto cap = [&](const char* name, double* target, const std::vector<Reached>& reached,
-                 const char* unit) {
+  auto cap = [&](const char* name, bool for_decay, double* target,
+                 const std::vector<Reached>& reached, const char* unit) {
     int least = -1, missed = 0;
     for (int i = 0; i < m; ++i) {
       const ClosedLoopFigures& f = state->results[missing[i]].figures;
-      if (!Misses(Weakest(f, pi_min, std::string(name) == "decay_min").value, *target)) continue;
+      if (!Misses(Weakest(f, pi_min, for_decay).value, *target)) continue;
       ++missed;
       if (!std::isfinite(reached[i].value)) continue;  // unstable everywhere seen: no reach known
       if (least < 0 || reached[i].value < reached[least].value) least = i;
@@ -107,8 +107,8 @@ bool CapTargetsAtReach(DesignState* state) {
     *target = capped;
     lowered = true;
   };
-  cap("decay_min", &synthesis.decay_min, decay, " 1/s");
-  cap("damping_target", &synthesis.damping_target, damping, "");
+  cap("decay_min", true, &synthesis.decay_min, decay, " 1/s");
+  cap("damping_target", false, &synthesis.damping_target, damping, "");
   return lowered;
 }
 
