@@ -46,7 +46,7 @@ schedules: build
 	$(CDPM) synthesize --out schedules/paper-circle.json
 	$(CDPM) synthesize --goal max-damping --out schedules/paper-circle-max-damping.json
 	$(CDPM) synthesize --robot examples/robots/three-cable.json --goal max-damping \
-	  --trajectory examples/trajectories/three-cable-circle.json --samples 24 --out schedules/three-cable.json
+	  --trajectory examples/trajectories/three-cable-circle.json --samples 61 --out schedules/three-cable.json
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json --goal max-damping \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
 	$(CDPM) synthesize --workspace --goal max-damping --out schedules/paper-workspace.json

@@ -58,9 +58,9 @@ TEST(StoredSchedules, EveryOneValidates) {
   ASSERT_FALSE(files.empty()) << "no schedule stored in schedules/";
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
-    // three-cable fails simulation.slack_events (README "Beyond the seed"); its closed-loop checks
-    // are tests/pipeline/example_schedules_test.cc. redundant-eight passes every check since the
-    // samples at its active-set changes.
+    // three-cable passes every check but its residual x and y (no slack since its circle's smooth
+    // start): tests/cli/three_cable_validation_test.cc names them. redundant-eight passes every
+    // check since the samples at its active-set changes.
     const std::string name = fs::path(file).filename().string();
     if (name == "three-cable.json") continue;
     // The workspace schedule has its own checks: tests/validation/stored_workspace_validation_test.cc.

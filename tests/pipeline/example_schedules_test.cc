@@ -38,7 +38,7 @@ struct Example {
 
 // long-span's schedule meets targets capped at the winches' reach, far below the ζ 0.5
 // (the slow cable swing is barely damped by EE-end tension feedback): long_span_schedule_test.cc.
-const Example kExamples[] = {{"three-cable", "three-cable-circle", 24, 24},
+const Example kExamples[] = {{"three-cable", "three-cable-circle", 61, 61},
                              {"redundant-eight", "redundant-eight-bounds", 16, 42}};
 
 void PrintTo(const Example& e, std::ostream* os) { *os << e.robot; }
@@ -163,12 +163,13 @@ INSTANTIATE_TEST_SUITE_P(Robots, ExampleSchedule, ::testing::ValuesIn(kExamples)
                          });
 
 // The cheapest example (4 elements per cable, 3 cables) designed again with the Makefile's
-// options (the command's derived targets): the same gains, lengths and tensions bit for bit (the design does not depend on the
+// options (61 samples: every 0.2 s of the 2 s ramp and the 10 s revolution, so the spline of L(s)
+// holds 1 mm at the ramped circle's open end; the command's derived targets): the same gains, lengths and tensions bit for bit (the design does not depend on the
 // thread count), so the stored file is what the current code makes.
 TEST(ExampleScheduleRegeneration, ThreeCableIsWhatTheCodeMakes) {
   const GainSchedule stored = LoadGainSchedule(Source("schedules/three-cable.json"));
   DesignOptions options;
-  options.samples = 24;
+  options.samples = 61;
   options.threads = 2;
   options.derive_participation_min = options.derive_decay_min = true;  // as the command does
   options.date = stored.data().provenance.date;
