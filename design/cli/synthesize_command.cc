@@ -11,6 +11,8 @@
 #include "arg_parser.h"
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/schedule_synthesis.h"
+#include "cdpm/design/scheduled_gains.h"
+#include "cdpm/design/start_from_rest.h"
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/input_error.h"
 #include "command.h"
@@ -147,6 +149,20 @@ constexpr double kScheduleVibrationContinuity = 100.0;
 // smallest weight of the sweep 3e-4 / 5e-4 / 6e-4 / 7e-4 / 1e-3 whose run keeps >= 10 % of the
 // reference tension (17.5 N of 145 N; 5e-4 keeps 5.8 N): docs/synthesis.md, "Slack at the start".
 constexpr double kScheduleVibrationTensionWeight = 6e-4;
+
+
+// validate runs the schedule from rest: say now when the trajectory's start will slack a cable
+// there, whatever the gains (start_from_rest.h). The schedule is written all the same.
+void WarnIfAStartFromRestSlacks(const RobotDescription& robot, const Trajectory& trajectory,
+                                const DesignOptions& options, const ScheduleData& schedule) {
+  const StructuralDamping damping{schedule.provenance.structural_alpha, schedule.provenance.structural_beta};
+  const std::optional<StartFromRest> start =
+      PredictStartFromRest(FeModel(robot), trajectory, options.ik, damping,
+                           ActuatorModel{schedule.actuator, schedule.winch_lag}, GainsOf(schedule.samples.front()));
+  if (!start) return;
+  const std::string warning = StartFromRestWarning(*start, robot.tension_min);
+  if (!warning.empty()) std::fprintf(stderr, "synthesize: warning: %s\n", warning.c_str());
+}
 
 int RunSynthesize(const std::vector<std::string>& args) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -381,6 +397,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
 
   PrintTable(design, json ? stderr : stdout);
   if (json) std::fputs(SummaryJson(design, out_path).c_str(), stdout);
+  if (design.ok()) WarnIfAStartFromRestSlacks(robot, trajectory, options, design.schedule);
   if (!design.ok()) {
     for (const std::string& f : design.failures) std::fprintf(stderr, "failed: %s\n", f.c_str());
     std::fprintf(stderr,

@@ -1,7 +1,7 @@
 // The start at rest of the paper circle on the linear model (docs/synthesis.md, "Slack at the
 // start"): the EE at rest while the nominal lengths start at full speed is the state error
 // Δẋ = −ẋ* (vibration_energy.h, the start direction). Its EE-end tensions T_ref + ΔT(t), on the
-// exact discretisation e^{A h} of the closed loop over the first 200 ms, tell whether the trailing
+// exact discretisation e^{A h} of the closed loop over the first 200 ms (start_transient.h), tell whether the trailing
 // cables (3 and 4, which the feed-forward pays out) go slack. The min-vibration design at the
 // circle's start without the start's tension weight lets them fall below zero (the stored schedule's
 // 19 slack events of the nonlinear run); with the command's w_T = 6e-4 m/N they keep >= 10 % of
@@ -10,12 +10,12 @@
 #include <cstdio>
 
 #include <gtest/gtest.h>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "cdpm/design/closed_loop.h"
 #include "cdpm/design/fe_model.h"
 #include "cdpm/design/gain_synthesis.h"
 #include "cdpm/design/nominal_point.h"
+#include "cdpm/design/start_transient.h"
 #include "cdpm/design/trajectory.h"
 #include "cdpm/design/vibration_energy.h"
 #include "cdpm/runtime/robot_description.h"
@@ -26,19 +26,7 @@ namespace {
 // min over t ∈ [0, 0.2 s] of T_ref,i + ΔT_i(t), per cable, from Δx = 0, Δẋ = −ẋ*, ΔL = 0.
 Eigen::VectorXd StartTensionMin(const LinearModel& model, const ActuatorModel& actuator, const Gains& gains,
                                 const Eigen::VectorXd& length_rate, const Eigen::VectorXd& tension_ref) {
-  const int n = model.num_dofs(), N = model.num_cables();
-  VibrationWeights start_only;
-  start_only.impulse_x = start_only.impulse_y = start_only.impulse_z = 0.0;
-  const Eigen::VectorXd x0 = -DisturbanceDirections(model, actuator, start_only, length_rate).col(0);
-  const double h = 5e-4;
-  const Eigen::MatrixXd phi = (ClosedLoopMatrix(model, actuator, gains) * h).exp();
-  Eigen::VectorXd s = x0, lowest = Eigen::VectorXd::Constant(N, INFINITY);
-  for (int k = 0; k <= 400; ++k) {
-    const Eigen::VectorXd dT = model.output * s.head(n) + model.feedthrough.cwiseProduct(s.tail(N));
-    lowest = lowest.cwiseMin(tension_ref + dT);
-    s = phi * s;
-  }
-  return lowest;
+  return PredictStartTransientTensions(model, actuator, gains, length_rate, tension_ref).min_tension;
 }
 
 TEST(StartTransientTension, TheTensionWeightKeepsTheTrailingCablesTaut) {

@@ -8,6 +8,8 @@
 #include "cdpm/design/number_format.h"
 #include "cdpm/design/parallel_for.h"
 #include "cdpm/design/platform_model.h"
+#include "cdpm/design/scheduled_gains.h"
+#include "cdpm/design/start_from_rest.h"
 #include "validation_check.h"
 
 namespace cdpm::detail {
@@ -25,6 +27,19 @@ Eigen::Vector3d ResidualRmsMm(const SimulationSeries& series, double from) {
   }
   if (count == 0) return Eigen::Vector3d::Constant(std::nan(""));
   return 1e3 * (sum / count).cwiseSqrt();
+}
+
+// "min tension 0 N; slack: cable 2 (10 events); without control: 719 events": which cables, and
+// whether the run without control slacks too (then the trajectory, not the gains, is the cause).
+std::string SlackDetail(const SimulationSummary& with, const SimulationSummary& without) {
+  std::string detail = "min tension " + FormatSignificant(with.min_tension_n, 4) + " N";
+  if (with.slack_events == 0) return detail;
+  detail += "; slack:";
+  for (std::size_t i = 0; i < with.slack_events_per_cable.size(); ++i) {
+    if (with.slack_events_per_cable[i] == 0) continue;
+    detail += " cable " + std::to_string(i) + " (" + std::to_string(with.slack_events_per_cable[i]) + " events)";
+  }
+  return detail + "; without control: " + std::to_string(without.slack_events) + " events";
 }
 
 }  // namespace
@@ -61,7 +76,16 @@ void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& opti
   checks.push_back(MakeCheck("simulation.completed", a.time_reached, CheckRelation::kGreaterEqual, so.duration - 1e-9, "s",
                              a.status == SimulationStatus::kCompleted ? "with the schedule" : a.message));
   checks.push_back(MakeCheck("simulation.slack_events", a.summary.slack_events, CheckRelation::kEqual, 0, "",
-                             "min tension " + FormatSignificant(a.summary.min_tension_n, 4) + " N"));
+                             SlackDetail(a.summary, b.summary)));
+  if (a.summary.slack_events > 0 && point_mass) {
+    // Whether the start from rest is the cause (start_from_rest.h), on the linear model at s = 0.
+    const std::optional<StartFromRest> start = PredictStartFromRest(
+        *point_mass, context.trajectory, context.ik, StructuralDamping{data.provenance.structural_alpha,
+                                                                       data.provenance.structural_beta},
+        ActuatorModel{data.actuator, data.winch_lag}, GainsOf(data.samples.front()));
+    const std::string warning = start ? StartFromRestWarning(*start, data.robot.tension_min) : "";
+    if (!warning.empty()) report->context.notes.push_back("slack: " + warning);
+  }
   const char* axes[] = {"x", "y", "z"};
   const double from = options.residual_from_fraction * so.duration;
   const Eigen::Vector3d residual_scheduled = ResidualRmsMm(a.series, from);
