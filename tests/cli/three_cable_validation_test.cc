@@ -3,7 +3,7 @@
 // check passes except the two named below, with their measured values and reason (README
 // "Beyond the seed"). Before the ramp the circle started at 0.63 m/s from rest, and cable 2 lost
 // its 103 N within 5 ms in every run, with or without control (10 slack events with the schedule,
-// 719 without).
+// 1404 on all three cables without control).
 #include <gtest/gtest.h>
 
 #include <cstdio>
