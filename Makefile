@@ -45,6 +45,8 @@ demo: build
 schedules: build
 	$(CDPM) synthesize --out schedules/paper-circle.json
 	$(CDPM) synthesize --goal max-damping --out schedules/paper-circle-max-damping.json
+# three-cable's circle ramps up over 2 s (a start at speed from rest slacked cable 2 whatever the
+# gains: docs/example-robots.md); 61 samples keep the spline of L(s) within 1 mm at its open end.
 	$(CDPM) synthesize --robot examples/robots/three-cable.json --goal max-damping \
 	  --trajectory examples/trajectories/three-cable-circle.json --samples 61 --out schedules/three-cable.json
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json --goal max-damping \
