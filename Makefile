@@ -45,8 +45,10 @@ demo: build
 schedules: build
 	$(CDPM) synthesize --out schedules/paper-circle.json
 	$(CDPM) synthesize --goal max-damping --out schedules/paper-circle-max-damping.json
+# three-cable's circle ramps up over 2 s (a start at speed from rest slacked cable 2 whatever the
+# gains: docs/example-robots.md); 61 samples keep the spline of L(s) within 1 mm at its open end.
 	$(CDPM) synthesize --robot examples/robots/three-cable.json --goal max-damping \
-	  --trajectory examples/trajectories/three-cable-circle.json --samples 24 --out schedules/three-cable.json
+	  --trajectory examples/trajectories/three-cable-circle.json --samples 61 --out schedules/three-cable.json
 	$(CDPM) synthesize --robot examples/robots/redundant-eight.json --goal max-damping \
 	  --trajectory examples/trajectories/redundant-eight-bounds.json --samples 16 --out schedules/redundant-eight.json
 	$(CDPM) synthesize --workspace --goal max-damping --out schedules/paper-workspace.json
