@@ -76,9 +76,7 @@ NominalPoint NominalModel::AtLengths(const Eigen::VectorXd& L, const NominalTarg
   }
   PlatformEquilibriumOptions options;
   options.external = PlatformInertialWrench(*platform_, target.rotation, MotionOf(target));
-  const PlatformState initial = warm_start && warm_start->platform
-                                    ? warm_start->platform->state
-                                    : platform_->StraightState(target.position, target.rotation);
+  const PlatformState initial = platform_->StraightState(target.position, target.rotation);
   return PlatformPoint(*platform_, SolvePlatformEquilibrium(*platform_, L, initial, options), damping);
 }
 

@@ -40,8 +40,12 @@ class NominalModel final {
   NominalPoint Compute(const NominalTarget& target, IkMethod ik, const StructuralDamping& damping,
                        const std::string& label, const NominalPoint* warm_start = nullptr) const;
 
-  // The equilibrium under the lengths L with the target's d'Alembert terms (the pose is free; a
-  // platform starts from the target's pose, or warm_start's), linearised with `damping`.
+  // The equilibrium under the lengths L with the target's d'Alembert terms (the pose is free),
+  // linearised with `damping`. A point mass starts from warm_start when given; a platform always
+  // from the target's pose: L are meant to be (near) the IK's at that pose, so the solution is
+  // within the model error of it, while a neighbour's pose is a trajectory step away (0.27 m on
+  // cogiro's tour, where Newton from there failed at 2-4 points per variant), and the solver
+  // re-shapes the cables from the pose anyway.
   NominalPoint AtLengths(const Eigen::VectorXd& L, const NominalTarget& target,
                          const StructuralDamping& damping, const NominalPoint* warm_start = nullptr) const;
 

@@ -37,11 +37,15 @@ double PlatformResidual(const PlatformModel& model, const Eigen::VectorXd& force
 // equilibrium, cable_chain.h, or the straight chord where the chain has no taut solution). Where
 // Newton stops (a tangent made singular by slack elements, whose interior nodes then have no
 // stiffness, or no decrease along its step) the cables are re-shaped so at the current pose and
-// Newton goes on, at most 5 times (successful iterations are unchanged). Throws
-// InputError naming the cable and the element when an element is slack at the solution, or the
-// residual when the tangent is singular or Newton does not converge. With every attachment at G
-// (b_i = 0, the point-mass limit, refused in robot files) the rotation is neutral: K's rotational
-// rows and columns vanish, and R stays as given.
+// Newton goes on, at most 5 times (successful iterations are unchanged). Where that Newton fails
+// (max_iterations, or a singular tangent or no decrease after the re-shapes: a start far from the
+// solution, e.g. 0.3 m away on an 8-cable platform), the same start is followed by the Newton
+// homotopy F(q) − (1 − λ) F(q_start) = 0 from λ = 0 to 1 (platform_equilibrium.cc); `iterations`
+// then counts both. Throws InputError naming the cable and the element when an element is slack
+// at the solution, or "static equilibrium (platform): no equilibrium found from the start pose p =
+// (…) m, rotation vector (…) rad: Newton: <why>; the continuation …" when both fail. With every
+// attachment at G (b_i = 0, the point-mass limit, refused in robot files) the rotation is neutral:
+// K's rotational rows and columns vanish, and R stays as given.
 PlatformEquilibrium SolvePlatformEquilibrium(const PlatformModel& model, const Eigen::VectorXd& L,
                                              const PlatformState& initial,
                                              const PlatformEquilibriumOptions& options = {});
