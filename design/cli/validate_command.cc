@@ -49,7 +49,9 @@ int RunValidate(const std::vector<std::string>& args) {
                    "workspace schedule: random evaluation points in the region (fixed seed), besides\n"
                    "the nodes and the cell and face centres",
                    "200");
-  parser.AddOption("duration", "S", "simulated time [s]; 0: the schedule's range (one period)", "0");
+  parser.AddOption("duration", "S",
+                   "simulated time [s]; 0: the schedule's range (one period), twice it when the trajectory ends at rest",
+                   "0");
   parser.AddFlag("no-robustness", "skip (c), the robustness variants");
   parser.AddFlag("no-simulation", "skip (d), the nonlinear simulation");
   parser.AddOption("threads", "T", "worker threads; 0: all cores (under mpirun: one job at a time per rank)", "0");

@@ -29,6 +29,21 @@ Eigen::Vector3d ResidualRmsMm(const SimulationSeries& series, double from) {
 
 }  // namespace
 
+double DefaultSimulationDuration(const ScheduleData& data, const Trajectory& trajectory, double* rest_tail_s) {
+  constexpr double kRest = 1e-9;  // [m/s, m/s², rad/s, rad/s²]
+  const double range = data.s_max - data.s_min;
+  *rest_tail_s = 0.0;
+  if (data.periodic || trajectory.periodic()) return range;
+  const TrajectoryPoint end = trajectory.Evaluate(data.s_max);
+  bool at_rest = end.velocity.norm() <= kRest && end.acceleration.norm() <= kRest;
+  if (trajectory.has_orientation()) {
+    const OrientationPoint o = trajectory.EvaluateOrientation(data.s_max);
+    at_rest = at_rest && o.angular_velocity.norm() <= kRest && o.angular_acceleration.norm() <= kRest;
+  }
+  if (at_rest) *rest_tail_s = range;
+  return range + *rest_tail_s;
+}
+
 void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& options, int threads,
                      ValidationReport* report) {
   const ScheduleData& data = schedule.data();
@@ -42,7 +57,15 @@ void CheckSimulation(const GainSchedule& schedule, const ValidationOptions& opti
     point_mass.emplace(data.robot);
   }
   SimulationOptions so;
-  so.duration = options.simulation_duration > 0 ? options.simulation_duration : data.s_max - data.s_min;
+  double rest_tail = 0.0;
+  so.duration = options.simulation_duration > 0 ? options.simulation_duration
+                                                : DefaultSimulationDuration(data, context.trajectory, &rest_tail);
+  if (rest_tail > 0) {
+    report->context.notes.push_back("simulation: " + FormatSignificant(so.duration, 4) + " s, the trajectory's " +
+                                    FormatSignificant(so.duration - rest_tail, 4) + " s then " +
+                                    FormatSignificant(rest_tail, 4) +
+                                    " s at rest (the default for a trajectory ending at rest; --duration sets it)");
+  }
   so.ik = context.ik;
   auto simulate = [&](const SimulationController& controller) {
     return platform ? Simulate(*platform, context.trajectory, controller, so)

@@ -59,7 +59,9 @@ struct ValidationOptions {
   double lag_damping_floor = 0.1;
   bool robustness = true;           // run (c)
   bool simulate = true;             // run (d)
-  double simulation_duration = 0.0;  // [s]; 0: the schedule's range (one period)
+  // [s]; 0: the schedule's range (one period), or twice it for a non-periodic trajectory that
+  // ends at rest: the motion, then as long at rest (simulation_check.h, DefaultSimulationDuration).
+  double simulation_duration = 0.0;
   // (d) compares the residual vibration, RMS of the EE error over the last part of the run, from
   // this fraction of the duration on, with and without control. The start (from rest onto a
   // trajectory that starts moving) is a velocity step that no feedback removes; the max and mean
