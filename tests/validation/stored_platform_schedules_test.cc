@@ -1,12 +1,13 @@
 // The stored schedule of the rigid-platform example (schedules/cogiro.json; `make schedules`;
 // fast-cabin has none, its synthesis fails): designed again with the Makefile's options it comes
 // out the same bit for bit (the stored file is what the code makes), and it passes every check of
-// the validation over the tour and 20 s at rest (fingerprint; at every sample and the design's
+// the validation with its default duration, the tour and 20 s at rest (fingerprint; at every sample and the design's
 // points between samples a fresh platform sag IK and linearisation, the runtime's interpolated
 // gains and nominal lengths: strict stability, the damping and decay targets, the recorded
 // figures; the platform's simulation with and without the schedule). The robustness variants are
-// not run here (docs/validate-command.md; on cogiro they fail where the platform's equilibrium
-// solver does not converge: README "Beyond the seed").
+// not run here (about a minute of CPU: validate runs them; their damping misses its floors on
+// cogiro, README "Beyond the seed"); platform_variant_equilibrium_test.cc solves their equilibria
+// at the points where the solver used to fail.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -78,12 +79,13 @@ TEST_P(StoredPlatformSchedule, PassesEveryCheckOfValidate) {
   options.robustness = false;
   options.simulate = true;  // the platform's Newton–Euler simulation, with and without the schedule
   options.threads = 2;
-  // The tour and 20 s at rest after it (`validate --duration 40`): the residual checks compare the
-  // second half of the run. Over the tour alone (the default, 20 s) that half is still moving and
-  // both runs' errors are tens of micrometres (no control 0.016 / 0.011 / 0.017 mm RMS, with the
-  // schedule 0.017 / 0.035 / 0.058 mm: the interpolated lengths' 0.05 mm and the quasi-static
-  // tension reference, not vibration), so those three checks fail there (README "Beyond the seed").
-  options.simulation_duration = 40.0;
+  // validate's default duration: the tour ends at rest, so the run is the tour and 20 s at rest
+  // after it, and the residual checks compare the second half (the settling after the motion).
+  // Over the tour alone (before the default changed) that half was still moving and both runs'
+  // errors were tens of micrometres (no control 0.016 / 0.011 / 0.017 mm RMS, with the schedule
+  // 0.017 / 0.035 / 0.058 mm: the interpolated lengths' 0.05 mm and the quasi-static tension
+  // reference, not vibration), so those three checks failed there.
+  EXPECT_EQ(options.simulation_duration, 0.0);
   const ValidationReport report = ValidateSchedule(schedule, options);
   for (const ValidationCheck& c : report.checks) {
     EXPECT_TRUE(c.passed) << c.name << ": " << c.value << " " << c.unit << " (limit " << c.limit << ") " << c.detail;
@@ -95,6 +97,7 @@ TEST_P(StoredPlatformSchedule, PassesEveryCheckOfValidate) {
                            "simulation.residual_vibration_rms_z"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
+  EXPECT_NEAR(report.scheduled.time_reached, 2 * (schedule.data().s_max - schedule.data().s_min), 1e-9);
   for (const std::string& note : report.context.notes) std::printf("%s: note: %s\n", GetParam().robot, note.c_str());
   double least = 1.0;
   for (const ScheduleSample& sample : schedule.data().samples) least = std::min(least, sample.min_ee_damping);
