@@ -2,8 +2,10 @@
 // variants solve it (NominalModel::AtLengths), at the points of schedules/cogiro.json where it did
 // not converge before (issue 14: from the neighbouring point's state, 0.27 m away, Newton stopped
 // after 100 iterations or at a singular tangent). Each solution is checked by an independent
-// recomputation of the forces (Hooke's law per element, written out here), and the solver's
-// continuation from the old, far start must reach the same equilibrium.
+// recomputation of the forces (Hooke's law per element, written out here), the closed loop there
+// with the schedule's gains must be strictly stable (what validate measures; the variants' damping
+// misses its floors and is not required), and the solver's continuation from the old, far start
+// must reach the same equilibrium.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,9 @@
 #include <cstdio>
 #include <string>
 
-#include "cdpm/design/closed_loop_criteria.h"
+#include "cdpm/design/actuator_model.h"
+#include "cdpm/design/closed_loop.h"
+#include "cdpm/design/scheduled_gains.h"
 #include "cdpm/design/nominal_model.h"
 #include "cdpm/design/platform_statics.h"
 #include "cdpm/design/trajectory.h"
@@ -88,12 +92,13 @@ class CogiroVariantEquilibrium : public ::testing::Test {
     if (variant == "elements x2") robot.elements_per_cable *= 2;
     return robot;
   }
-  static Eigen::VectorXd Lengths(double s) {
+  static ScheduleEvaluation Evaluation(double s) {
     ScheduleWorkspace workspace(*schedule_);
     ScheduleEvaluation evaluation(*schedule_);
     Evaluate(*schedule_, s, &workspace, &evaluation);
-    return evaluation.lengths;
+    return evaluation;
   }
+  static Eigen::VectorXd Lengths(double s) { return Evaluation(s).lengths; }
   static PlatformWrench Inertial(const PlatformModel& model, const NominalTarget& target) {
     return PlatformInertialWrench(model, target.rotation,
                                   {target.acceleration, target.angular_velocity, target.angular_acceleration});
@@ -122,6 +127,15 @@ TEST_F(CogiroVariantEquilibrium, PreviouslyFailingPointsConvergeToTheEquilibrium
     EXPECT_LE(IndependentResidual(model.platform(), eq.state, L, eq.external), eq.tolerance);
     // The model error moves G by millimetres, not by a trajectory step (mass −20 %: 1.9–3.2 mm).
     EXPECT_LT((eq.state.position - target.position).norm(), 5e-3);
+    // What validate measures there now: the closed loop with the schedule's gains is strictly
+    // stable (the same robot with the 20 ms winch lag; its min EE damping misses the floors,
+    // README "Beyond the seed", and is not required here).
+    const ScheduleData& data = schedule_->data();
+    const ActuatorModel actuator{data.actuator, std::string(c.variant) == "same robot" ? 0.02 : data.winch_lag};
+    const ClosedLoopFigures figures =
+        AnalyzeClosedLoop(point.linear, actuator, GainsOf(Evaluation(c.s)), data.design->participation_min);
+    EXPECT_LT(figures.spectral_abscissa, 0.0);
+    EXPECT_GT(figures.num_ee_modes, 0);
 
     // The old start, the neighbour's equilibrium: the solver's continuation reaches the same one.
     const NominalTarget before = TrajectoryTarget(*trajectory_, c.s_before, robot);
