@@ -103,6 +103,27 @@ void PrintTable(const ScheduleDesign& design, std::FILE* out) {
                t.total, design.threads, t.nominal, t.synthesis, t.smoothing, t.validation);
 }
 
+std::string SampleList(const std::vector<int>& list) {
+  std::string text;
+  for (int k : list) text += (text.empty() ? "" : " ") + std::to_string(k);
+  return text.empty() ? "-" : text;
+}
+
+// --verbose: the re-solves of the smoothing and the repair, the phases whose cost they are.
+void PrintResolves(const ScheduleDesign& design, std::FILE* out) {
+  for (const ScheduleDesign::ResolveRound& r : design.resolves) {
+    if (std::string(r.phase) == "smoothing") {
+      std::fprintf(out, "smoothing pass %d colour %d: rough [%s], better neighbour [%s]; ",
+                   r.pass + 1, r.colour, SampleList(r.rough).c_str(), SampleList(r.better).c_str());
+    } else {
+      std::fprintf(out, "repair round %d: failing intervals [%s]; ", r.pass + 1,
+                   SampleList(r.failing).c_str());
+    }
+    std::fprintf(out, "%d solved, %d reused, %d skipped; accepted [%s]; %.2f s\n", r.solved,
+                 r.reused, r.skipped, SampleList(r.accepted).c_str(), r.wall_s);
+  }
+}
+
 std::string SummaryJson(const ScheduleDesign& design, const std::string& out_path) {
   nlohmann::json samples = nlohmann::json::array();
   for (const SampleDesign& s : design.samples) {
@@ -253,6 +274,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   AddWorkspaceOptions(&parser);
   parser.AddOption("out", "FILE", "the schedule file to write (required)");
   parser.AddFlag("json", "print a JSON summary on stdout (the table goes to stderr)");
+  parser.AddFlag("verbose", "print what each smoothing colour and repair round re-solved, and why, on stderr");
   if (!parser.Parse(args)) return 0;
   if (!parser.Has("out")) throw InputError("--out: required (the schedule file to write)");
   const OptionLimits& lim = kOptionLimits;
@@ -378,6 +400,7 @@ int RunSynthesize(const std::vector<std::string>& args) {
   const ScheduleDesign design =
       DesignSchedule(robot, trajectory, options, [&](const DesignProgress& p) { printer(p); });
   for (const std::string& note : design.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
+  if (parser.Flag("verbose")) PrintResolves(design, stderr);
 
   PrintTable(design, json ? stderr : stdout);
   if (json) std::fputs(SummaryJson(design, out_path).c_str(), stdout);

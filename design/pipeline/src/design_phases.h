@@ -32,14 +32,14 @@ void RunChains(DesignState* state);
 // target was lowered (RunChains then solves every sample again) (reachable_targets.cc).
 bool CapTargetsAtReach(DesignState* state);
 // 3. One smoothing pass over the colours; false when no sample was rough (schedule_smoothing.cc).
-bool SmoothingPass(DesignState* state);
+bool SmoothingPass(DesignState* state, int pass);
 // 4. The schedule and the sample table of the current gains (schedule_check.cc).
 void FillSchedule(DesignState* state);
 // 5. Every figure recomputed from scratch, at the samples and between them (schedule_check.cc).
 void Check(DesignState* state);
 // 5b. One repair round of the intervals Check found failing the criteria between samples; false when nothing changed
 // (schedule_repair.cc).
-bool RepairIntervals(DesignState* state);
+bool RepairIntervals(DesignState* state, int round);
 // 6. Failures, notes, and the recomputed figures into the schedule (schedule_check.cc).
 void Judge(DesignState* state);
 // 7. The provenance and the design record (design_record.cc).

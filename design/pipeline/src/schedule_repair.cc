@@ -8,6 +8,7 @@
 // there, so the dip between them stays. Its re-solve therefore also raises the sample's floor by
 // the interval's measured shortfall (repair_margin), a margin that covers the dip it saw.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "cdpm/design/closed_loop_criteria.h"
@@ -23,7 +24,11 @@ constexpr double kRepairMarginFactor = 1.5;
 
 }  // namespace
 
-bool RepairIntervals(DesignState* state) {
+bool RepairIntervals(DesignState* state, int round_index) {
+  const auto start_time = std::chrono::steady_clock::now();
+  ScheduleDesign::ResolveRound round;
+  round.phase = "repair";
+  round.pass = round_index;
   const SamplePlan& plan = state->plan;
   const DesignOptions& options = state->options;
   std::vector<SynthesisResult>& results = state->results;
@@ -49,6 +54,7 @@ bool RepairIntervals(DesignState* state) {
   std::vector<Task> tasks;
   for (int k = 0; k < num_intervals; ++k) {
     if (!failing[k]) continue;
+    round.failing.push_back(k);
     const int next = (k + 1) % count;
     auto margin = [&](int sample) {
       return vibration ? state->repair_margin[sample] + kRepairMarginFactor * shortfall[k]
@@ -95,8 +101,12 @@ bool RepairIntervals(DesignState* state) {
     results[task.sample] = std::move(task.result);
     state->repair_margin[task.sample] = task.margin;
     state->smoothed[task.sample] = true;
+    round.accepted.push_back(task.sample);
     changed = true;
   }
+  round.solved = static_cast<int>(tasks.size());
+  round.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  state->design.resolves.push_back(std::move(round));
   return changed;
 }
 

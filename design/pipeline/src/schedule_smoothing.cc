@@ -1,6 +1,7 @@
 // Phase 3 of DesignSchedule (design_phases.h): smoothing, in colours. The samples of one colour
 // have no neighbour of that colour, so a colour is re-solved in parallel against fixed neighbours
 // (SamplePlan::Colour). Deterministic: the colours depend on K alone.
+#include <chrono>
 #include <cmath>
 
 #include "cdpm/design/parallel_for.h"
@@ -20,7 +21,12 @@ Gains Mean(const Gains& a, const Gains& b) {
 // whose neighbour reaches a better goal value (warm start: that neighbour's gains, so a better
 // branch spreads), and keeps a new solution when it is valid and either better by more than
 // smoothing_max_loss, or no worse by more than that and smoother.
-bool SmoothColour(DesignState* state, int colour) {
+bool SmoothColour(DesignState* state, int pass, int colour) {
+  const auto start_time = std::chrono::steady_clock::now();
+  ScheduleDesign::ResolveRound round;
+  round.phase = "smoothing";
+  round.pass = pass;
+  round.colour = colour;
   const SamplePlan& plan = state->plan;
   const DesignOptions& options = state->options;
   std::vector<SynthesisResult>& results = state->results;
@@ -55,12 +61,16 @@ bool SmoothColour(DesignState* state, int colour) {
     if (roughness[k] > options.smoothing_threshold) {
       tasks.push_back({k, near.size() == 2 ? Mean(results[near[0]].gains, results[near[1]].gains)
                                            : results[near[0]].gains, {}});
+      round.rough.push_back(k);
     }
     int best = -1;
     for (int n : near) {
       if (goal[n] > goal[k] + margin(goal[k]) && (best < 0 || goal[n] > goal[best])) best = n;
     }
-    if (best >= 0) tasks.push_back({k, results[best].gains, {}});
+    if (best >= 0) {
+      tasks.push_back({k, results[best].gains, {}});
+      round.better.push_back(k);
+    }
   }
   if (tasks.empty()) return false;
   // SynthesizeGains is a function of (sample, start) alone: a start already tried at a sample
@@ -73,7 +83,10 @@ bool SmoothColour(DesignState* state, int colour) {
     for (std::size_t i = 0; i < trials.size() && source[j] < 0; ++i) {
       if (trials[i].k == tasks[j].k && SameGains(trials[i].start, tasks[j].start)) source[j] = static_cast<int>(i);
     }
-    if (source[j] >= 0) continue;
+    if (source[j] >= 0) {
+      ++round.reused;
+      continue;
+    }
     source[j] = static_cast<int>(trials.size());
     trials.push_back({tasks[j].k, tasks[j].start, {}});
     unsolved.push_back(source[j]);
@@ -101,15 +114,19 @@ bool SmoothColour(DesignState* state, int colour) {
     goal[k] = value;
     roughness[k] = rough;
     state->smoothed[k] = true;
+    if (round.accepted.empty() || round.accepted.back() != k) round.accepted.push_back(k);
   }
+  round.solved = static_cast<int>(unsolved.size());
+  round.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  state->design.resolves.push_back(std::move(round));
   return true;
 }
 
 }  // namespace
 
-bool SmoothingPass(DesignState* state) {
+bool SmoothingPass(DesignState* state, int pass) {
   bool any = false;
-  for (int colour = 0; colour < 3; ++colour) any = SmoothColour(state, colour) || any;
+  for (int colour = 0; colour < 3; ++colour) any = SmoothColour(state, pass, colour) || any;
   return any;
 }
 

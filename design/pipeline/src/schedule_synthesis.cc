@@ -100,14 +100,14 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
   Timed(&design.wall_time_s.smoothing, [&] {
     const bool smooth = !options.baseline && state.plan.count >= 3;
     for (int pass = 0; pass < options.smoothing_passes && smooth; ++pass) {
-      if (!detail::SmoothingPass(&state)) break;
+      if (!detail::SmoothingPass(&state, pass)) break;
     }
   });
   Timed(&design.wall_time_s.validation, [&] {
     detail::FillSchedule(&state);
     detail::Check(&state);
     for (int round = 0; round < options.repair_rounds && !options.baseline; ++round) {
-      if (!detail::RepairIntervals(&state)) break;
+      if (!detail::RepairIntervals(&state, round)) break;
       detail::FillSchedule(&state);
       detail::Check(&state);
     }

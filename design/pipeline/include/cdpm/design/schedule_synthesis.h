@@ -152,6 +152,20 @@ struct ScheduleDesign {
   struct Timing {
     double nominal = 0, synthesis = 0, smoothing = 0, validation = 0, total = 0;  // wall [s]
   } wall_time_s;
+  // What each smoothing colour and each repair round re-solved, and why (synthesize --verbose):
+  // the cost of those phases is their re-solves.
+  struct ResolveRound {
+    const char* phase = "";      // "smoothing" or "repair"
+    int pass = 0, colour = 0;    // smoothing: pass and colour; repair: round, colour 0
+    std::vector<int> rough;      // smoothing: samples re-solved from the neighbours' mean
+    std::vector<int> better;     // smoothing: from a neighbour with a better goal value
+    std::vector<int> failing;    // repair: intervals failing between samples
+    int reused = 0, solved = 0;  // re-solves taken from an earlier identical one, and solved
+    int skipped = 0;             // re-solves not started: they could not change the sample
+    std::vector<int> accepted;   // samples whose gains were replaced
+    double wall_s = 0;
+  };
+  std::vector<ResolveRound> resolves;
   int threads = 1;                         // threads used
 
   bool ok() const { return failures.empty(); }
