@@ -121,6 +121,10 @@ void PrintResolves(const ScheduleDesign& design, std::FILE* out) {
     }
     std::fprintf(out, "%d solved, %d reused, %d skipped; accepted [%s]; %.2f s\n", r.solved,
                  r.reused, r.skipped, SampleList(r.accepted).c_str(), r.wall_s);
+    for (const ScheduleDesign::ResolveRound::Solve& solve : r.solves) {
+      std::fprintf(out, "  sample %d: %.2f s, %d decompositions%s\n", solve.sample, solve.wall_s,
+                   solve.evaluations, solve.full_model ? ", continued on the full model" : "");
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 // the nominal points, the current result at every sample, and the design being filled. Every
 // parallel loop over it writes one slot per task.
 #include <algorithm>
+#include <chrono>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -92,6 +93,17 @@ struct DesignState {
       synthesis.damping_target = std::min(1.0, synthesis.damping_target + repair_margin[k]);
     }
     return synthesis;
+  }
+  // A re-solve of sample k from `start` (smoothing, repair), timed for ScheduleDesign::resolves.
+  SynthesisResult Resolve(int k, const SynthesisOptions& synthesis, const Gains& start,
+                          ScheduleDesign::ResolveRound::Solve* solve) const {
+    const auto begin = std::chrono::steady_clock::now();
+    SynthesisResult result = SynthesizeGains(Linear(k), options.actuator, synthesis, &start);
+    solve->sample = k;
+    solve->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    solve->evaluations = result.evaluations;
+    solve->full_model = result.message.find("(reduced, then full model)") != std::string::npos;
+    return result;
   }
   Eigen::VectorXd Normalized(int k) const { return NormalizedGains(Linear(k), results[k].gains); }
   bool Valid(const SynthesisResult& r) const {

@@ -65,12 +65,13 @@ bool RepairIntervals(DesignState* state, int round_index) {
   }
   if (tasks.empty()) return false;
   state->progress.Start("repair", static_cast<int>(tasks.size()));
+  round.solves.resize(tasks.size());
   ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
     SynthesisOptions synthesis = state->SynthesisAt(tasks[j].sample);
     synthesis.damping_target = std::min(
         1.0, synthesis.damping_target + tasks[j].margin - state->repair_margin[tasks[j].sample]);
-    tasks[j].result = SynthesizeGains(state->Linear(tasks[j].sample), options.actuator, synthesis,
-                                      &results[tasks[j].from].gains);
+    tasks[j].result =
+        state->Resolve(tasks[j].sample, synthesis, results[tasks[j].from].gains, &round.solves[j]);
     state->progress.Tick();
   });
   bool changed = false;

@@ -92,9 +92,10 @@ bool SmoothColour(DesignState* state, int pass, int colour) {
     unsolved.push_back(source[j]);
   }
   state->progress.Start("smoothing", static_cast<int>(unsolved.size()));
+  round.solves.resize(unsolved.size());
   ParallelFor(static_cast<int>(unsolved.size()), options.threads, [&](int j) {
     DesignState::SmoothingTrial& trial = trials[unsolved[j]];
-    trial.result = SynthesizeGains(state->Linear(trial.k), options.actuator, state->SynthesisAt(trial.k), &trial.start);
+    trial.result = state->Resolve(trial.k, state->SynthesisAt(trial.k), trial.start, &round.solves[j]);
     state->progress.Tick();
   });
   for (std::size_t j = 0; j < tasks.size(); ++j) tasks[j].result = trials[source[j]].result;

@@ -164,6 +164,13 @@ struct ScheduleDesign {
     int skipped = 0;             // re-solves not started: they could not change the sample
     std::vector<int> accepted;   // samples whose gains were replaced
     double wall_s = 0;
+    struct Solve {
+      int sample = 0;
+      double wall_s = 0;      // of this re-solve, on its worker thread
+      int evaluations = 0;    // SynthesisResult::evaluations
+      bool full_model = false;  // the reduced model's solution failed: continued on the full one
+    };
+    std::vector<Solve> solves;  // in task order
   };
   std::vector<ResolveRound> resolves;
   int threads = 1;                         // threads used
