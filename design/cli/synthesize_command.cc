@@ -119,11 +119,12 @@ void PrintResolves(const ScheduleDesign& design, std::FILE* out) {
       std::fprintf(out, "repair round %d: failing intervals [%s]; ", r.pass + 1,
                    SampleList(r.failing).c_str());
     }
-    std::fprintf(out, "%d solved, %d reused, %d skipped; accepted [%s]; %.2f s\n", r.solved,
-                 r.reused, r.skipped, SampleList(r.accepted).c_str(), r.wall_s);
+    std::fprintf(out, "%d solved (%d not continued on the full model), %d reused; accepted [%s]; %.2f s\n",
+                 r.solved, r.not_continued, r.reused, SampleList(r.accepted).c_str(), r.wall_s);
     for (const ScheduleDesign::ResolveRound::Solve& solve : r.solves) {
       std::fprintf(out, "  sample %d: %.2f s, %d decompositions%s\n", solve.sample, solve.wall_s,
-                   solve.evaluations, solve.full_model ? ", continued on the full model" : "");
+                   solve.evaluations, solve.full_model ? ", continued on the full model"
+                   : solve.not_continued ? ", failed on the reduced model (not continued)" : "");
     }
   }
 }

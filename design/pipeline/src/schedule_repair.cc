@@ -68,12 +68,14 @@ bool RepairIntervals(DesignState* state, int round_index) {
   round.solves.resize(tasks.size());
   ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
     SynthesisOptions synthesis = state->SynthesisAt(tasks[j].sample);
+    synthesis.full_model_continuation = false;  // as in the smoothing: the sample has valid gains
     synthesis.damping_target = std::min(
         1.0, synthesis.damping_target + tasks[j].margin - state->repair_margin[tasks[j].sample]);
     tasks[j].result =
         state->Resolve(tasks[j].sample, synthesis, results[tasks[j].from].gains, &round.solves[j]);
     state->progress.Tick();
   });
+  for (const ScheduleDesign::ResolveRound::Solve& solve : round.solves) round.not_continued += solve.not_continued;
   bool changed = false;
   for (std::size_t j = 0; j + 1 < tasks.size(); j += 2) {
     int chosen = -1;

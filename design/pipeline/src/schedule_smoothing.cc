@@ -95,9 +95,15 @@ bool SmoothColour(DesignState* state, int pass, int colour) {
   round.solves.resize(unsolved.size());
   ParallelFor(static_cast<int>(unsolved.size()), options.threads, [&](int j) {
     DesignState::SmoothingTrial& trial = trials[unsolved[j]];
-    trial.result = state->Resolve(trial.k, state->SynthesisAt(trial.k), trial.start, &round.solves[j]);
+    // The sample already has valid gains: a re-solve whose reduced-model solution fails is
+    // dropped, not continued on the full model (≈ 30× the reduced solve; measured at 40 cogiro
+    // samples: 4 such re-solves were 80 % of the smoothing's time, none of them kept).
+    SynthesisOptions synthesis = state->SynthesisAt(trial.k);
+    synthesis.full_model_continuation = false;
+    trial.result = state->Resolve(trial.k, synthesis, trial.start, &round.solves[j]);
     state->progress.Tick();
   });
+  for (const ScheduleDesign::ResolveRound::Solve& solve : round.solves) round.not_continued += solve.not_continued;
   for (std::size_t j = 0; j < tasks.size(); ++j) tasks[j].result = trials[source[j]].result;
   for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic
     const int k = task.k;

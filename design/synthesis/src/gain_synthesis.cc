@@ -380,6 +380,12 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
       if (result.figures.stable) continuation_start = run.k;
     }
   }
+  if (is_reduced && !options.full_model_continuation &&
+      (!Violation(options, result.figures).empty() || result.status != SynthesisStatus::kConverged)) {
+    result.status = SynthesisStatus::kFailed;
+    result.message += " (the full-model continuation is off: not continued)";
+    return result;
+  }
   if (is_reduced && (!Violation(options, result.figures).empty() ||
                      result.status != SynthesisStatus::kConverged)) {
     // The truncated model missed something: continue on the full model from here.

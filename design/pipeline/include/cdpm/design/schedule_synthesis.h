@@ -161,7 +161,7 @@ struct ScheduleDesign {
     std::vector<int> better;     // smoothing: from a neighbour with a better goal value
     std::vector<int> failing;    // repair: intervals failing between samples
     int reused = 0, solved = 0;  // re-solves taken from an earlier identical one, and solved
-    int skipped = 0;             // re-solves not started: they could not change the sample
+    int not_continued = 0;       // re-solves whose reduced-model solution failed, not continued
     std::vector<int> accepted;   // samples whose gains were replaced
     double wall_s = 0;
     struct Solve {
@@ -169,6 +169,7 @@ struct ScheduleDesign {
       double wall_s = 0;      // of this re-solve, on its worker thread
       int evaluations = 0;    // SynthesisResult::evaluations
       bool full_model = false;  // the reduced model's solution failed: continued on the full one
+      bool not_continued = false;  // it failed and was not continued (a smoothing re-solve)
     };
     std::vector<Solve> solves;  // in task order
   };

@@ -66,6 +66,10 @@ struct SynthesisOptions {
   // participation is >= 0.05 (docs/synthesis.md). modal_cutoff_hz = 0: the full model only.
   double modal_cutoff_hz = 40.0;
   double modal_coupling_min = 1e-2;
+  // false: where the reduced model's solution fails the full-model check, the result is kFailed
+  // instead of a continuation on the full model (≈ 30× the cost of the reduced solve on cogiro).
+  // For optional re-solves of a sample that already has valid gains (the schedule's smoothing).
+  bool full_model_continuation = true;
   bool nlopt_cobyla_start = false;  // kNlopt: run COBYLA (derivative-free) before SLSQP
   // kMinVibration: the weights of z and of the disturbance directions (vibration_energy.h), and
   // the sample's nominal length rates L̇_nom [m/s] (N; empty: no start direction), which the
