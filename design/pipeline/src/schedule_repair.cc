@@ -68,7 +68,6 @@ bool RepairIntervals(DesignState* state, int round_index) {
   round.solves.resize(tasks.size());
   ParallelFor(static_cast<int>(tasks.size()), options.threads, [&](int j) {
     SynthesisOptions synthesis = state->SynthesisAt(tasks[j].sample);
-    synthesis.full_model_continuation = false;  // as in the smoothing: the sample has valid gains
     synthesis.damping_target = std::min(
         1.0, synthesis.damping_target + tasks[j].margin - state->repair_margin[tasks[j].sample]);
     tasks[j].result =
