@@ -1,11 +1,13 @@
 // The rigid platform's schedule synthesis (issue 14 §7: a 40-sample cogiro schedule under 30 s
 // wall on 2 cores): examples/robots/cogiro.json along examples/trajectories/cogiro-tour.json with
-// the stored schedule's floor (--damping-target 0.05), K = range(0) samples on range(1) threads,
-// so that the cost per sample can be read against K. Counters:
+// the stored schedule's floor (--damping-target 0.5, max-damping), K = range(0) samples on
+// range(1) threads, so that the cost per sample can be read against K. Counters:
 //   process_cpu_s: CPU time of all threads (std::clock) [s]; cpu_per_sample_s: the same over K;
 //   min_zeta / mid_min_zeta: the least min EE damping at the samples / between them;
-//   nominal_s, synthesis_s, smoothing_s, validation_s: the phases' wall times [s].
-// One run of K = 40 costs ≈ 100 s CPU: `build/bench/platform_synthesis_bench
+//   nominal_s, synthesis_s, smoothing_s, validation_s: the phases' wall times [s];
+//   smoothing_solves, repair_solves: the re-solves of those phases (ScheduleDesign::resolves),
+//   full_model_solves: those continued on the full model (smoothing: none, it drops them).
+// One run of K = 40 costs ≈ 80 s CPU under load: `build/bench/platform_synthesis_bench
 // --benchmark_filter='Cogiro/40'` (README, "Synthesis").
 #include <benchmark/benchmark.h>
 
@@ -28,7 +30,7 @@ void BM_CogiroSynthesis(benchmark::State& state) {
   DesignOptions options;  // sag IK, rate, max-damping: the Makefile's cogiro line
   options.samples = static_cast<int>(state.range(0));
   options.threads = static_cast<int>(state.range(1));
-  options.synthesis.damping_target = 0.05;
+  options.synthesis.damping_target = 0.5;
   ScheduleDesign design;
   const std::clock_t cpu_start = std::clock();
   for (auto _ : state) {
@@ -48,6 +50,14 @@ void BM_CogiroSynthesis(benchmark::State& state) {
   state.counters["synthesis_s"] = design.wall_time_s.synthesis;
   state.counters["smoothing_s"] = design.wall_time_s.smoothing;
   state.counters["validation_s"] = design.wall_time_s.validation;
+  int smoothing = 0, repair = 0, full = 0;
+  for (const ScheduleDesign::ResolveRound& r : design.resolves) {
+    (std::string(r.phase) == "smoothing" ? smoothing : repair) += r.solved;
+    for (const ScheduleDesign::ResolveRound::Solve& solve : r.solves) full += solve.full_model;
+  }
+  state.counters["smoothing_solves"] = smoothing;
+  state.counters["repair_solves"] = repair;
+  state.counters["full_model_solves"] = full;
 }
 
 BENCHMARK(BM_CogiroSynthesis)
