@@ -98,8 +98,9 @@ bool SmoothColour(DesignState* state, int pass, int colour) {
     // The sample already has valid gains: a re-solve whose reduced-model solution fails is
     // dropped, not continued on the full model (measured at 40 cogiro samples: 4 such re-solves,
     // 30–60× a reduced one, took 80 % of the smoothing's time; the one kept was replaced by the
-    // repair later, and the schedule is the same byte for byte without them). The repair still
-    // continues: the schedule may need its result to pass.
+    // repair later, and the schedule is the same byte for byte without them; on long-span, whose
+    // reduced model fails nearly everywhere, the kept ones had moved the gains by ≈ 1e-11). The
+    // repair still continues: the schedule may need its result to pass.
     SynthesisOptions synthesis = state->SynthesisAt(trial.k);
     synthesis.full_model_continuation = false;
     trial.result = state->Resolve(trial.k, synthesis, trial.start, &round.solves[j]);
