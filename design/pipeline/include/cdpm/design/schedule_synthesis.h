@@ -152,6 +152,28 @@ struct ScheduleDesign {
   struct Timing {
     double nominal = 0, synthesis = 0, smoothing = 0, validation = 0, total = 0;  // wall [s]
   } wall_time_s;
+  // What each smoothing colour and each repair round re-solved, and why (synthesize --verbose):
+  // the cost of those phases is their re-solves.
+  struct ResolveRound {
+    const char* phase = "";      // "smoothing" or "repair"
+    int pass = 0, colour = 0;    // smoothing: pass and colour; repair: round, colour 0
+    std::vector<int> rough;      // smoothing: samples re-solved from the neighbours' mean
+    std::vector<int> better;     // smoothing: from a neighbour with a better goal value
+    std::vector<int> failing;    // repair: intervals failing between samples
+    int reused = 0, solved = 0;  // re-solves taken from an earlier identical one, and solved
+    int not_continued = 0;       // re-solves whose reduced-model solution failed, not continued
+    std::vector<int> accepted;   // samples whose gains were replaced
+    double wall_s = 0;
+    struct Solve {
+      int sample = 0;
+      double wall_s = 0;      // of this re-solve, on its worker thread
+      int evaluations = 0;    // SynthesisResult::evaluations
+      bool full_model = false;  // the reduced model's solution failed: continued on the full one
+      bool not_continued = false;  // it failed and was not continued (a smoothing re-solve)
+    };
+    std::vector<Solve> solves;  // in task order
+  };
+  std::vector<ResolveRound> resolves;
   int threads = 1;                         // threads used
 
   bool ok() const { return failures.empty(); }
