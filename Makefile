@@ -57,9 +57,15 @@ schedules: build
 # The goal is pinned like the other example robots'.
 	$(CDPM) synthesize --robot examples/robots/cogiro.json --trajectory examples/trajectories/cogiro-tour.json \
 	  --samples 31 --damping-target 0.5 --goal max-damping --out schedules/cogiro.json
-# fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed"); to measure it:
-#   $(CDPM) synthesize --robot examples/robots/fast-cabin.json \
-#     --trajectory examples/trajectories/fast-cap-scan.json --samples 6 --damping-target 0.5 --out /tmp/fast-cabin.json
+# fast-cabin: its slowest EE modes (0.15-0.6 Hz swings of cabin and ropes) are barely controllable
+# from the winches, so the targets are capped at half of what tension feedback reaches (docs/synthesis.md,
+# "Targets the winches can reach"); diagonal K_T: full K_T costs 12x the CPU for the same kind of
+# figures. Along fast-cap-edge (200 s from the cap's edge, rest ends), not the 1800 s scan: the scan's
+# 9 samples miss the IK's lengths by 0.6 m, and validating it simulates 2 x 1800 s (README "Beyond the
+# seed"). 17 samples keep the interpolated lengths within validate's 1 mm. The goal is pinned.
+	$(CDPM) synthesize --robot examples/robots/fast-cabin.json --trajectory examples/trajectories/fast-cap-edge.json \
+	  --samples 17 --damping-target 0.5 --goal max-damping --structure diagonal --reach-margin 0.5 \
+	  --out schedules/fast-cabin.json
 # long-span: its 0.14-0.19 Hz cable swing is barely controllable from the winches, so the targets
 # are capped at a quarter of what tension feedback reaches (docs/synthesis.md, "Targets the winches
 # can reach"); diagonal K_T: the full K_T reaches more at the samples but its interpolated gains are
