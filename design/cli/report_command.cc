@@ -113,7 +113,7 @@ int RunReport(const std::vector<std::string>& args) {
                    "comma-separated schedules of example robots, a section each (validated as `validate` "
                    "does, with --duration); none: no such section",
                    stored + "three-cable.json," + stored + "redundant-eight.json," + stored + "long-span.json," + stored +
-                       "cogiro.json");
+                       "cogiro.json," + stored + "fast-cabin.json");
   parser.AddFlag("paper-synthesis",
                  "design the seed's controller by the `length` synthesis first (the hand-set gain if it fails)");
   parser.AddOption("scenario-duration", "S",

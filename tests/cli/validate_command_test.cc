@@ -69,6 +69,9 @@ TEST(StoredSchedules, EveryOneValidates) {
     // tests/validation/stored_platform_schedules_test.cc (the twice-refined robustness variant costs
     // minutes at 222 dof).
     if (name == "cogiro.json") continue;
+    // fast-cabin: its checks, the named failures and why are tests/validation/fast_cabin_schedule_test.cc
+    // (its targets are capped at the winches' reach; the robustness variants cost minutes at 168 dof).
+    if (name == "fast-cabin.json") continue;
     // long-span fails six checks it cannot pass: tests/cli/long_span_validation_test.cc names them.
     if (name == "long-span.json") continue;
     // Every check is required, the min-vibration schedule's slack included (its start transient's

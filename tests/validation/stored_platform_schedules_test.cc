@@ -1,5 +1,5 @@
 // The stored schedule of the rigid-platform example (schedules/cogiro.json; `make schedules`;
-// fast-cabin has none, its synthesis fails): designed again with the Makefile's options it comes
+// fast-cabin's, whose targets are capped, has its own: fast_cabin_schedule_test.cc): designed again with the Makefile's options it comes
 // out the same bit for bit (the stored file is what the code makes), and it passes every check of
 // the validation over the tour and 20 s at rest (fingerprint; at every sample and the design's
 // points between samples a fresh platform sag IK and linearisation, the runtime's interpolated
@@ -38,7 +38,8 @@ const PlatformExample kPlatformExamples[] = {
     // ends it had, the schedule's natural-end spline of L(s) missed the IK by 29.4 mm at s = 0.42 s
     // and the scheduled run followed those lengths (docs/trajectory-format.md, "Rest ends").
     {"cogiro", "cogiro-tour", 31, 0.5, SynthesisGoal::kMaxDamping}};
-// fast-cabin has no stored schedule: its synthesis fails (README "Beyond the seed").
+// fast-cabin is not here: its ζ is capped at the winches' reach, far below 0.5, and two residual
+// checks fail (fast_cabin_schedule_test.cc names them; README "Beyond the seed").
 
 void PrintTo(const PlatformExample& e, std::ostream* os) { *os << e.robot; }
 
