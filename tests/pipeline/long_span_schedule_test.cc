@@ -18,6 +18,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/robot_description.h"
 #include "cdpm/runtime/schedule_interpolator.h"
+#include "support/capped_schedule.h"
 
 namespace cdpm {
 namespace {
@@ -25,17 +26,8 @@ namespace {
 std::string Source(const std::string& relative) { return std::string(CDPM_SOURCE_DIR) + "/" + relative; }
 
 // As the Makefile's line.
-DesignOptions MakefileOptions(const std::string& date) {
-  DesignOptions options;
-  options.samples = 24;  // 12 miss validate's 1 mm on the interpolated lengths (8.5 mm)
-  options.threads = 2;
-  options.derive_participation_min = options.derive_decay_min = true;  // as the command does
-  options.synthesis.goal = SynthesisGoal::kMaxDamping;
-  options.synthesis.structure = GainStructure::kDiagonal;
-  options.reach_margin = 0.25;
-  options.date = date;
-  return options;
-}
+// 24 samples: 12 miss validate's 1 mm on the interpolated lengths (8.5 mm).
+DesignOptions MakefileOptions(const std::string& date) { return cdpm::testing::CappedDiagonalOptions(24, 0.25, date); }
 
 TEST(LongSpanSchedule, IsWhatTheCodeMakesAndMeetsItsCappedTargets) {
   const GainSchedule stored = LoadGainSchedule(Source("schedules/long-span.json"));
@@ -61,12 +53,7 @@ TEST(LongSpanSchedule, IsWhatTheCodeMakesAndMeetsItsCappedTargets) {
   EXPECT_EQ(design.schedule.design->damping_target, record.damping_target);
 
   // The record's targets are the caps: margin × reach, below the requests.
-  ASSERT_EQ(record.reach_caps.size(), 2u);
-  for (const ScheduleTargetCap& cap : record.reach_caps) {
-    const double target = cap.target == "decay_min" ? record.decay_min : record.damping_target;
-    EXPECT_EQ(target, cap.margin * cap.reached) << cap.target;
-    EXPECT_LT(target, cap.requested) << cap.target;
-  }
+  cdpm::testing::ExpectTargetsAreTheReachCaps(record);
 
   // validate's closed-loop scan, from scratch: every sample and the points between samples.
   const FeModel model(robot);

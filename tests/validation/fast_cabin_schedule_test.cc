@@ -23,6 +23,7 @@
 #include "cdpm/runtime/gain_schedule.h"
 #include "cdpm/runtime/robot_description.h"
 #include "cdpm/runtime/schedule_interpolator.h"
+#include "support/capped_schedule.h"
 
 namespace cdpm {
 namespace {
@@ -32,16 +33,10 @@ const char kRobot[] = "examples/robots/fast-cabin.json";
 const char kTrajectory[] = "examples/trajectories/fast-cap-edge.json";
 
 // As the Makefile's line.
+// 17 samples: 9 miss validate's 1 mm on the interpolated lengths (12.4 mm).
 DesignOptions MakefileOptions(const std::string& date) {
-  DesignOptions options;
-  options.samples = 17;  // 9 miss validate's 1 mm on the interpolated lengths (12.4 mm)
-  options.threads = 2;
-  options.derive_participation_min = options.derive_decay_min = true;  // as the command does
-  options.synthesis.goal = SynthesisGoal::kMaxDamping;
+  DesignOptions options = cdpm::testing::CappedDiagonalOptions(17, 0.5, date);
   options.synthesis.damping_target = 0.5;
-  options.synthesis.structure = GainStructure::kDiagonal;
-  options.reach_margin = 0.5;
-  options.date = date;
   return options;
 }
 
@@ -62,12 +57,7 @@ TEST(FastCabinSchedule, MeetsItsCappedTargetsUnderItsLengths) {
   ASSERT_TRUE(d.design.has_value());
   const ScheduleDesignRecord& record = *d.design;
   // The record's targets are the caps: margin × reach, below the requests.
-  ASSERT_EQ(record.reach_caps.size(), 2u);
-  for (const ScheduleTargetCap& cap : record.reach_caps) {
-    const double target = cap.target == "decay_min" ? record.decay_min : record.damping_target;
-    EXPECT_EQ(target, cap.margin * cap.reached) << cap.target;
-    EXPECT_LT(target, cap.requested) << cap.target;
-  }
+  cdpm::testing::ExpectTargetsAreTheReachCaps(record);
 
   const Trajectory path = LoadTrajectoryFile(Source(kTrajectory));
   const NominalModel model(d.robot);
