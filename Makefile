@@ -57,12 +57,13 @@ schedules: build
 # The goal is pinned like the other example robots'.
 	$(CDPM) synthesize --robot examples/robots/cogiro.json --trajectory examples/trajectories/cogiro-tour.json \
 	  --samples 31 --damping-target 0.5 --goal max-damping --out schedules/cogiro.json
-# fast-cabin: its slowest EE modes (0.15-0.6 Hz swings of cabin and ropes) are barely controllable
-# from the winches, so the targets are capped at half of what tension feedback reaches (docs/synthesis.md,
-# "Targets the winches can reach"); diagonal K_T: full K_T costs 12x the CPU for the same kind of
-# figures. Along fast-cap-edge (200 s from the cap's edge, rest ends), not the 1800 s scan: the scan's
-# 9 samples miss the IK's lengths by 0.6 m, and validating it simulates 2 x 1800 s (README "Beyond the
-# seed"). 17 samples keep the interpolated lengths within validate's 1 mm. The goal is pinned.
+# fast-cabin: static EE-tension feedback damps its cabin modes (0.17-0.66 Hz, among 0.15-0.32 Hz rope
+# swings) to zeta ~0.01-0.03 only, so the targets are capped at half of what it reaches (docs/synthesis.md,
+# "Targets the winches can reach"). Diagonal K_T: full K_T cost 12x the CPU on 3 samples of the scan
+# (86 vs 7 s) for zeta 0.036-0.040 vs 0.012-0.034, both short of their caps between samples. Along
+# fast-cap-edge (200 s from the cap's edge, rest ends), not the 1800 s scan: 9 samples of the scan miss
+# the IK's lengths by 0.6 m, and validating it simulates 2 x 1800 s (README "Beyond the seed").
+# 17 samples keep the interpolated lengths within validate's 1 mm (0.79 mm). The goal is pinned.
 	$(CDPM) synthesize --robot examples/robots/fast-cabin.json --trajectory examples/trajectories/fast-cap-edge.json \
 	  --samples 17 --damping-target 0.5 --goal max-damping --structure diagonal --reach-margin 0.5 \
 	  --out schedules/fast-cabin.json
