@@ -117,12 +117,14 @@ TEST(FastCabinSchedule, PassesEveryCheckOfValidateButTheNamedOnes) {
   options.simulate = true;
   options.threads = 2;
   const ValidationReport report = ValidateSchedule(ParseGainSchedule(text, path), options);
-  // The residual of the 200 s slew's second half (RMS from t = 100 s) is the cabin's tracking error
-  // at the 0.1 mm level, not a vibration the added damping (ζ ~0.01-0.02) removes: measured x 0.1985
-  // vs 0.0919 mm without control, y 0.0072 vs 0.0033 mm (z passes, 0.111 vs 0.129 mm). With 200 s
-  // at rest after the slew (--duration 400) all three fail at the 10 µm level (README "Beyond the
-  // seed").
-  const std::set<std::string> cannot = {"simulation.residual_vibration_rms_x", "simulation.residual_vibration_rms_y"};
+  // The default run is the 200 s slew, then 200 s at rest (the trajectory ends at rest); the
+  // residual (RMS from t = 200 s) is at the 10 µm level with and without the schedule, and the
+  // added damping (ζ ~0.01-0.02 on the EE modes; the 0.16-0.3 Hz rope swings barely reached) does
+  // not lower it: measured x 0.0168 vs 0.0125 mm without control, y 0.0058 vs 0.0028, z 0.0208
+  // vs 0.0187 mm. Over the slew alone (--duration 200) x and y fail (0.1985 vs 0.0919 mm,
+  // 0.0072 vs 0.0033 mm) and z passes (README "Beyond the seed").
+  const std::set<std::string> cannot = {"simulation.residual_vibration_rms_x", "simulation.residual_vibration_rms_y",
+                                        "simulation.residual_vibration_rms_z"};
   std::set<std::string> names;
   for (const ValidationCheck& c : report.checks) {
     names.insert(c.name);
