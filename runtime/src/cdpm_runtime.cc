@@ -150,6 +150,7 @@ int cdpm_schedule_actuator(const cdpm_schedule* s) {
                                                                      : CDPM_ACTUATOR_RATE;
 }
 int cdpm_schedule_sensors(const cdpm_schedule* s) { return s ? SensorBits(s->schedule.sensors()) : 0; }
+int cdpm_schedule_ee_velocity_size(const cdpm_schedule* s) { return s ? s->schedule.ee_velocity_size() : 0; }
 int cdpm_schedule_periodic(const cdpm_schedule* s) { return s && s->schedule.periodic() ? 1 : 0; }
 double cdpm_schedule_s_min(const cdpm_schedule* s) { return s ? s->schedule.s_min() : 0.0; }
 double cdpm_schedule_s_max(const cdpm_schedule* s) { return s ? s->schedule.s_max() : 0.0; }
@@ -213,7 +214,8 @@ int cdpm_controller_step_sensors(cdpm_controller* c, double s, const double* mea
   if (rate && length_offsets == nullptr) return -1;
   const Eigen::Map<const Eigen::VectorXd> tensions(measured_tensions, n);
   const Eigen::Map<const Eigen::VectorXd> anchor(anchor_tensions, anchor_tensions ? n : 0);
-  const Eigen::Map<const Eigen::VectorXd> velocity(ee_velocity, ee_velocity ? 3 : 0);
+  const int e = c->controller.schedule().ee_velocity_size();  // 3, or a platform's 6
+  const Eigen::Map<const Eigen::VectorXd> velocity(ee_velocity, ee_velocity && e > 0 ? e : 0);
   const Eigen::Map<const Eigen::VectorXd> offsets(length_offsets, length_offsets ? n : 0);
   Eigen::Map<Eigen::VectorXd> out(command, n);
   const cdpm::ControllerStatus result = c->controller.Step(s, tensions, anchor, velocity, offsets, out);

@@ -81,9 +81,10 @@ struct ExtraInputs {
   const double* k_a;               // N × N, column-major, or nullptr
   const double* anchor_reference;  // N
   const double* anchor_measured;   // N
-  const double* k_v;               // N × 3, column-major, or nullptr
-  const double* velocity_reference;  // 3
-  const double* velocity_measured;   // 3
+  const double* k_v;               // N × velocity_size, column-major, or nullptr
+  const double* velocity_reference;  // velocity_size
+  const double* velocity_measured;   // velocity_size
+  int velocity_size = 3;             // 3: a point mass's velocity; 6: a platform's twist [v; ω]
 };
 
 inline int ApplyExtendedLaw(const LawInputs& in, const ExtraInputs& extra, int n, double* delta,
@@ -92,9 +93,12 @@ inline int ApplyExtendedLaw(const LawInputs& in, const ExtraInputs& extra, int n
   if (extra.k_a) {
     for (int j = 0; j < n; ++j) delta_anchor[j] = extra.anchor_measured[j] - extra.anchor_reference[j];
   }
-  double delta_v[3] = {0.0, 0.0, 0.0};
+  double delta_v[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const int velocity_size = extra.velocity_size == 6 ? 6 : 3;
   if (extra.k_v) {
-    for (int a = 0; a < 3; ++a) delta_v[a] = extra.velocity_measured[a] - extra.velocity_reference[a];
+    for (int a = 0; a < velocity_size; ++a) {
+      delta_v[a] = extra.velocity_measured[a] - extra.velocity_reference[a];
+    }
   }
   int saturated = 0;
   for (int i = 0; i < n; ++i) {
@@ -104,7 +108,7 @@ inline int ApplyExtendedLaw(const LawInputs& in, const ExtraInputs& extra, int n
       for (int j = 0; j < n; ++j) sum += extra.k_a[j * n + i] * delta_anchor[j];
     }
     if (extra.k_v) {
-      for (int a = 0; a < 3; ++a) sum += extra.k_v[a * n + i] * delta_v[a];
+      for (int a = 0; a < velocity_size; ++a) sum += extra.k_v[a * n + i] * delta_v[a];
     }
     saturated += SaturatedEntry(in, i, sum, command + i);
   }

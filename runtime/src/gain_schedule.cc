@@ -45,7 +45,7 @@ void RequireMatrixSize(const Eigen::MatrixXd& m, int rows, int cols, const std::
 }
 
 // The blocks of the extended sensor sets: present and valid exactly when the set has them.
-void ValidateSensorBlocks(const ScheduleSample& x, int n, const ScheduleSensors& sensors,
+void ValidateSensorBlocks(const ScheduleSample& x, int n, const ScheduleSensors& sensors, bool platform,
                           const std::string& path) {
   const auto any = [](double) { return true; };
   const auto absent = [&](bool present, const char* key, const char* sensor) {
@@ -65,11 +65,17 @@ void ValidateSensorBlocks(const ScheduleSample& x, int n, const ScheduleSensors&
     absent(x.anchor_tensions_ref.size() != 0, "anchor_tensions_ref", "anchor-tension");
   }
   if (sensors.ee_velocity) {
-    RequireMatrixSize(x.K_V, n, 3, path + ".K_V");
+    // A point mass's velocity x y z, or a rigid platform's twist [v_G; ω] (6).
+    const int e = EeVelocitySize(platform);
+    const char* what = platform ? " (the platform's twist v_G x y z, ω x y z)" : " (x y z)";
+    if (x.K_V.rows() != n || x.K_V.cols() != e) {
+      Fail(path + ".K_V", "expected " + std::to_string(n) + " × " + std::to_string(e) + what +
+                              ", got " + std::to_string(x.K_V.rows()) + " × " + std::to_string(x.K_V.cols()));
+    }
     RequireEntries(x.K_V, path + ".K_V", "a finite number", any);
-    if (x.ee_velocity_ref.size() != 3) {
-      Fail(path + ".ee_velocity_ref",
-           "expected 3 entries (x y z), got " + std::to_string(x.ee_velocity_ref.size()));
+    if (x.ee_velocity_ref.size() != e) {
+      Fail(path + ".ee_velocity_ref", "expected " + std::to_string(e) + " entries" + what + ", got " +
+                                          std::to_string(x.ee_velocity_ref.size()));
     }
     RequireEntries(x.ee_velocity_ref, path + ".ee_velocity_ref", "a finite number", any);
   } else {
@@ -224,11 +230,6 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
          "expected an integer >= 0, got " + std::to_string(p.elements_per_cable));
   }
   if (data.design) detail::ValidateDesignRecord(root + ".design", &*data.design);
-  if (data.robot.platform && data.sensors.ee_velocity) {
-    Fail(root + ".sensors", "ee-velocity is not supported for a rigid platform (robot version 2): its "
-                            "gains K_V act on the translational velocity alone, the angular velocity "
-                            "has no gains");
-  }
 
   auto& samples = data.samples;
   if (samples.size() < 2) {
@@ -236,7 +237,7 @@ GainSchedule GainSchedule::FromData(ScheduleData data) {
   }
   for (std::size_t k = 0; k < samples.size(); ++k) {
     ValidateSample(samples[k], n, data.actuator, SamplePath(k));
-    ValidateSensorBlocks(samples[k], n, data.sensors, SamplePath(k));
+    ValidateSensorBlocks(samples[k], n, data.sensors, data.robot.platform.has_value(), SamplePath(k));
     ValidateOrientation(samples[k], data.robot.platform.has_value(), SamplePath(k));
     if (samples[k].K_L.size() == 0) samples[k].K_L = Eigen::VectorXd::Zero(n);
     if (k > 0 && !(samples[k].s > samples[k - 1].s)) {

@@ -86,7 +86,8 @@ Eigen::MatrixXd MatrixField(const JsonField& f, const char* key, int n) { return
 
 // The blocks of the extended sensor sets: read when the set has them; present otherwise, they
 // are kept so that FromData names them (a block without its sensor is an error, not ignored).
-void ParseSensorBlocks(const JsonField& f, int n, const ScheduleSensors& sensors, ScheduleSample* x) {
+void ParseSensorBlocks(const JsonField& f, int n, const ScheduleSensors& sensors, bool platform,
+                       ScheduleSample* x) {
   if (sensors.anchor_tension) {
     x->K_A = MatrixField(f, "K_A", n);
     x->anchor_tensions_ref = VectorField(f, "anchor_tensions_ref", n);
@@ -94,16 +95,18 @@ void ParseSensorBlocks(const JsonField& f, int n, const ScheduleSensors& sensors
     if (f.Has("K_A")) x->K_A = Eigen::MatrixXd::Zero(n, n);
     if (f.Has("anchor_tensions_ref")) x->anchor_tensions_ref = Eigen::VectorXd::Zero(n);
   }
+  const int e = EeVelocitySize(platform);
   if (sensors.ee_velocity) {
-    x->K_V = MatrixField(f, "K_V", n, 3);
-    x->ee_velocity_ref = VectorField(f, "ee_velocity_ref", 3);
+    x->K_V = MatrixField(f, "K_V", n, e);
+    x->ee_velocity_ref = VectorField(f, "ee_velocity_ref", e);
   } else {
-    if (f.Has("K_V")) x->K_V = Eigen::MatrixXd::Zero(n, 3);
-    if (f.Has("ee_velocity_ref")) x->ee_velocity_ref = Eigen::VectorXd::Zero(3);
+    if (f.Has("K_V")) x->K_V = Eigen::MatrixXd::Zero(n, e);
+    if (f.Has("ee_velocity_ref")) x->ee_velocity_ref = Eigen::VectorXd::Zero(e);
   }
 }
 
-ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator, const ScheduleSensors& sensors) {
+ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator, const ScheduleSensors& sensors,
+                           bool platform) {
   f.RequireObject();
   ScheduleSample x;
   x.s = NumberField(f, "s");
@@ -118,7 +121,7 @@ ScheduleSample ParseSample(const JsonField& f, int n, ActuatorKind actuator, con
   } else if (auto k_l = f.Optional("K_L")) {
     x.K_L = k_l->Vector(n);
   }
-  ParseSensorBlocks(f, n, sensors, &x);
+  ParseSensorBlocks(f, n, sensors, platform, &x);
   x.min_ee_damping = NumberField(f, "min_ee_damping");
   x.spectral_abscissa = NumberField(f, "spectral_abscissa");
   return x;
@@ -269,7 +272,8 @@ GainSchedule detail::ParseGainScheduleThroughDom(const std::string& json_text, c
   if (count < 2) samples.FailExpected("an array of at least 2 samples");
   const int n = data.robot.num_cables();
   data.samples.reserve(count);
-  for (std::size_t k = 0; k < count; ++k) data.samples.push_back(ParseSample(samples[k], n, data.actuator, data.sensors));
+  for (std::size_t k = 0; k < count; ++k) data.samples.push_back(ParseSample(samples[k], n, data.actuator, data.sensors,
+                                                                         data.robot.platform.has_value()));
   try {
     return GainSchedule::FromData(std::move(data));
   } catch (const InputError& e) {

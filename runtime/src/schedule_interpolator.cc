@@ -28,8 +28,8 @@ ScheduleEvaluation::ScheduleEvaluation(const GainSchedule& schedule) {
     anchor_tensions_ref.resize(n);
   }
   if (sensors.ee_velocity) {
-    K_V.resize(n, 3);
-    ee_velocity_ref.resize(3);
+    K_V.resize(n, schedule.ee_velocity_size());
+    ee_velocity_ref.resize(schedule.ee_velocity_size());
   }
 }
 
@@ -178,12 +178,12 @@ void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspa
   const ScheduleSensors& sensors = schedule.sensors();
   if (!sensors.extended()) return;
   // The extended sensor set's rows after PackedSize(N): K_A, K_V, T_a,ref, v_ref.
-  CDPM_DEMAND(out->K_A.size() == (sensors.anchor_tension ? nn : 0) &&
-              out->K_V.size() == (sensors.ee_velocity ? 3 * n : 0) &&
+  const int e = schedule.ee_velocity_size();  // 0, 3 or 6 (a platform's twist)
+  CDPM_DEMAND(out->K_A.size() == (sensors.anchor_tension ? nn : 0) && out->K_V.size() == e * n &&
               out->anchor_tensions_ref.size() == (sensors.anchor_tension ? n : 0) &&
-              out->ee_velocity_ref.size() == (sensors.ee_velocity ? 3 : 0));
+              out->ee_velocity_ref.size() == e);
   Eigen::Index at = PackedSize(n);
-  const Eigen::Index k_a = sensors.anchor_tension ? nn : 0, k_v = sensors.ee_velocity ? 3 * n : 0;
+  const Eigen::Index k_a = sensors.anchor_tension ? nn : 0, k_v = e * n;
   if (parts & kScheduleGains) {
     if (k_a) BlendRows(gains, tables, k, t, h, at_end, at, k_a, out->K_A.data());
     if (k_v) BlendRows(gains, tables, k, t, h, at_end, at + k_a, k_v, out->K_V.data());
@@ -192,7 +192,7 @@ void Evaluate(const GainSchedule& schedule, double s, ScheduleWorkspace* workspa
   if (parts & kScheduleTensions) {
     if (k_a) BlendRows(nominal, tables, k, t, h, at_end, at, n, out->anchor_tensions_ref.data());
     if (k_v) {
-      BlendRows(nominal, tables, k, t, h, at_end, at + (k_a ? n : 0), 3, out->ee_velocity_ref.data());
+      BlendRows(nominal, tables, k, t, h, at_end, at + (k_a ? n : 0), e, out->ee_velocity_ref.data());
     }
   }
 }

@@ -11,7 +11,7 @@
 namespace cdpm::detail {
 namespace {
 
-void Pack(const ScheduleSample& x, int n, const ScheduleSensors& sensors,
+void Pack(const ScheduleSample& x, int n, const ScheduleSensors& sensors, int velocity_size,
           Eigen::Ref<Eigen::VectorXd> column) {
   int at = 0;
   column.segment(at, n * n) = Eigen::Map<const Eigen::VectorXd>(x.K_T.data(), n * n);
@@ -30,14 +30,15 @@ void Pack(const ScheduleSample& x, int n, const ScheduleSensors& sensors,
     at += n * n;
   }
   if (sensors.ee_velocity) {
-    column.segment(at, 3 * n) = Eigen::Map<const Eigen::VectorXd>(x.K_V.data(), 3 * n);
-    at += 3 * n;
+    const int e = velocity_size;
+    column.segment(at, e * n) = Eigen::Map<const Eigen::VectorXd>(x.K_V.data(), e * n);
+    at += e * n;
   }
   if (sensors.anchor_tension) {
     column.segment(at, n) = x.anchor_tensions_ref;
     at += n;
   }
-  if (sensors.ee_velocity) column.segment(at, 3) = x.ee_velocity_ref;
+  if (sensors.ee_velocity) column.segment(at, velocity_size) = x.ee_velocity_ref;
 }
 
 bool SameSign(double a, double b) { return (a > 0 && b > 0) || (a < 0 && b < 0); }
@@ -152,12 +153,14 @@ ScheduleTables BuildScheduleTables(const ScheduleData& data) {
   tables.knots.reserve(count + 1);
   for (const auto& x : data.samples) tables.knots.push_back(x.s);
   if (extra_knot) tables.knots.push_back(data.s_max);
-  const int extra_gains = ExtraGainRows(n, data.sensors);
-  const int extra_nominal = ExtraNominalRows(n, data.sensors);
+  const int velocity_size = EeVelocitySize(data.robot.platform.has_value());
+  const int extra_gains = ExtraGainRows(n, data.sensors, velocity_size);
+  const int extra_nominal = ExtraNominalRows(n, data.sensors, velocity_size);
   tables.values.resize(PackedSize(n) + extra_gains + extra_nominal,
                        static_cast<Eigen::Index>(tables.knots.size()));
   for (std::size_t k = 0; k < count; ++k) {
-    Pack(data.samples[k], n, data.sensors, tables.values.col(static_cast<Eigen::Index>(k)));
+    Pack(data.samples[k], n, data.sensors, velocity_size,
+         tables.values.col(static_cast<Eigen::Index>(k)));
   }
   if (extra_knot) tables.values.col(static_cast<Eigen::Index>(count)) = tables.values.col(0);
   if (data.interpolation != Interpolation::kLinear ||

@@ -80,6 +80,14 @@ ControllerStatus VibrationController::Step(double s,
   return status;
 }
 
+void VibrationController::CheckEeVelocitySize(int size, const std::string& where) const {
+  const int e = schedule_.ee_velocity_size();
+  if (e == 0 || size == e) return;
+  throw InputError(where + ": the schedule's ee-velocity sensor measures " + std::to_string(e) +
+                   (e == 6 ? " entries (a rigid platform's twist v_G x y z, ω x y z)" : " entries (x y z)") +
+                   ", got " + std::to_string(size));
+}
+
 ControllerStatus VibrationController::Step(double s,
                                            const Eigen::Ref<const Eigen::VectorXd>& measured_tensions,
                                            const Eigen::Ref<const Eigen::VectorXd>& anchor_tensions,
@@ -92,11 +100,13 @@ ControllerStatus VibrationController::Step(double s,
   const bool rate = schedule_.actuator() == ActuatorKind::kRate;
   CDPM_DEMAND(measured_tensions.size() == n && command.size() == n &&
               (length_offsets.size() == n || (!rate && length_offsets.size() == 0)) &&
-              (anchor_tensions.size() == n || anchor_tensions.size() == 0) &&
-              (ee_velocity.size() == 3 || ee_velocity.size() == 0));
+              (anchor_tensions.size() == n || anchor_tensions.size() == 0));
   ControllerStatus status;
+  // The EE velocity must have the schedule's width (3, or a platform's 6-entry twist): another
+  // size is a missing measurement, not a read past the caller's vector.
+  const int e = schedule_.ee_velocity_size();
   if ((sensors.anchor_tension && anchor_tensions.size() == 0) ||
-      (sensors.ee_velocity && ee_velocity.size() == 0)) {
+      (sensors.ee_velocity && ee_velocity.size() != e)) {
     command.setZero();
     status.measurements_missing = true;
     return status;
@@ -113,7 +123,7 @@ ControllerStatus VibrationController::Step(double s,
   const ExtraInputs extra{sensors.anchor_tension ? evaluation_.K_A.data() : nullptr,
                           evaluation_.anchor_tensions_ref.data(), anchor_tensions.data(),
                           sensors.ee_velocity ? evaluation_.K_V.data() : nullptr,
-                          evaluation_.ee_velocity_ref.data(), ee_velocity.data()};
+                          evaluation_.ee_velocity_ref.data(), ee_velocity.data(), e > 0 ? e : 3};
   status.num_saturated = ApplyExtendedLaw(law, extra, n, delta_tension_.data(), delta_anchor_.data(),
                                           command.data());
   return status;

@@ -1,7 +1,8 @@
 // A rigid platform's time schedule (docs/schedule-format.md, "Rigid platforms"): it embeds the
 // version-2 robot and has ee_orientation at every sample; it round-trips bit for bit and is
 // evaluated like any schedule; the readers refuse, in one line each, a platform schedule without
-// its orientations, a point-mass schedule with one, and the ee-velocity set on a platform.
+// its orientations, a point-mass schedule with one, and a 3-column K_V on a platform (its
+// ee-velocity gains act on the 6-dof twist, platform_velocity_schedule_test).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -82,17 +83,16 @@ TEST(PlatformSchedule, ReadersRefuseWhatTheyCannotEvaluateInOneLine) {
   far["samples"][2]["ee_orientation"] = {0.0, 0.0, 3.5};
   EXPECT_EQ(Message([&] { ParseGainSchedule(far.dump()); }),
             "schedule.samples[2].ee_orientation: expected a rotation vector of norm <= pi, got norm 3.5");
-  // The ee-velocity set on a platform (its K_V blocks present).
+  // The ee-velocity set on a platform with a point mass's 3-column K_V: the twist needs 6.
   nlohmann::json velocity = nlohmann::json::parse(text);
   velocity["sensors"] = {"ee-tension", "ee-velocity"};
   for (auto& sample : velocity["samples"]) {
     sample["K_V"] = nlohmann::json::array();
     for (int i = 0; i < 6; ++i) sample["K_V"].push_back({0.0, 0.0, 0.0});
-    sample["ee_velocity_ref"] = {0.0, 0.0, 0.0};
+    sample["ee_velocity_ref"] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   }
   const std::string v = Message([&] { ParseGainSchedule(velocity.dump()); });
-  EXPECT_EQ(v.rfind("schedule.sensors: ee-velocity is not supported for a rigid platform (robot version 2)", 0), 0u)
-      << v;
+  EXPECT_EQ(v.rfind("schedule.samples[0].K_V[0]", 0), 0u) << v;
   // A point-mass schedule (the stored paper case) with an orientation.
   std::ifstream in(std::string(CDPM_SOURCE_DIR) + "/schedules/paper-circle.json");
   std::stringstream paper_text;

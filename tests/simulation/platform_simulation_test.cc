@@ -106,8 +106,9 @@ TEST(PlatformSimulation, OrientationErrorsAreTheSeriesRotationsAgainstTheTraject
 
 // A hand-built rate schedule for a held pose: integral force feedback K_T = −k I (the winch pays
 // out when its cable's tension rises) with a small leak, at the sag IK's configuration.
+// With a non-empty k_v (N × 6) the schedule measures the platform's twist (ee-velocity).
 GainSchedule HeldPoseSchedule(const PlatformModel& model, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
-                              double k, double duration) {
+                              double k, double duration, const Eigen::MatrixXd& k_v = {}) {
   const PlatformIkResult ik = SolvePlatformSagIk(model, p, R);
   ScheduleData data;
   data.robot = model.robot();
@@ -127,6 +128,11 @@ GainSchedule HeldPoseSchedule(const PlatformModel& model, const Eigen::Vector3d&
     sample.tensions_ref = ik.equilibrium.tension_ee_end;
     sample.K_T = -k * Eigen::MatrixXd::Identity(N, N);
     sample.K_L = Eigen::VectorXd::Constant(N, 0.5);
+    if (k_v.size() > 0) {
+      data.sensors.ee_velocity = true;
+      sample.K_V = k_v;
+      sample.ee_velocity_ref = Eigen::VectorXd::Zero(6);  // the pose is held
+    }
     data.samples.push_back(sample);
   }
   return GainSchedule::FromData(std::move(data));
@@ -162,6 +168,44 @@ TEST(PlatformSimulation, ATimeScheduleDampsTheVibrationOfAnImpulseOnThePlatform)
               open.summary.caused_rms_mm[0], caused[0], caused[1]);
   EXPECT_LT(caused[0], 0.7 * open.summary.caused_rms_mm[0]);
   EXPECT_GT(caused[1], open.summary.caused_rms_mm[0]);
+}
+
+// The ee-velocity sensor of a platform is its twist [v_G; ω]: with K_V = 0 the run is the
+// tension-only run bit for bit; gains on the angular columns alone change it (ω reaches the law;
+// the law's value for a given twist is checked in tests/runtime/platform_velocity_schedule_test).
+TEST(PlatformSimulation, TheEeVelocitySensorFeedsBackTheTwist) {
+  const PlatformModel model(Cogiro(4));
+  const int N = model.num_cables();
+  const Eigen::Vector3d p(1.0, -0.5, 2.0), tilt(0.05, -0.03, 0.1);
+  const Trajectory hold = Trajectory::Hold(p, 2.0).WithConstantOrientation(tilt);
+  SimulationOptions options;
+  options.disturbances = {ParseDisturbance("impulse:5,y,0.2")};
+  const Eigen::Matrix3d R = RotationFromVector(tilt);
+  auto run = [&](const GainSchedule& schedule) {
+    SimulationController controller;
+    controller.kind = ControllerKind::kSchedule;
+    controller.schedule = &schedule;
+    return Simulate(model, hold, controller, options);
+  };
+  const SimulationResult tension_only = run(HeldPoseSchedule(model, p, R, 3e-4, 2.0));
+  const SimulationResult zero = run(HeldPoseSchedule(model, p, R, 3e-4, 2.0, Eigen::MatrixXd::Zero(N, 6)));
+  Eigen::MatrixXd k_v = Eigen::MatrixXd::Zero(N, 6);
+  for (int i = 0; i < N; ++i) k_v(i, 3 + i % 3) = (i % 2 ? 0.05 : -0.05);  // [m/rad]: ω only
+  const SimulationResult angular = run(HeldPoseSchedule(model, p, R, 3e-4, 2.0, k_v));
+  for (const SimulationResult* r : {&tension_only, &zero, &angular}) {
+    ASSERT_EQ(r->status, SimulationStatus::kCompleted) << r->message;
+  }
+  EXPECT_TRUE(zero.summary.ee_error_rms_mm == tension_only.summary.ee_error_rms_mm);
+  EXPECT_TRUE(zero.summary.ee_orientation_error_rms_mrad == tension_only.summary.ee_orientation_error_rms_mrad);
+  EXPECT_GT((angular.summary.ee_orientation_error_rms_mrad - tension_only.summary.ee_orientation_error_rms_mrad)
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-6);
+  std::printf("impulse 5 N s along y, held platform: orientation RMS %.6g / %.6g / %.6g mrad (tension only), "
+              "%.6g / %.6g / %.6g mrad (with K_V on ω)\n",
+              tension_only.summary.ee_orientation_error_rms_mrad[0], tension_only.summary.ee_orientation_error_rms_mrad[1],
+              tension_only.summary.ee_orientation_error_rms_mrad[2], angular.summary.ee_orientation_error_rms_mrad[0],
+              angular.summary.ee_orientation_error_rms_mrad[1], angular.summary.ee_orientation_error_rms_mrad[2]);
 }
 
 TEST(PlatformSimulation, UnsupportedOptionsAreInputErrors) {

@@ -10,3 +10,4 @@ target_include_directories(hessenberg_reduction_test PRIVATE ${PROJECT_SOURCE_DI
 target_include_directories(spectrum_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(lazy_derivatives_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
 target_include_directories(spectrum_kernels_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)
+target_include_directories(platform_sensors_test PRIVATE ${PROJECT_SOURCE_DIR}/design/synthesis/src)

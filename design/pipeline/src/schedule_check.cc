@@ -36,7 +36,8 @@ ScheduleData BuildScheduleData(const DesignState& state) {
     ScheduleSample& sample = data.samples[k];
     const Gains gains = have_gains ? state.results[k].gains
                                    : Gains{Eigen::MatrixXd::Zero(N, N), Eigen::VectorXd::Zero(N),
-                                           Eigen::MatrixXd::Zero(N, N), Eigen::MatrixXd::Zero(N, 3)};
+                                           Eigen::MatrixXd::Zero(N, N),
+                                           Eigen::MatrixXd::Zero(N, state.model.is_platform() ? 6 : 3)};
     sample.s = plan.times[k];
     sample.ee_position = eq.ee_position();
     if (state.model.is_platform()) sample.ee_orientation = state.nominal[k].ee_rotation_vector();
@@ -50,8 +51,17 @@ ScheduleData BuildScheduleData(const DesignState& state) {
     }
     if (data.sensors.ee_velocity) {
       sample.K_V = gains.K_V;
-      // v_ref: the nominal EE velocity (the feedback acts on the deviation from the motion).
+      // v_ref: the nominal EE velocity (the feedback acts on the deviation from the motion); a
+      // platform's twist [v_G; ω], ω in the world frame (docs/schedule-format.md).
       sample.ee_velocity_ref = state.trajectory.Evaluate(sample.s).velocity;
+      if (state.model.is_platform()) {
+        const Eigen::Vector3d v = sample.ee_velocity_ref;
+        const Eigen::Vector3d omega =
+            state.trajectory.EvaluateOrientation(sample.s, state.model.platform().platform().orientation)
+                .angular_velocity;
+        sample.ee_velocity_ref.resize(6);
+        sample.ee_velocity_ref << v, omega;
+      }
     }
   }
   return data;

@@ -76,12 +76,12 @@ ScheduleDesign DesignSchedule(const RobotDescription& robot, const Trajectory& t
                               const DesignProgressCallback& progress) {
   options.Validate();
   CheckTrajectoryFitsRobot(trajectory, robot, "trajectory");
-  // A platform's linearisation has no anchor-end tension rows, and K_V would miss the angular
-  // velocity: only the EE-end tensions are fed back on a platform in this version.
-  if (robot.platform && options.synthesis.sensors != SensorSet{}) {
+  // A platform's linearisation has no anchor-end tension rows (its EE velocity is the 6-dof
+  // twist, first_order_plant.h).
+  if (robot.platform && options.synthesis.sensors.anchor_tension) {
     throw InputError("design.sensors = " + options.synthesis.sensors.ListName() +
-                     ": a rigid platform (robot version 2) feeds back the EE-end tensions alone in "
-                     "this version (use ee-tension)");
+                     ": a rigid platform (robot version 2) has no anchor-tension sensor in this "
+                     "version (use ee-tension or ee-tension,ee-velocity)");
   }
   const Clock::time_point start = Clock::now();
   detail::DesignState state(robot, trajectory, options, progress);

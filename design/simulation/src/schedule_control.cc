@@ -14,6 +14,7 @@ namespace {
 class TimeScheduleControl final : public ScheduleControl {
  public:
   explicit TimeScheduleControl(const GainSchedule& schedule) : controller_(schedule) {}
+  void CheckEeVelocitySize(int size) const { controller_.CheckEeVelocitySize(size, "simulate"); }
   void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& anchor_tensions,
             const Eigen::VectorXd& ee_velocity, const Eigen::VectorXd& offsets,
             Eigen::VectorXd& command) override {
@@ -74,8 +75,11 @@ std::string Point(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-std::unique_ptr<ScheduleControl> MakeTimeScheduleControl(const GainSchedule& schedule) {
-  return std::make_unique<TimeScheduleControl>(schedule);
+std::unique_ptr<ScheduleControl> MakeTimeScheduleControl(const GainSchedule& schedule,
+                                                         int ee_velocity_size) {
+  auto control = std::make_unique<TimeScheduleControl>(schedule);
+  control->CheckEeVelocitySize(ee_velocity_size);
+  return control;
 }
 
 std::unique_ptr<ScheduleControl> MakeWorkspaceControl(const WorkspaceSchedule& schedule,

@@ -17,15 +17,18 @@ class ScheduleControl {
  public:
   virtual ~ScheduleControl() = default;
   // The command at time t from the measured EE-end tensions, anchor-end tensions and winch
-  // offsets ΔL (N each) and the EE velocity (3, world frame [m/s]); a schedule whose sensor set
+  // offsets ΔL (N each) and the EE velocity (3, world frame [m/s]; a platform's twist [v_G; ω], 6); a schedule whose sensor set
   // (ScheduleSensors) lacks the anchor tensions or the velocity does not read them.
   virtual void Step(double t, const Eigen::VectorXd& tensions, const Eigen::VectorXd& anchor_tensions,
                     const Eigen::VectorXd& ee_velocity, const Eigen::VectorXd& offsets,
                     Eigen::VectorXd& command) = 0;
 };
 
-// s = t through cdpm::runtime::VibrationController.
-std::unique_ptr<ScheduleControl> MakeTimeScheduleControl(const GainSchedule& schedule);
+// s = t through cdpm::runtime::VibrationController. ee_velocity_size: the entries the plant's EE
+// velocity has (3: a point mass; 6: a platform's twist [v_G; ω]); throws InputError when the
+// schedule's ee-velocity sensor reads another size.
+std::unique_ptr<ScheduleControl> MakeTimeScheduleControl(const GainSchedule& schedule,
+                                                         int ee_velocity_size);
 // p_cmd = p(t), a_cmd = p̈(t) through cdpm::runtime::WorkspaceVibrationController.
 // `trajectory` must outlive it.
 std::unique_ptr<ScheduleControl> MakeWorkspaceControl(const WorkspaceSchedule& schedule,

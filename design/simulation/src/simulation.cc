@@ -198,11 +198,13 @@ SimulationResult SimulateOnce(const detail::SimulatedPlant& plant, const Traject
   }
   dynamics.AdoptInitialState(&x0);
 
-  // Controller (through the runtime's public API, as a machine runs it).
+  // Controller (through the runtime's public API, as a machine runs it). The EE velocity sensor
+  // reads a point mass's velocity, or a platform's twist [v_G; ω] (world frame).
+  const int ee_velocity_size = plant.is_platform() ? 6 : 3;
   std::unique_ptr<detail::ScheduleControl> vibration_controller;
   if (controlled) {
     vibration_controller = workspace ? detail::MakeWorkspaceControl(*workspace, trajectory)
-                                     : detail::MakeTimeScheduleControl(*schedule);
+                                     : detail::MakeTimeScheduleControl(*schedule, ee_velocity_size);
   }
 
   const std::unique_ptr<detail::SimulationIntegrator> integrator =
@@ -228,7 +230,7 @@ SimulationResult SimulateOnce(const detail::SimulatedPlant& plant, const Traject
   // Scratch (the loop below does not allocate).
   Eigen::VectorXd tension_ee(num_cables), offset(num_cables), rate(num_cables),
       command = Eigen::VectorXd::Zero(num_cables), previous_offset(num_cables),
-      length_check(num_cables), tension_anchor(num_cables), ee_velocity(3);
+      length_check(num_cables), tension_anchor(num_cables), ee_velocity(ee_velocity_size);
   const detail::SimulationRecorder::Instant now{integrator->x(), integrator->v(), tension_ee,
                                                 dynamics.element_tensions(), offset, rate, command};
 
@@ -259,7 +261,8 @@ SimulationResult SimulateOnce(const detail::SimulatedPlant& plant, const Traject
       // The extra sensors of a schedule's set (ScheduleSensors): the anchor-end tension (each
       // cable's first element) and the EE velocity of the FE state.
       tension_anchor = dynamics.element_tensions().col(0);
-      ee_velocity = dynamics.EeVelocity(integrator->v());
+      ee_velocity.head<3>() = dynamics.EeVelocity(integrator->v());
+      if (ee_velocity_size == 6) ee_velocity.tail<3>() = dynamics.EeAngularVelocity(integrator->v());
       vibration_controller->Step(t, tension_ee, tension_anchor, ee_velocity, offset, command);
       winch.Hold(t, command);
       if (!lengths_valid(t)) return;

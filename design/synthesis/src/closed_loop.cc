@@ -33,12 +33,13 @@ int ClosedLoopStateCount(int num_dofs, int num_cables, const ActuatorModel& actu
   return 2 * num_dofs + (actuator.winch_lag > 0.0 ? 2 : 1) * num_cables;
 }
 
-int NumMeasurements(const SensorSet& sensors, int num_cables) {
+int NumMeasurements(const SensorSet& sensors, int num_cables, int velocity_rows) {
   if (!sensors.ee_tension) {
     throw InputError("sensors: " + sensors.Name() +
                      " has no EE-end tensions; every sensor set measures them (ee-tension)");
   }
-  return num_cables * (sensors.anchor_tension ? 2 : 1) + (sensors.ee_velocity ? 3 : 0);
+  CDPM_DEMAND(velocity_rows == 3 || velocity_rows == 6);
+  return num_cables * (sensors.anchor_tension ? 2 : 1) + (sensors.ee_velocity ? velocity_rows : 0);
 }
 
 Eigen::MatrixXd Gains::Stacked() const {
@@ -53,15 +54,18 @@ Eigen::MatrixXd Gains::Stacked() const {
 
 void UnstackGains(const SensorSet& sensors, const Eigen::MatrixXd& stacked, Gains* gains) {
   const int N = static_cast<int>(stacked.rows());
-  CDPM_DEMAND(stacked.cols() == NumMeasurements(sensors, N));
+  const int tension_cols = NumMeasurements(sensors, N) - (sensors.ee_velocity ? 3 : 0);
+  const int velocity_cols = static_cast<int>(stacked.cols()) - tension_cols;  // 3 or 6 (twist)
+  CDPM_DEMAND(velocity_cols == (sensors.ee_velocity ? 3 : 0) ||
+              (sensors.ee_velocity && velocity_cols == 6));
   gains->K_T = stacked.leftCols(N);
   gains->K_A.resize(0, 0);
   gains->K_V.resize(0, 0);
   if (sensors.anchor_tension) gains->K_A = stacked.middleCols(N, N);
-  if (sensors.ee_velocity) gains->K_V = stacked.rightCols(3);
+  if (sensors.ee_velocity) gains->K_V = stacked.rightCols(velocity_cols);
 }
 
-void Gains::Validate(int N, const char* where) const {
+void Gains::Validate(int N, const char* where, int velocity_rows) const {
   auto fail = [&](const std::string& what) {
     throw InputError(std::string(where) + "." + what);
   };
@@ -94,7 +98,8 @@ void Gains::Validate(int N, const char* where) const {
     require_finite(K_A, "K_A");
   }
   if (K_V.size() != 0 || K_V.rows() != 0) {
-    require_shape(K_V, "K_V", 3);
+    // 3 columns (a point mass's velocity) or 6 (a platform's twist [v; ω], docs/synthesis.md).
+    require_shape(K_V, "K_V", velocity_rows > 0 ? velocity_rows : K_V.cols() == 6 ? 6 : 3);
     require_finite(K_V, "K_V");
   }
 }
@@ -102,7 +107,7 @@ void Gains::Validate(int N, const char* where) const {
 Eigen::MatrixXd ClosedLoopMatrix(const LinearModel& model, const ActuatorModel& actuator,
                                  const Gains& gains) {
   actuator.Validate();
-  gains.Validate(model.num_cables());
+  gains.Validate(model.num_cables(), "gains", model.ee_num_dofs);
   Eigen::MatrixXd a_cl;
   if (!detail::AssembleClosedLoop(detail::PhysicalPlant(model, gains.sensors()), actuator,
                                   gains.Stacked(), gains.K_L, &a_cl)) {

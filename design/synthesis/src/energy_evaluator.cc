@@ -32,13 +32,15 @@ EnergyEvaluator::EnergyEvaluator(const LinearModel& model, const FirstOrderPlant
     throw InputError("synthesis.vibration.tension = " + std::to_string(weights_.tension) +
                      ": the tension weight needs the rate actuator (with length ΔT depends on the gains)");
   }
-  CDPM_DEMAND(np % 2 == 0 && model.ee_dof >= 0 && model.ee_dof + 3 <= n);
+  const int e = model.ee_num_dofs;  // 3: a point mass; 6: a platform's [Δp; Δθ]
+  CDPM_DEMAND(np % 2 == 0 && (e == 3 || e == 6) && model.ee_dof >= 0 && model.ee_dof + e <= n);
   rows_ = CommandRowsOf(plant_, actuator_);
   num_states_ = ClosedLoopStateCount(0, N, actuator_) + np;
   const int r = np / 2;
   CDPM_DEMAND(plant_.displacement.rows() == n && plant_.displacement.cols() == np);
   CDPM_DEMAND(plant_.displacement.rightCols(r).cwiseAbs().maxCoeff() == 0.0);
-  ee_ = plant_.displacement.middleRows(model.ee_dof, 3);
+  ee_ = plant_.displacement.middleRows(model.ee_dof, e);
+  if (e == 6) ee_.bottomRows(3) *= weights_.rotation;  // w_θ Δθ [m]
 
   // Generalised forces M w of the directions with ωᵢ > 0.
   std::vector<Eigen::VectorXd> forces;
@@ -48,6 +50,12 @@ EnergyEvaluator::EnergyEvaluator(const LinearModel& model, const FirstOrderPlant
     if (impulse[axis] <= 0.0) continue;
     forces.push_back(Eigen::VectorXd::Unit(n, model.ee_dof + axis));  // M · M⁻¹ e
     omega.push_back(impulse[axis]);
+  }
+  const double moment[3] = {weights_.moment_x, weights_.moment_y, weights_.moment_z};
+  for (int axis = 0; e == 6 && axis < 3; ++axis) {
+    if (moment[axis] <= 0.0) continue;
+    forces.push_back(Eigen::VectorXd::Unit(n, model.ee_dof + 3 + axis));  // a moment on Δθ
+    omega.push_back(moment[axis]);
   }
   if (weights_.start > 0.0 && length_rate.size() == N && length_rate.cwiseAbs().maxCoeff() > 0.0) {
     // The quasi-static velocity field ẋ* = K⁻¹ B L̇_nom (−K ẋ* + B L̇ = 0 along the equilibria).
@@ -87,19 +95,20 @@ Eigen::MatrixXd EnergyEvaluator::PerformanceOutput(const Eigen::MatrixXd& K_T,
   const int N = plant_.num_cables();
   const int np = plant_.num_states();
   const double unit = plant_.length_unit;
+  const int e = static_cast<int>(ee_.rows());
   if (actuator_.kind == ActuatorKind::kRate) {
-    Eigen::MatrixXd cz = Eigen::MatrixXd::Zero(3 + 2 * N, num_states_);
-    cz.topLeftCorner(3, np) = ee_;
+    Eigen::MatrixXd cz = Eigen::MatrixXd::Zero(e + 2 * N, num_states_);
+    cz.topLeftCorner(e, np) = ee_;
     Eigen::MatrixXd f = -K_T * tension_;
     f.middleCols(rows_.length_state, N).diagonal() -= K_L;
-    cz.middleRows(3, N) = weights_.rate * unit * f;
-    cz.block(3 + N, rows_.length_state, N, N).diagonal().setConstant(weights_.offset * unit);
+    cz.middleRows(e, N) = weights_.rate * unit * f;
+    cz.block(e + N, rows_.length_state, N, N).diagonal().setConstant(weights_.offset * unit);
     return cz;
   }
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
   const Eigen::MatrixXd h = (I + K_T * plant_.D).partialPivLu().solve(K_T);
-  Eigen::MatrixXd cz(3 + N, np);
-  cz.topRows(3) = ee_;
+  Eigen::MatrixXd cz(e + N, np);
+  cz.topRows(e) = ee_;
   cz.bottomRows(N) = -std::hypot(weights_.rate, weights_.offset) * unit * (h * plant_.C);
   return cz;
 }
@@ -139,7 +148,7 @@ bool EnergyEvaluator::Evaluate(const Eigen::MatrixXd& K_T, const Eigen::VectorXd
   if (actuator_.kind == ActuatorKind::kRate) {
     const double wu = weights_.rate * unit;
     Eigen::MatrixXd df = 2.0 * rows_.factor * ps.middleRows(rows_.first_row, N);
-    if (wu != 0.0) df += 2.0 * wu * (cz.middleRows(3, N) * s);  // cz rows = wu F
+    if (wu != 0.0) df += 2.0 * wu * (cz.middleRows(ee_.rows(), N) * s);  // cz rows = wu F
     if (dK_T != nullptr) *dK_T = -df * tension_.transpose();
     if (dK_L != nullptr) *dK_L = -df.middleCols(rows_.length_state, N).diagonal();
     return true;

@@ -40,7 +40,7 @@ class EnergyEvaluator final {
                 Eigen::MatrixXd* dK_T, Eigen::VectorXd* dK_L);
 
   const Eigen::MatrixXd& directions() const { return x0_; }  // X₀, n_s × m
-  // C_z at K_T, K_L (plant units), (3 + 2N or 3 + N) × n_s.
+  // C_z at K_T, K_L (plant units), (e + 2N or e + N) × n_s, e = 3 (point mass) or 6 (platform).
   Eigen::MatrixXd PerformanceOutput(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L) const;
 
  private:
@@ -50,7 +50,7 @@ class EnergyEvaluator final {
   CommandRows rows_;
   int num_states_ = 0;
   Eigen::MatrixXd x0_;       // n_s × m
-  Eigen::MatrixXd ee_;       // 3 × n_p: Δx_EE of the plant state
+  Eigen::MatrixXd ee_;       // e × n_p: Δx_EE of the plant state (a platform's: [Δp; w_θ Δθ])
   Eigen::MatrixXd tension_;  // m × n_s: y = [C, D, 0] s (rate); m × n_p, C (length)
   Eigen::MatrixXd a_cl_;
   int start_column_ = -1;            // the start direction's column of x0_, −1: none

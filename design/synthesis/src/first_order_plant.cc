@@ -17,7 +17,7 @@ namespace cdpm::detail {
 MeasuredRows MeasuredRowsOf(const LinearModel& model, const SensorSet& sensors) {
   const int n = model.num_dofs();
   const int N = model.num_cables();
-  const int m = NumMeasurements(sensors, N);
+  const int m = NumMeasurements(sensors, N, model.ee_num_dofs);
   MeasuredRows rows;
   if (!sensors.anchor_tension && !sensors.ee_velocity) {  // the paper's set: the model as it is
     rows.position = model.output;
@@ -43,9 +43,12 @@ MeasuredRows MeasuredRowsOf(const LinearModel& model, const SensorSet& sensors) 
     row += N;
   }
   if (sensors.ee_velocity) {
-    CDPM_DEMAND(model.ee_dof >= 0 && model.ee_dof + 3 <= n);
-    for (int a = 0; a < 3; ++a) rows.velocity(row + a, model.ee_dof + a) = 1.0;
-    row += 3;
+    // A point mass's velocity, or a platform's twist [Δṗ; Δθ̇]: the centre of mass's velocity and,
+    // Δθ being a small rotation in the world frame (model.md §9), the world-frame angular velocity.
+    const int e = model.ee_num_dofs;
+    CDPM_DEMAND(model.ee_dof >= 0 && model.ee_dof + e <= n);
+    for (int a = 0; a < e; ++a) rows.velocity(row + a, model.ee_dof + a) = 1.0;
+    row += e;
   }
   CDPM_DEMAND(row == m);
   return rows;

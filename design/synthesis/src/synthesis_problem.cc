@@ -36,7 +36,7 @@ void ForEachGain(const GainLayout& layout, Visit&& visit) {
   if (layout.ee_velocity) {
     const int column0 = tension_blocks * N;
     for (int i = 0; i < N; ++i) {
-      for (int a = 0; a < 3; ++a) visit(i, column0 + a);
+      for (int a = 0; a < layout.velocity_rows; ++a) visit(i, column0 + a);
     }
   }
   if (layout.leak_free) {

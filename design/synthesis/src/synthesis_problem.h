@@ -26,16 +26,19 @@ namespace cdpm::detail {
 // Which gain entries are free and how they map to (K, K_L), in the plant's units; K = [K_T, K_A,
 // K_V] is the stacked N × m gain on the plant's measurements (first_order_plant.h). k holds K_T's
 // free entries (row by row; the diagonal for kDiagonal), then K_A's (same structure), then K_V's
-// (N × 3, always full, row by row), then K_L's.
+// (N × velocity_rows, always full, row by row), then K_L's.
 struct GainLayout {
   int num_cables = 0;
   GainStructure structure = GainStructure::kFull;
   bool leak_free = false;    // K_L entries are variables (rate with leak_min < leak_max)
   double leak_fixed = 0.0;   // K_L,i otherwise
   bool anchor_tension = false;  // K_A block (N × N)
-  bool ee_velocity = false;     // K_V block (N × 3)
+  bool ee_velocity = false;     // K_V block (N × velocity_rows)
+  int velocity_rows = 3;        // 3: a point mass's velocity; 6: a platform's twist [v_G; ω]
 
-  int num_measurements() const { return num_cables * (anchor_tension ? 2 : 1) + (ee_velocity ? 3 : 0); }
+  int num_measurements() const {
+    return num_cables * (anchor_tension ? 2 : 1) + (ee_velocity ? velocity_rows : 0);
+  }
   int num_gains() const;
   void Unpack(const Eigen::VectorXd& k, Eigen::MatrixXd* K_T, Eigen::VectorXd* K_L) const;
   Eigen::VectorXd Pack(const Eigen::MatrixXd& K_T, const Eigen::VectorXd& K_L) const;

@@ -24,8 +24,9 @@ Setup MakeSetup(const LinearModel& model, const ActuatorModel& actuator,
   setup.layout.leak_fixed = rate ? options.leak_min : 0.0;
   setup.layout.anchor_tension = options.sensors.anchor_tension;
   setup.layout.ee_velocity = options.sensors.ee_velocity;
+  setup.layout.velocity_rows = model.ee_num_dofs;  // a platform measures its 6-dof twist
   setup.column_scale = Eigen::VectorXd::Constant(setup.layout.num_measurements(), setup.d_ref);
-  if (options.sensors.ee_velocity) setup.column_scale.tail(3).setOnes();
+  if (options.sensors.ee_velocity) setup.column_scale.tail(setup.layout.velocity_rows).setOnes();
   return setup;
 }
 
@@ -50,7 +51,9 @@ Eigen::VectorXd FromPhysical(const Setup& setup, const Gains& gains) {
   Eigen::MatrixXd stacked = Eigen::MatrixXd::Zero(N, setup.layout.num_measurements());
   stacked.leftCols(N) = gains.K_T;
   if (setup.layout.anchor_tension && gains.K_A.size() > 0) stacked.middleCols(N, N) = gains.K_A;
-  if (setup.layout.ee_velocity && gains.K_V.size() > 0) stacked.rightCols(3) = gains.K_V;
+  if (setup.layout.ee_velocity && gains.K_V.size() > 0) {
+    stacked.rightCols(setup.layout.velocity_rows) = gains.K_V;
+  }
   return setup.layout.Pack(stacked * setup.column_scale.asDiagonal(), gains.K_L);
 }
 

@@ -29,6 +29,10 @@ void VibrationWeights::Validate() const {
   RequireWeight(impulse_y, "impulse_y");
   RequireWeight(impulse_z, "impulse_z");
   RequireWeight(start, "start");
+  RequireWeight(rotation, "rotation");
+  RequireWeight(moment_x, "moment_x");
+  RequireWeight(moment_y, "moment_y");
+  RequireWeight(moment_z, "moment_z");
   if (impulse_x + impulse_y + impulse_z + start <= 0.0) {
     throw InputError("synthesis.vibration.start = 0: at least one direction weight must be > 0");
   }
@@ -44,7 +48,7 @@ Eigen::MatrixXd DisturbanceDirections(const LinearModel& model, const ActuatorMo
 
 Eigen::MatrixXd PerformanceOutput(const LinearModel& model, const ActuatorModel& actuator,
                                   const Gains& gains, const VibrationWeights& weights) {
-  gains.Validate(model.num_cables());
+  gains.Validate(model.num_cables(), "gains", model.ee_num_dofs);
   return detail::EnergyEvaluator(model, detail::PhysicalPlant(model, gains.sensors()), actuator,
                                  weights, {})
       .PerformanceOutput(gains.Stacked(), gains.K_L);
@@ -52,7 +56,7 @@ Eigen::MatrixXd PerformanceOutput(const LinearModel& model, const ActuatorModel&
 
 double VibrationEnergy(const LinearModel& model, const ActuatorModel& actuator, const Gains& gains,
                        const VibrationWeights& weights, const Eigen::VectorXd& length_rate) {
-  gains.Validate(model.num_cables());
+  gains.Validate(model.num_cables(), "gains", model.ee_num_dofs);
   detail::EnergyEvaluator evaluator(model, detail::PhysicalPlant(model, gains.sensors()), actuator,
                                     weights, length_rate);
   double j = 0.0;

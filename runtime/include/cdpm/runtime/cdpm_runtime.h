@@ -56,6 +56,9 @@ const char* cdpm_schedule_fingerprint(const cdpm_schedule* schedule); /* "fnv1a6
  * (docs/schedule-format.md, "Sensors"): bit flags; 0 for a tension-only schedule (or NULL). */
 enum cdpm_sensor_bit { CDPM_SENSOR_ANCHOR_TENSION = 1, CDPM_SENSOR_EE_VELOCITY = 2 };
 int cdpm_schedule_sensors(const cdpm_schedule* schedule);
+/* The entries of the EE velocity cdpm_controller_step_sensors reads: 0 (no ee-velocity, or NULL),
+ * 3 (a point mass: x y z), 6 (a rigid platform's twist: v_G x y z, then ω x y z). */
+int cdpm_schedule_ee_velocity_size(const cdpm_schedule* schedule);
 
 /* The schedule at s. Outputs (any may be NULL): K_T N × N row-major, K_L N [1/s], lengths N [m],
  * tensions_ref N [N]. Returns an enum cdpm_range, or -1 when schedule is NULL. */
@@ -75,8 +78,9 @@ void cdpm_controller_destroy(cdpm_controller* controller); /* NULL: nothing */
  * use cdpm_controller_step_sensors. */
 int cdpm_controller_step(cdpm_controller* controller, double s, const double* measured_tensions,
                          const double* length_offsets, double* command, cdpm_step_status* status);
-/* The same with the extra measurements: anchor_tensions N anchor-end tensions [N], ee_velocity 3
- * EE velocity x y z [m/s]; each may be NULL when the schedule does not measure it (ignored when
+/* The same with the extra measurements: anchor_tensions N anchor-end tensions [N], ee_velocity
+ * cdpm_schedule_ee_velocity_size entries: a point mass's EE velocity x y z [m/s], a rigid
+ * platform's twist v_G x y z [m/s], ω x y z [rad/s] (world frame); each may be NULL when the schedule does not measure it (ignored when
  * it does not). Returns 0, -1 when a required pointer is NULL, -2 (command 0) when a measurement
  * the schedule needs is NULL. Allocation-free. */
 int cdpm_controller_step_sensors(cdpm_controller* controller, double s, const double* measured_tensions,

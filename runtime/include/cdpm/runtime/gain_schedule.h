@@ -33,7 +33,7 @@ bool InterpolationFromName(const std::string& name, Interpolation* out);
 // them (["ee-tension", "anchor-tension", "ee-velocity"]); absent: the EE-end tensions alone.
 struct ScheduleSensors {
   bool anchor_tension = false;  // per sample K_A (N × N) and anchor_tensions_ref (N)
-  bool ee_velocity = false;     // per sample K_V (N × 3) and ee_velocity_ref (3)
+  bool ee_velocity = false;     // per sample K_V (N × e) and ee_velocity_ref (e), e = EeVelocitySize
 
   // More than the EE-end tensions: the controller needs the extended Step.
   bool extended() const { return anchor_tension || ee_velocity; }
@@ -62,10 +62,12 @@ struct ScheduleSample {
   Eigen::MatrixXd K_A;
   Eigen::VectorXd anchor_tensions_ref;  // T_a,ref: N nominal anchor-end tensions [N], >= 0
   // Sensor set with ee-velocity (else empty): N × 3, row i: cable i's command per m/s of the EE
-  // velocity variation Δv = v − v_ref ([m/s]/[m/s] for rate, s for length).
+  // velocity variation Δv = v − v_ref ([m/s]/[m/s] for rate, s for length). A rigid platform's:
+  // N × 6 on its twist [v_G; ω] (the centre of mass's velocity [m/s], then the angular velocity in
+  // the world frame [rad/s], model.md §9; docs/schedule-format.md, "Sensors").
   Eigen::MatrixXd K_V;
-  // v_ref: 3, the nominal EE velocity at s [m/s], world frame (the time derivative of the nominal
-  // EE position along the trajectory; 0 where the EE is held).
+  // v_ref: 3 (a platform's 6: [v_G; ω]), the nominal EE velocity at s [m/s, rad/s], world frame
+  // (the time derivative of the nominal EE pose along the trajectory; 0 where the EE is held).
   Eigen::VectorXd ee_velocity_ref;
   double min_ee_damping = 0.0;     // min ζ over the EE modes, recomputed independently [-]
   double spectral_abscissa = 0.0;  // max Re λ over all closed-loop eigenvalues [1/s]
@@ -156,9 +158,9 @@ struct ScheduleData {
 // The tables the interpolator reads, built once by GainSchedule::FromData.
 // One column per knot; a column packs, in this order: K_T (N × N, column-major), K_L (N),
 // lengths (N), tensions_ref (N), ee_position (3) — PackedSize(N) = N² + 3N + 3 rows — then,
-// for an extended sensor set, K_A (N², column-major, if anchor-tension), K_V (3N, column-major,
-// if ee-velocity), anchor_tensions_ref (N, if anchor-tension), ee_velocity_ref (3, if
-// ee-velocity): ExtraGainRows + ExtraNominalRows more rows.
+// for an extended sensor set, K_A (N², column-major, if anchor-tension), K_V (eN, column-major,
+// if ee-velocity; e = EeVelocitySize), anchor_tensions_ref (N, if anchor-tension), ee_velocity_ref
+// (e, if ee-velocity): ExtraGainRows + ExtraNominalRows more rows.
 // Periodic schedules whose last sample is not a repeat of the first get one extra knot at s_max
 // carrying the first sample's values, so every schedule interpolates over [knots.front(), knots.back()].
 struct ScheduleTables {
@@ -170,12 +172,17 @@ struct ScheduleTables {
 inline int PackedSize(int num_cables) { return num_cables * num_cables + 3 * num_cables + 3; }
 // The leading rows of a packed column that hold the gains (K_T, K_L); the nominal rows follow.
 inline int GainRows(int num_cables) { return num_cables * num_cables + num_cables; }
-// The extra rows after PackedSize(N): the gains K_A, K_V, then the references T_a,ref, v_ref.
-inline int ExtraGainRows(int num_cables, const ScheduleSensors& sensors) {
-  return (sensors.anchor_tension ? num_cables * num_cables : 0) + (sensors.ee_velocity ? 3 * num_cables : 0);
+// The width e of the EE velocity a sensor set with ee-velocity measures: 3 for a point mass
+// (x y z), 6 for a rigid platform's twist [v_G; ω].
+inline int EeVelocitySize(bool platform) { return platform ? 6 : 3; }
+// The extra rows after PackedSize(N): the gains K_A, K_V, then the references T_a,ref, v_ref
+// (velocity_size: EeVelocitySize).
+inline int ExtraGainRows(int num_cables, const ScheduleSensors& sensors, int velocity_size = 3) {
+  return (sensors.anchor_tension ? num_cables * num_cables : 0) +
+         (sensors.ee_velocity ? velocity_size * num_cables : 0);
 }
-inline int ExtraNominalRows(int num_cables, const ScheduleSensors& sensors) {
-  return (sensors.anchor_tension ? num_cables : 0) + (sensors.ee_velocity ? 3 : 0);
+inline int ExtraNominalRows(int num_cables, const ScheduleSensors& sensors, int velocity_size = 3) {
+  return (sensors.anchor_tension ? num_cables : 0) + (sensors.ee_velocity ? velocity_size : 0);
 }
 
 // An immutable, validated schedule.
@@ -194,6 +201,10 @@ class GainSchedule final {
   ActuatorKind actuator() const { return data_.actuator; }
   Interpolation interpolation() const { return data_.interpolation; }
   const ScheduleSensors& sensors() const { return data_.sensors; }
+  // The EE velocity entries the law reads: 0 (no ee-velocity), 3 (point mass), 6 (platform twist).
+  int ee_velocity_size() const {
+    return data_.sensors.ee_velocity ? EeVelocitySize(data_.robot.platform.has_value()) : 0;
+  }
   Interpolation nominal_interpolation() const { return data_.nominal_interpolation; }
   bool periodic() const { return data_.periodic; }
   double s_min() const { return data_.s_min; }

@@ -52,15 +52,22 @@ class VibrationController final {
                         Eigen::Ref<Eigen::VectorXd> command) noexcept;
 
   // The step with every measurement of the extended sensor sets: anchor_tensions N anchor-end
-  // tensions [N] and ee_velocity 3 (x y z, world frame [m/s]); either may be empty when the
-  // schedule does not measure it (and is ignored when given to a schedule that does not), an
-  // empty one the schedule needs is status.measurements_missing (command 0). Other sizes are a
-  // broken invariant (CDPM_DEMAND). noexcept and allocation-free.
+  // tensions [N] and ee_velocity schedule().ee_velocity_size() entries (a point mass's x y z
+  // [m/s]; a rigid platform's twist [v_G; ω], [m/s] then [rad/s], world frame); either may be
+  // empty when the schedule does not measure it (and is ignored when given to a schedule that
+  // does not), an empty one the schedule needs, or an EE velocity of another size, is
+  // status.measurements_missing (command 0); CheckEeVelocitySize names the mismatch. Other sizes
+  // are a broken invariant (CDPM_DEMAND). noexcept and allocation-free.
   ControllerStatus Step(double s, const Eigen::Ref<const Eigen::VectorXd>& measured_tensions,
                         const Eigen::Ref<const Eigen::VectorXd>& anchor_tensions,
                         const Eigen::Ref<const Eigen::VectorXd>& ee_velocity,
                         const Eigen::Ref<const Eigen::VectorXd>& length_offsets,
                         Eigen::Ref<Eigen::VectorXd> command) noexcept;
+
+  // Throws InputError "<where>: the schedule's ee-velocity sensor measures 6 entries (...), got 3"
+  // when a caller's EE velocity has a size the schedule's law does not read (nothing without
+  // ee-velocity). For set-up, before the loop that calls Step.
+  void CheckEeVelocitySize(int size, const std::string& where) const;
 
   const GainSchedule& schedule() const { return schedule_; }
   const ControllerOptions& options() const { return options_; }

@@ -24,7 +24,9 @@ struct Gains {
   // when the sensor set has no anchor-end load cells.
   Eigen::MatrixXd K_A{};
   // N × 3, per m/s of the EE velocity variation x y z; [m/m] = [-] for rate, [s] for length;
-  // empty (0 × 0) when the sensor set has no EE velocity.
+  // a rigid platform's N × 6 on its twist [v_G; ω] (model.md §9: the centre of mass's velocity
+  // [m/s], then the angular velocity in the world frame [rad/s]; the last 3 columns in [m/rad] for
+  // rate, [m s/rad] for length); empty (0 × 0) when the sensor set has no EE velocity.
   Eigen::MatrixXd K_V{};
 
   int num_cables() const { return static_cast<int>(K_T.rows()); }
@@ -33,15 +35,18 @@ struct Gains {
   SensorSet sensors() const { return SensorSet{true, K_A.size() > 0, K_V.size() > 0}; }
   // [K_T, K_A, K_V]: N × m on the stacked measurements [ΔT; ΔT_a; Δv] of sensors().
   Eigen::MatrixXd Stacked() const;
-  // Throws InputError naming `where` if the sizes do not match N or an entry is not finite.
-  void Validate(int num_cables, const char* where = "gains") const;
+  // Throws InputError naming `where` if the sizes do not match N or an entry is not finite;
+  // velocity_rows (3 or 6: the model's EE dofs) fixes K_V's width, 0 accepts either.
+  void Validate(int num_cables, const char* where = "gains", int velocity_rows = 0) const;
 };
 
 // The number of stacked measurements m of a sensor set (winch offsets excluded): N per tension
-// block, 3 for the EE velocity. Throws InputError if ee_tension is false (every set measures the
+// block, velocity_rows for the EE velocity: 3 for a point mass, 6 for a platform's twist
+// (LinearModel::ee_num_dofs). Throws InputError if ee_tension is false (every set measures the
 // EE-end tensions).
-int NumMeasurements(const SensorSet& sensors, int num_cables);
-// Splits a stacked N × m gain (Gains::Stacked) into *gains' K_T, K_A, K_V for `sensors`.
+int NumMeasurements(const SensorSet& sensors, int num_cables, int velocity_rows = 3);
+// Splits a stacked N × m gain (Gains::Stacked) into *gains' K_T, K_A, K_V for `sensors` (K_V:
+// the 3 or 6 columns left after the tension blocks).
 void UnstackGains(const SensorSet& sensors, const Eigen::MatrixXd& stacked, Gains* gains);
 
 enum class GainStructure { kFull, kDiagonal };  // structure of K_T (K_L is always diagonal)
