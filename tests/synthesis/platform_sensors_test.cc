@@ -32,8 +32,11 @@ struct Fixture {
   LinearModel linear;
 };
 
+// β = 1e-4 s as the point-mass energy tests: undamped cable modes make J ill-conditioned.
 Fixture MakeFixture(int layout) {
-  PlatformModel model(testing::PlatformLayout(layout));
+  RobotDescription robot = testing::PlatformLayout(layout);
+  robot.rayleigh_beta = 1e-4;
+  PlatformModel model(robot);
   const Eigen::Vector3d p(0.8, -0.5, layout == 2 ? 0.2 : -1.0);
   const PlatformIkResult ik =
       SolvePlatformSagIk(model, p, RotationFromVector(model.platform().orientation));
@@ -139,7 +142,8 @@ TEST(PlatformSensors, MinVibrationHasTheRotationRowsAndTheMomentImpulses) {
   one.rotation = 1.0;
   const double j1 = VibrationEnergy(f.linear, rate, g, one, {});
   ASSERT_TRUE(std::isfinite(j0) && j1 > j0);
-  EXPECT_NEAR(j2 - j0, 4.0 * (j1 - j0), 1e-9 * j2);
+  // To the Lyapunov solves' accuracy (about 1e-13 J): the rotation's share is ~1e-6 of J here.
+  EXPECT_NEAR(j2 - j0, 4.0 * (j1 - j0), 1e-11 * j2);
 }
 
 TEST(PlatformSensors, MinVibrationGradientMatchesCentralDifferencesInEveryColumn) {
@@ -167,7 +171,12 @@ TEST(PlatformSensors, MinVibrationGradientMatchesCentralDifferencesInEveryColumn
                                    nullptr, nullptr));
     return Eigen::VectorXd::Constant(1, value);
   };
-  const Eigen::MatrixXd fd = testing::CentralDifferences(cost, x);
+  // Steps of about 6e-4 of each block's size (K_T ~ 20/d_ref, K_V ~ 0.02): FdStep's floor of 1
+  // would step K_T by several per cent, and steps 100× smaller drown J's change in rounding.
+  Eigen::VectorXd scale(m);
+  scale.head(N * N).setConstant(2000.0 / f.linear.feedthrough.cwiseAbs().mean());
+  scale.tail(6 * N).setConstant(2.0);
+  const Eigen::MatrixXd fd = testing::CentralDifferences(cost, x, scale);
   const Eigen::Map<const Eigen::VectorXd> analytic(dK.data(), m);
   EXPECT_TRUE(testing::MatricesNear(analytic.transpose(), fd, 1e-6));
   EXPECT_GT(analytic.tail(3 * N).cwiseAbs().maxCoeff(), 0.0);  // the angular columns matter

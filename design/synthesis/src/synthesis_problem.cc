@@ -12,7 +12,7 @@ namespace cdpm::detail {
 int GainLayout::num_gains() const {
   const int N = num_cables;
   const int tension_block = structure == GainStructure::kFull ? N * N : N;
-  return tension_block * (anchor_tension ? 2 : 1) + (ee_velocity ? 3 * N : 0) + (leak_free ? N : 0);
+  return tension_block * (anchor_tension ? 2 : 1) + (ee_velocity ? velocity_rows * N : 0) + (leak_free ? N : 0);
 }
 
 namespace {
