@@ -69,7 +69,7 @@ void ValidateSensorBlocks(const ScheduleSample& x, int n, const ScheduleSensors&
     const int e = EeVelocitySize(platform);
     const char* what = platform ? " (the platform's twist v_G x y z, ω x y z)" : " (x y z)";
     if (x.K_V.rows() != n || x.K_V.cols() != e) {
-      Fail(path + ".K_V", "expected " + std::to_string(n) + " × " + std::to_string(e) + what +
+      Fail(path + ".K_V", "expected " + std::to_string(n) + " × " + std::to_string(e) + (platform ? what : "") +
                               ", got " + std::to_string(x.K_V.rows()) + " × " + std::to_string(x.K_V.cols()));
     }
     RequireEntries(x.K_V, path + ".K_V", "a finite number", any);
