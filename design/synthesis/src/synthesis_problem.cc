@@ -12,7 +12,7 @@ namespace cdpm::detail {
 int GainLayout::num_gains() const {
   const int N = num_cables;
   const int tension_block = structure == GainStructure::kFull ? N * N : N;
-  return tension_block * (anchor_tension ? 2 : 1) + (ee_velocity ? 3 * N : 0) + (leak_free ? N : 0);
+  return tension_block * (anchor_tension ? 2 : 1) + (ee_velocity ? velocity_rows * N : 0) + (leak_free ? N : 0);
 }
 
 namespace {
@@ -36,7 +36,7 @@ void ForEachGain(const GainLayout& layout, Visit&& visit) {
   if (layout.ee_velocity) {
     const int column0 = tension_blocks * N;
     for (int i = 0; i < N; ++i) {
-      for (int a = 0; a < 3; ++a) visit(i, column0 + a);
+      for (int a = 0; a < layout.velocity_rows; ++a) visit(i, column0 + a);
     }
   }
   if (layout.leak_free) {
