@@ -181,6 +181,7 @@ constexpr double kScheduleVibrationTensionWeight = 6e-4;
 // there, whatever the gains (start_from_rest.h). The schedule is written all the same.
 void WarnIfAStartFromRestSlacks(const RobotDescription& robot, const Trajectory& trajectory,
                                 const DesignOptions& options, const ScheduleData& schedule) {
+  if (robot.platform) return;  // the prediction is for point-mass robots (start_from_rest.h)
   const StructuralDamping damping{schedule.provenance.structural_alpha, schedule.provenance.structural_beta};
   const std::optional<StartFromRest> start =
       PredictStartFromRest(FeModel(robot), trajectory, options.ik, damping,
