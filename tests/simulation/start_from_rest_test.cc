@@ -82,7 +82,9 @@ TEST(StartFromRest, TheBareCircleSlacksCableTwoWithAndWithoutControl) {
   }
 
   // Third: the nonlinear run without control from rest slacks cable 2 first, within 20 ms.
-  const SimulationResult run = Simulate(model, BareCircle(), SimulationController{}, SimulationOptions{0.1});
+  SimulationOptions options;
+  options.duration = 0.1;
+  const SimulationResult run = Simulate(model, BareCircle(), SimulationController{}, options);
   int first_cable = -1;
   double first_time = 0.0;
   for (std::size_t k = 0; k < run.series.time.size() && first_cable < 0; ++k) {

@@ -131,7 +131,7 @@ bool ContinueFromStart(const PlatformModel& model, const Eigen::VectorXd& L, con
   while (lambda < 1.0) {
     const double next = std::min(1.0, lambda + step);
     bias = (1.0 - next) * F0;
-    NewtonSolve solve{model, L, external, &bias, next == 1.0 ? tolerance : loose, next == 1.0 ? max_iterations : 20};
+    NewtonSolve solve{model, L, external, &bias, next == 1.0 ? tolerance : loose, next == 1.0 ? max_iterations : 20, 0, 0.0, {}};
     PlatformState trial = *q;
     const bool ok = solve.Run(&trial);
     *iterations += solve.iterations;
@@ -181,7 +181,7 @@ PlatformEquilibrium SolvePlatformEquilibrium(const PlatformModel& model, const E
   ShapeCables(model, L, &q);
   const PlatformState start = q;
   const double tolerance = EquilibriumTolerance(model, L, options.force_tolerance);
-  NewtonSolve newton{model, L, options.external, nullptr, tolerance, options.max_iterations};
+  NewtonSolve newton{model, L, options.external, nullptr, tolerance, options.max_iterations, 0, 0.0, {}};
   int iterations = 0;
   double residual = 0.0;
   if (newton.Run(&q)) {
