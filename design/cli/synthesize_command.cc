@@ -1,6 +1,7 @@
 // cdpm-design synthesize: from a robot and a trajectory to a gain schedule (docs/synthesize-command.md).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -121,8 +122,10 @@ void PrintResolves(const ScheduleDesign& design, std::FILE* out) {
       std::fprintf(out, "repair round %d: failing intervals [%s]; ", r.pass + 1,
                    SampleList(r.failing).c_str());
     }
+    const auto not_continued = std::count_if(r.solves.begin(), r.solves.end(),
+                                             [](const auto& solve) { return solve.not_continued; });
     std::fprintf(out, "%d solved (%d not continued on the full model), %d reused; accepted [%s]; %.2f s\n",
-                 r.solved, r.not_continued, r.reused, SampleList(r.accepted).c_str(), r.wall_s);
+                 r.solved, static_cast<int>(not_continued), r.reused, SampleList(r.accepted).c_str(), r.wall_s);
     for (const ScheduleDesign::ResolveRound::Solve& solve : r.solves) {
       std::fprintf(out, "  sample %d: %.2f s, %d decompositions%s\n", solve.sample, solve.wall_s,
                    solve.evaluations, solve.full_model ? ", continued on the full model"

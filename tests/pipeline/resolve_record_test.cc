@@ -25,7 +25,6 @@ TEST(ResolveRecord, AgreesWithTheSampleTable) {
     const bool smoothing = std::string(r.phase) == "smoothing";
     ASSERT_TRUE(smoothing || std::string(r.phase) == "repair") << r.phase;
     EXPECT_EQ(static_cast<int>(r.solves.size()), r.solved);
-    EXPECT_LE(r.not_continued, r.solved);
     if (smoothing) {
       EXPECT_GE(r.pass, last_pass);
       last_pass = r.pass;

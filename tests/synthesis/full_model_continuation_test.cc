@@ -27,10 +27,14 @@ TEST(FullModelContinuation, OffReturnsTheReducedFailureWithoutTheFullModel) {
   const SynthesisResult on = SynthesizeGains(model, ActuatorModel{}, StoppedEarly(true));
   // The path under test is taken: the default continues on the full model.
   ASSERT_NE(on.message.find("(reduced, then full model)"), std::string::npos) << on.message;
+  EXPECT_TRUE(on.full_model_continued);
+  EXPECT_FALSE(on.full_model_skipped);
   const SynthesisResult off = SynthesizeGains(model, ActuatorModel{}, StoppedEarly(false));
   EXPECT_EQ(off.status, SynthesisStatus::kFailed) << off.message;
   EXPECT_NE(off.message.find("not continued"), std::string::npos) << off.message;
   EXPECT_EQ(off.message.find("full model)"), std::string::npos) << off.message;
+  EXPECT_TRUE(off.full_model_skipped);
+  EXPECT_FALSE(off.full_model_continued);
   // Only the reduced model's decompositions: fewer than with the continuation's on top.
   EXPECT_LT(off.evaluations, on.evaluations);
   EXPECT_EQ(off.gains.K_T.rows(), model.num_cables());
@@ -46,6 +50,7 @@ TEST(FullModelContinuation, OffChangesNothingWhereTheReducedSolutionPasses) {
   const SynthesisResult off = SynthesizeGains(model, ActuatorModel{}, options);
   EXPECT_EQ(off.status, SynthesisStatus::kConverged);
   EXPECT_EQ(off.message, on.message);
+  EXPECT_FALSE(off.full_model_continued || off.full_model_skipped || on.full_model_continued);
   EXPECT_EQ((off.gains.K_T - on.gains.K_T).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((off.gains.K_L - on.gains.K_L).cwiseAbs().maxCoeff(), 0.0);
 }

@@ -102,8 +102,8 @@ struct DesignState {
     solve->sample = k;
     solve->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     solve->evaluations = result.evaluations;
-    solve->full_model = result.message.find("(reduced, then full model)") != std::string::npos;
-    solve->not_continued = !synthesis.full_model_continuation && result.status == SynthesisStatus::kFailed;
+    solve->full_model = result.full_model_continued;
+    solve->not_continued = result.full_model_skipped;
     return result;
   }
   Eigen::VectorXd Normalized(int k) const { return NormalizedGains(Linear(k), results[k].gains); }

@@ -74,7 +74,6 @@ bool RepairIntervals(DesignState* state, int round_index) {
         state->Resolve(tasks[j].sample, synthesis, results[tasks[j].from].gains, &round.solves[j]);
     state->progress.Tick();
   });
-  for (const ScheduleDesign::ResolveRound::Solve& solve : round.solves) round.not_continued += solve.not_continued;
   bool changed = false;
   for (std::size_t j = 0; j + 1 < tasks.size(); j += 2) {
     int chosen = -1;

@@ -106,7 +106,6 @@ bool SmoothColour(DesignState* state, int pass, int colour) {
     trial.result = state->Resolve(trial.k, synthesis, trial.start, &round.solves[j]);
     state->progress.Tick();
   });
-  for (const ScheduleDesign::ResolveRound::Solve& solve : round.solves) round.not_continued += solve.not_continued;
   for (std::size_t j = 0; j < tasks.size(); ++j) tasks[j].result = trials[source[j]].result;
   for (Task& task : tasks) {  // in sample order, then mean before neighbour: deterministic
     const int k = task.k;

@@ -289,6 +289,7 @@ SynthesisResult KeepMostStable(const Setup& setup, SynthesisResult result, const
                 meets(kept->figures) ? ", the start meets the constraints" : ", the start is more stable");
   kept->status = meets(kept->figures) ? SynthesisStatus::kMaxIterations : SynthesisStatus::kInfeasible;
   kept->native_code = result.native_code;
+  kept->full_model_continued = result.full_model_continued;
   kept->iterations = result.iterations;
   kept->message = text + kept->message + " (optimiser: " + result.message + ")";
   return *kept;
@@ -384,6 +385,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
       (!Violation(options, result.figures).empty() || result.status != SynthesisStatus::kConverged)) {
     result.status = SynthesisStatus::kFailed;
     result.message += " (the full-model continuation is off: not continued)";
+    result.full_model_skipped = true;
     return result;
   }
   if (is_reduced && (!Violation(options, result.figures).empty() ||
@@ -405,6 +407,7 @@ SynthesisResult SynthesizeGains(const LinearModel& model, const ActuatorModel& a
     polish.iterations += run.iterations;
     result = Finish(setup, polish, reduced.decompositions() + full.decompositions(),
                     "reduced, then full model");
+    result.full_model_continued = true;
   }
   return KeepMostStable(setup, std::move(result), k0,
                         warm_start != nullptr ? "warm start" : "decentralised start");

@@ -161,7 +161,6 @@ struct ScheduleDesign {
     std::vector<int> better;     // smoothing: from a neighbour with a better goal value
     std::vector<int> failing;    // repair: intervals failing between samples
     int reused = 0, solved = 0;  // re-solves taken from an earlier identical one, and solved
-    int not_continued = 0;       // re-solves whose reduced-model solution failed, not continued
     std::vector<int> accepted;   // samples whose gains were replaced
     double wall_s = 0;
     struct Solve {

@@ -112,6 +112,10 @@ struct SynthesisResult {
   ClosedLoopFigures figures;  // from AnalyzeClosedLoop on the FULL model, not the optimiser's
   // kMinVibration: J at the gains on the FULL model (VibrationEnergy); NaN for the other goals.
   double vibration_energy = std::numeric_limits<double>::quiet_NaN();
+  // The reduced model's solution missed: continued on the full model, or not continued
+  // (SynthesisOptions::full_model_continuation off).
+  bool full_model_continued = false;
+  bool full_model_skipped = false;
 };
 
 // Synthesises gains for one configuration. warm_start (optional): physical gains to start from
